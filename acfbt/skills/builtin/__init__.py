@@ -1,0 +1,1 @@
+"""Built-in affordance skills; importing this package registers them."""

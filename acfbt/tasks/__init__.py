@@ -1,0 +1,1 @@
+"""Tasks: procedural ACF objects, tabletop scenes, cameras, liquid, ManiSkill envs, evaluators."""

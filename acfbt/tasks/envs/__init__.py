@@ -1,0 +1,1 @@
+"""ManiSkill environments of the ACF tasks."""

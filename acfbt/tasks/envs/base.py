@@ -1,0 +1,363 @@
+"""The ACF tabletop world: a Panda at ManiSkill's table with procedural ACF objects,
+liquid particles, two RGB-D cameras and a human-view camera.
+
+Tasks subclass ``ACFTableEnv`` and declare their objects as ``roles`` (plus distractors);
+each reset rebuilds the scene from the episode seed (``reconfiguration_freq=1``), so the
+same seed gives the same objects, shapes, colours and placements.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import sapien
+import torch
+from mani_skill.envs.sapien_env import BaseEnv
+from mani_skill.utils.scene_builder.table import TableSceneBuilder
+from mani_skill.utils.structs.types import SimConfig
+
+from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.perception.observation import CameraFrame, PartLabel
+from acfbt.tasks.cameras import GL_TO_CV, HUMAN_CAMERA, RGBD_CAMERAS, CameraRig
+from acfbt.tasks.geometry import pose_matrix, yaw_quat
+from acfbt.tasks.layout import Footprint, Workspace, clutter_spec, place_footprints
+from acfbt.tasks.liquid import LiquidSpec, build_particles, fill_positions, inside_mask, spilled_mask
+from acfbt.tasks.objects import FAMILIES, ObjectModel, get_family
+
+ROBOT_BASE = (-0.615, 0.0, 0.0)
+OBJECT_FRICTION = 1.0
+REACH = Workspace(x=(-0.14, 0.10), y=(-0.22, 0.22))
+"""Where task objects (not distractors) are placed: comfortably inside the Panda's reach."""
+
+
+@dataclass(frozen=True)
+class Role:
+    """One task object: a role name, the categories it may be, and an optional yaw range."""
+
+    name: str
+    categories: tuple[str, ...]
+    yaw: tuple[float, float] = (-np.pi, np.pi)
+    region: Workspace = REACH
+
+
+@dataclass
+class PlacedObject:
+    """An object of the planned scene."""
+
+    name: str
+    role: str | None
+    model: ObjectModel
+    xy: np.ndarray
+    yaw: float
+    color: tuple[float, float, float]
+    actor: object = None
+    rest_z: float = 0.002
+
+    @property
+    def category(self) -> str:
+        return self.model.category
+
+
+@dataclass
+class ScenePlan:
+    objects: list[PlacedObject]
+    liquids: list[LiquidSpec] = field(default_factory=list)
+
+
+def footprint(model: ObjectModel) -> Footprint:
+    """The table-plane bounding box of a model in its own frame."""
+    low, high = model.kit.aabb()
+    return Footprint(offset=tuple((low[:2] + high[:2]) / 2), half=tuple((high[:2] - low[:2]) / 2))
+
+
+def _color(rng: np.random.Generator) -> tuple[float, float, float]:
+    hue = rng.uniform(0, 1)
+    sat, val = rng.uniform(0.45, 0.9), rng.uniform(0.55, 0.95)
+    import colorsys
+
+    return tuple(float(c) for c in colorsys.hsv_to_rgb(hue, sat, val))
+
+
+class ACFTableEnv(BaseEnv):
+    """Base of the ACF tasks (see each task's docstring for randomisations and success)."""
+
+    SUPPORTED_ROBOTS = ["panda"]
+    roles: tuple[Role, ...] = ()
+    distractor_categories: tuple[str, ...] = tuple(FAMILIES)
+    default_distractors: dict[str, tuple[int, int]] = {"uncluttered": (1, 2), "cluttered": (3, 5)}
+    liquid_colors: dict[str, tuple[float, float, float]] = {}
+    particles_per_pourer = 0
+
+    def __init__(
+        self,
+        *args,
+        clutter: str = "uncluttered",
+        split: str = "train",
+        num_distractors: int | None = None,
+        num_particles: int | None = None,
+        camera_width: int = 320,
+        camera_height: int = 240,
+        robot_uids: str = "panda",
+        **kwargs,
+    ) -> None:
+        clutter_spec(clutter)  # validates the level
+        if split not in ("train", "novel"):
+            raise ValueError(f"unknown shape split {split!r}; expected 'train' or 'novel'")
+        self.clutter = clutter
+        self.split = split
+        self.num_distractors = num_distractors
+        self.num_particles = self.particles_per_pourer if num_particles is None else int(num_particles)
+        self.rig = CameraRig(width=camera_width, height=camera_height)
+        self.plan: ScenePlan | None = None
+        self.particles: dict[str, list] = {}
+        self._camera_jitter = np.zeros((2, 3))
+        kwargs.setdefault("control_mode", "pd_joint_pos")
+        kwargs.setdefault("obs_mode", "none")
+        kwargs.setdefault("sim_backend", "cpu")
+        kwargs.setdefault("render_backend", "cpu")
+        kwargs.setdefault("reward_mode", "none")
+        kwargs["reconfiguration_freq"] = 1
+        super().__init__(*args, robot_uids=robot_uids, **kwargs)
+
+    # --- ManiSkill configuration hooks ---------------------------------------------------
+    @property
+    def _default_sim_config(self):
+        return SimConfig(sim_freq=200, control_freq=20)
+
+    @property
+    def _default_sensor_configs(self):
+        return self.rig.sensor_configs(self._camera_jitter)
+
+    @property
+    def _default_human_render_camera_configs(self):
+        return self.rig.human_config()
+
+    def _load_agent(self, options: dict):
+        super()._load_agent(options, sapien.Pose(p=list(ROBOT_BASE)))
+
+    # --- scene ---------------------------------------------------------------------------
+    @property
+    def episode_seed(self) -> int:
+        return int(self._episode_seed[0]) if self._episode_seed is not None else 0
+
+    def plan_scene(self, rng: np.random.Generator) -> ScenePlan:
+        """Sample the task objects, distractors, colours, poses and liquids of one episode."""
+        objects: list[PlacedObject] = []
+        regions: dict[int, Workspace] = {}
+        yaw_ranges: list[tuple[float, float]] = []
+        for role in self.roles:
+            category = role.categories[int(rng.integers(len(role.categories)))]
+            model = get_family(category).build(get_family(category).sample(rng, self.split))
+            regions[len(objects)] = role.region
+            objects.append(PlacedObject(role.name, role.name, model, np.zeros(2), 0.0, _color(rng)))
+            yaw_ranges.append(role.yaw)
+        lo, hi = self.default_distractors[self.clutter]
+        n = self.num_distractors if self.num_distractors is not None else int(rng.integers(lo, hi + 1))
+        used = {o.category for o in objects}
+        pool = [c for c in self.distractor_categories if c not in used] or list(self.distractor_categories)
+        for i in range(n):
+            category = pool[int(rng.integers(len(pool)))]
+            model = get_family(category).build(get_family(category).sample(rng, self.split))
+            objects.append(PlacedObject(f"distractor_{i}", None, model, np.zeros(2), 0.0, _color(rng)))
+            yaw_ranges.append((-np.pi, np.pi))
+        for obj, yaw_range in zip(objects, yaw_ranges):
+            obj.yaw = float(rng.uniform(*yaw_range))
+        centres = place_footprints([footprint(o.model) for o in objects], [o.yaw for o in objects], rng, self.clutter, regions=regions)
+        for obj, xy in zip(objects, centres):
+            obj.xy = xy
+        liquids = []
+        if self.num_particles > 0:
+            for role_name, color in self.liquid_colors.items():
+                liquids.append(LiquidSpec(role_name, self.num_particles, color))
+        return ScenePlan(objects, liquids)
+
+    def _load_scene(self, options: dict):
+        self.table_scene = TableSceneBuilder(self, robot_init_qpos_noise=0.02)
+        self.table_scene.build()
+        rng = np.random.default_rng(self.episode_seed)
+        self.plan = self.plan_scene(rng)
+        self._appearance_rng = rng
+        material = sapien.physx.PhysxMaterial(OBJECT_FRICTION, OBJECT_FRICTION, 0.0)
+        for obj in self.plan.objects:
+            builder = self.scene.create_actor_builder()
+            kit = obj.model.kit
+            kit.physical = material
+            kit.colors = {"container": obj.color, "handle": tuple(np.clip(np.array(obj.color) * 0.8, 0, 1)),
+                          "stir": obj.color, "scoop": tuple(np.clip(np.array(obj.color) * 0.85 + 0.1, 0, 1)), "body": obj.color}
+            kit.apply(builder)
+            builder.set_initial_pose(self._object_pose(obj))
+            obj.actor = builder.build(name=obj.name)
+        self.particles = {}
+        for spec in self.plan.liquids:
+            self.particles[spec.container] = build_particles(self.scene, spec, f"liquid_{spec.container}")
+        self._map_segmentation()
+
+    def _object_pose(self, obj: PlacedObject) -> sapien.Pose:
+        return sapien.Pose(p=[float(obj.xy[0]), float(obj.xy[1]), obj.rest_z], q=yaw_quat(obj.yaw))
+
+    def _map_segmentation(self) -> None:
+        """Per render-shape segmentation id -> (object, part); per actor id -> object."""
+        self.part_ids: dict[int, PartLabel] = {}
+        self.object_ids: dict[int, str] = {}
+        for obj in self.plan.objects:
+            entity = obj.actor._objs[0]
+            self.object_ids[entity.per_scene_id] = obj.name
+            body = entity.find_component_by_type(sapien.render.RenderBodyComponent)
+            for shape in body.render_shapes:
+                part = shape.name.split("#")[0]
+                if part in ("container", "handle", "stir", "scoop"):
+                    self.part_ids[shape.per_scene_id] = PartLabel(obj.name, obj.category, part)
+
+    def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
+        self.table_scene.initialize(env_idx)
+        rng = np.random.default_rng(self.episode_seed + 7919)
+        for obj in self.plan.objects:
+            obj.actor.set_pose(self._object_pose(obj))
+        self.initial_inside: dict[str, int] = {}
+        for spec in self.plan.liquids:
+            container = self.object(spec.container)
+            local = fill_positions(container.model.cavity, spec.count, spec.radius, rng)
+            world = local @ pose_matrix(self._object_pose(container))[:3, :3].T + pose_matrix(self._object_pose(container))[:3, 3]
+            for actor, p in zip(self.particles[spec.container], world):
+                actor.set_pose(sapien.Pose(p=p.astype(np.float32)))
+                actor.set_linear_velocity(torch.zeros(3))
+                actor.set_angular_velocity(torch.zeros(3))
+        self.reset_trackers()
+
+    # --- state queries -------------------------------------------------------------------
+    @property
+    def sim_time(self) -> float:
+        return float(self.elapsed_steps[0]) * self.control_timestep
+
+    def object(self, name: str) -> PlacedObject:
+        for obj in self.plan.objects:
+            if obj.name == name:
+                return obj
+        raise KeyError(f"no object named {name!r} in the scene; have: {', '.join(o.name for o in self.plan.objects)}")
+
+    def role_object(self, role: str) -> PlacedObject:
+        return self.object(role)
+
+    def object_pose(self, name: str) -> np.ndarray:
+        """4x4 world pose of an object's frame."""
+        return pose_matrix(self.object(name).actor.pose.sp)
+
+    def object_acfs(self, obj: PlacedObject) -> ObjectACFs:
+        world = pose_matrix(obj.actor.pose.sp)
+        parts = {
+            name: ACF(name, world[:3, :3] @ frame.keypoint + world[:3, 3], world[:3, :3] @ frame.axis)
+            for name, frame in obj.model.parts.items()
+        }
+        return ObjectACFs(obj.name, obj.category, parts)
+
+    def ground_truth_acfs(self) -> list[ObjectACFs]:
+        """World-frame ACFs of every object (for the oracle estimator)."""
+        return [self.object_acfs(o) for o in self.plan.objects]
+
+    def ground_truth_parts(self) -> list[dict]:
+        """World-frame ground truth per part, with axis endpoints and the linked part."""
+        rows = []
+        for obj in self.plan.objects:
+            world = pose_matrix(obj.actor.pose.sp)
+            for name, frame in obj.model.parts.items():
+                to_w = lambda v: (world[:3, :3] @ v + world[:3, 3]).tolist()  # noqa: E731
+                rows.append({
+                    "object_id": obj.name, "category": obj.category, "part": name,
+                    "keypoint": to_w(frame.keypoint), "endpoints": [to_w(frame.endpoints[0]), to_w(frame.endpoints[1])],
+                    "axis": (world[:3, :3] @ frame.axis).tolist(), "linked_object_part": obj.model.linked.get(name),
+                })
+        return rows
+
+    def particle_positions(self, container: str) -> np.ndarray:
+        actors = self.particles.get(container, [])
+        if not actors:
+            return np.zeros((0, 3))
+        return np.stack([a.pose.sp.p for a in actors]).astype(np.float64)
+
+    def count_inside(self, container: str, points: np.ndarray) -> int:
+        obj = self.object(container)
+        if obj.model.cavity is None or len(points) == 0:
+            return 0
+        return int(inside_mask(points, self.object_pose(container), obj.model.cavity).sum())
+
+    def liquid_report(self, source: str) -> dict[str, int]:
+        """Where the liquid that started in ``source`` is now: in each container, spilled."""
+        points = self.particle_positions(source)
+        report = {"total": len(points)}
+        inside_any = np.zeros(len(points), dtype=bool)
+        for obj in self.plan.objects:
+            if obj.model.cavity is not None:
+                m = inside_mask(points, self.object_pose(obj.name), obj.model.cavity)
+                report[obj.name] = int(m.sum())
+                inside_any |= m
+        report["spilled"] = int(spilled_mask(points, inside_any).sum())
+        return report
+
+    # --- cameras -------------------------------------------------------------------------
+    def randomize_appearance(self, rng: np.random.Generator) -> None:
+        """Domain randomisation for datasets: light intensity and direction."""
+        for light in self.scene.sub_scenes[0].entities:
+            for comp in light.components:
+                if isinstance(comp, sapien.render.RenderDirectionalLightComponent):
+                    comp.color = np.clip(rng.uniform(0.6, 1.4) * np.ones(3), 0, 3).tolist()
+                if isinstance(comp, sapien.render.RenderPointLightComponent):
+                    comp.color = np.clip(rng.uniform(0.5, 1.5) * np.ones(3), 0, 3).tolist()
+
+    def observe(self, cameras: tuple[str, ...] = RGBD_CAMERAS) -> dict[str, CameraFrame]:
+        """Render both RGB-D cameras now (rendering happens only when asked)."""
+        self.scene.update_render(update_sensors=True, update_human_render_cameras=False)
+        frames = {}
+        for name in cameras:
+            sensor = self.scene.sensors[name]
+            sensor.capture()
+            color, position, seg = sensor.camera.get_picture(["Color", "Position", "Segmentation"])
+            rgb = (color[0, ..., :3].clamp(0, 1) * 255).to(torch.uint8).numpy()
+            depth = (-position[0, ..., 2]).numpy().astype(np.float32)
+            depth[position[0, ..., 3].numpy() >= 1] = 0.0  # w >= 1 marks the far plane / no hit
+            seg = seg[0].numpy().astype(np.int64)
+            shape_ids, actor_ids = seg[..., 0], seg[..., 1]
+            part_seg = np.zeros(shape_ids.shape, np.int32)
+            for sid in self.part_ids:
+                part_seg[shape_ids == sid] = sid
+            object_seg = np.zeros(actor_ids.shape, np.int32)
+            for aid in self.object_ids:
+                object_seg[actor_ids == aid] = aid
+            params = sensor.get_params()
+            cam2world = params["cam2world_gl"][0].numpy().astype(np.float64) @ GL_TO_CV
+            frames[name] = CameraFrame(
+                name, rgb, depth, part_seg, object_seg,
+                params["intrinsic_cv"][0].numpy().astype(np.float64), cam2world,
+                part_labels={k: v for k, v in self.part_ids.items() if (part_seg == k).any()},
+                object_labels=dict(self.object_ids),
+            )
+        return frames
+
+    def render_human(self) -> np.ndarray:
+        """An RGB frame of the human-view camera (for videos)."""
+        self.scene.update_render(update_sensors=False, update_human_render_cameras=True)
+        cam = self.scene.human_render_cameras[HUMAN_CAMERA]
+        cam.capture()
+        color = cam.camera.get_picture(["Color"])[0][0, ..., :3]
+        if color.dtype == torch.uint8:  # the minimal shader writes 8-bit colour
+            return color.numpy().copy()
+        return (color.clamp(0, 1) * 255).to(torch.uint8).numpy()
+
+    # --- evaluation ----------------------------------------------------------------------
+    def reset_trackers(self) -> None:
+        """Per-episode state of the success evaluator (overridden by tasks)."""
+
+    def _after_control_step(self):
+        super()._after_control_step()
+        self.track()
+
+    def track(self) -> None:
+        """Update the evaluator's per-step state (overridden by tasks)."""
+
+    def task_result(self) -> tuple[bool, str, dict]:
+        """(success, human-readable reason, metrics) of the episode so far."""
+        return False, "this scene has no task", {}
+
+    def evaluate(self) -> dict:
+        success, _, _ = self.task_result() if self.plan is not None and hasattr(self, "initial_inside") else (False, "", {})
+        return {"success": torch.tensor([success])}

@@ -1,0 +1,1 @@
+"""Trees: the YAML format, its loader and validation, the executor, the CLI, evaluation."""

@@ -1,0 +1,23 @@
+"""Shared fixtures: simulated envs are expensive to create, so tests share them."""
+
+from __future__ import annotations
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def env_cache():
+    """Envs by (task, options) built once per session; closed at the end."""
+    from acfbt.tasks.registry import make_env
+
+    cache = {}
+
+    def get(task_id: str, **options):
+        key = (task_id, repr(sorted(options.items())))
+        if key not in cache:
+            cache[key] = make_env(task_id, **options)
+        return cache[key]
+
+    yield get
+    for env in cache.values():
+        env.close()

@@ -1,0 +1,190 @@
+"""The simulated world: stability, liquid, evaluators, cameras, determinism, bad input."""
+
+import numpy as np
+import pytest
+import sapien
+
+from acfbt.errors import UserError
+from acfbt.tasks.evaluators import GraspTracker, pour_result
+from acfbt.tasks.layout import Footprint, Workspace, PlacementError, footprints_overlap, place_footprints
+from acfbt.tasks.registry import make_env, task_ids, task_summaries
+from acfbt.tasks.objects import FAMILIES
+
+
+def _hold_still(env, steps):
+    u = env.unwrapped
+    q = u.agent.robot.get_qpos()[0].numpy()
+    action = np.concatenate([q[:7], [1.0]])
+    for _ in range(steps):
+        env.step(action)
+
+
+def _tilt_deg(pose4):
+    return float(np.degrees(np.arccos(np.clip(pose4[2, 2], -1, 1))))
+
+
+@pytest.mark.parametrize("split", ["train", "novel"])
+def test_every_family_comes_to_rest_upright(env_cache, split):
+    env = env_cache("ACF-Scene-v1", categories=list(FAMILIES), clutter="cluttered", split=split)
+    for seed in (0, 1):
+        env.reset(seed=seed)
+        u = env.unwrapped
+        start = {o.name: u.object_pose(o.name) for o in u.plan.objects}
+        _hold_still(env, 30)  # 1.5 s
+        for obj in u.plan.objects:
+            now = u.object_pose(obj.name)
+            assert _tilt_deg(now) < 3.0, f"{obj.category} tipped over ({_tilt_deg(now):.1f} deg)"
+            assert np.linalg.norm(now[:3, 3] - start[obj.name][:3, 3]) < 0.01, f"{obj.category} slid"
+
+
+def test_acfs_follow_the_object(env_cache):
+    env = env_cache("ACF-GraspMug-v1")
+    env.reset(seed=4)
+    u = env.unwrapped
+    mug = u.object("target")
+    before = u.object_acfs(mug)
+    moved = sapien.Pose(p=[0.05, -0.1, 0.2], q=[np.cos(0.3), 0, 0, np.sin(0.3)])
+    mug.actor.set_pose(moved)
+    after = u.object_acfs(mug)
+    m = moved.to_transformation_matrix()
+    local = mug.model.parts["handle"].keypoint
+    np.testing.assert_allclose(after.part("handle").keypoint, m[:3, :3] @ local + m[:3, 3], atol=1e-5)
+    assert not np.allclose(after.part("handle").keypoint, before.part("handle").keypoint)
+    np.testing.assert_allclose(after.part("container").axis, [0, 0, 1], atol=1e-5)
+
+
+@pytest.mark.parametrize("task", ["ACF-Pour-v1", "ACF-DrinkServe-v1"])
+def test_liquid_stays_in_a_resting_container(env_cache, task):
+    env = env_cache(task)
+    env.reset(seed=2)
+    u = env.unwrapped
+    _hold_still(env, 100)  # 5 s of simulated time
+    for source in u.liquid_colors:
+        report = u.liquid_report(source)
+        assert report[source] >= 0.98 * report["total"], report
+
+
+def test_pour_ratio_from_moved_particles(env_cache):
+    env = env_cache("ACF-Pour-v1")
+    env.reset(seed=3)
+    u = env.unwrapped
+    particles = u.particles["pourer"]
+    bowl = u.object_acfs(u.object("receiver")).part("container").keypoint
+    for i, actor in enumerate(particles[:20]):  # 20 into the bowl
+        actor.set_pose(sapien.Pose(p=bowl + [0.01 * (i % 4) - 0.015, 0.01 * (i // 4 % 4) - 0.015, 0.0]))
+    for i, actor in enumerate(particles[20:25]):  # 5 spilled on the table, far away
+        actor.set_pose(sapien.Pose(p=[0.3, 0.3 + 0.02 * i, 0.005]))
+    success, reason, metrics = u.task_result()
+    assert metrics["lost"] == 25 and metrics["received"] == 20
+    assert metrics["ratio"] == pytest.approx(0.8)
+    assert success, reason
+
+
+def test_pour_evaluator_rules():
+    assert pour_result("a", "b", 40, 40, 0)[0] is False  # nothing poured
+    ok, reason, m = pour_result("a", "b", 40, 10, 20)
+    assert not ok and m["ratio"] == pytest.approx(20 / 30, abs=1e-4) and "ratio 0.67" in reason
+    assert pour_result("a", "b", 40, 0, 36)[0] is True
+
+
+def test_grasp_tracker_needs_lift_and_one_second_of_holding():
+    t = GraspTracker(rest_z=0.0)
+    for i in range(10):
+        t.update(0.05 * i, 0.15, grasped=True)
+    assert not t.succeeded and "held only" in t.result("mug")[1]
+    for i in range(10, 25):
+        t.update(0.05 * i, 0.15, grasped=True)
+    assert t.succeeded
+    t2 = GraspTracker(rest_z=0.0)
+    t2.update(0.0, 0.15, True)
+    t2.update(0.05, 0.05, False)
+    assert t2.dropped and "dropped" in t2.result("mug")[1]
+    t3 = GraspTracker(rest_z=0.0)
+    t3.update(0.0, 0.04, True)
+    assert "not lifted" in t3.result("mug")[1]
+
+
+def test_teleported_target_that_nobody_holds_is_no_grasp(env_cache):
+    env = env_cache("ACF-GraspBottle-v1")
+    env.reset(seed=0)
+    u = env.unwrapped
+    target = u.object("target")
+    p = target.actor.pose.sp
+    target.actor.set_pose(sapien.Pose(p=p.p + [0, 0, 0.15], q=p.q))
+    _hold_still(env, 30)
+    success, reason, _ = u.task_result()
+    assert not success and ("dropped" in reason or "held only" in reason or "not lifted" in reason)
+
+
+def test_cameras_give_rgbd_with_correct_depth_and_part_masks(env_cache):
+    env = env_cache("ACF-GraspMug-v1")
+    env.reset(seed=1)
+    u = env.unwrapped
+    frames = u.observe()
+    assert set(frames) == {"left", "right"}
+    mug = u.object("target")
+    world2obj = np.linalg.inv(u.object_pose("target"))
+    r_in, wall = mug.model.params["radius"], mug.model.params["wall"]
+    for frame in frames.values():
+        assert frame.rgb.shape == (240, 320, 3) and frame.rgb.std() > 5
+        assert (frame.depth > 0).mean() > 0.9
+        # depth agrees with known geometry: container pixels of the mug's wall lie on its surface
+        ids = [k for k, v in frame.part_labels.items() if v.object_id == "target" and v.part == "container"]
+        mask = np.isin(frame.part_seg, ids)
+        assert mask.sum() > 50
+        pts = frame.points_world()[mask]
+        local = pts @ world2obj[:3, :3].T + world2obj[:3, 3]
+        radial = np.hypot(local[:, 0], local[:, 1])
+        on_wall = local[:, 2] < mug.model.params["height"] - 0.004
+        outside = radial[on_wall] - (r_in + wall)
+        assert np.median(np.abs(outside)) < 0.005
+        # table top is at z = 0
+        table = (frame.object_seg == 0) & (frame.depth > 0)
+        zs = frame.points_world()[table][:, 2]
+        near_table = zs[np.abs(zs) < 0.02]
+        assert len(near_table) > 1000 and np.median(np.abs(near_table)) < 0.005
+        # the visible container keypoint's pixel carries the container's part id
+        acf = u.object_acfs(mug).part("handle")
+        world2cam = np.linalg.inv(frame.cam2world)
+        pc = world2cam[:3, :3] @ acf.keypoint + world2cam[:3, 3]
+        uv = (frame.intrinsics @ (pc / pc[2]))[:2].round().astype(int)
+        handle_ids = [k for k, v in frame.part_labels.items() if v.part == "handle"]
+        if 0 <= uv[0] < 320 and 0 <= uv[1] < 240 and abs(frame.depth[uv[1], uv[0]] - pc[2]) < 0.01:
+            window = frame.part_seg[uv[1] - 2 : uv[1] + 3, uv[0] - 2 : uv[0] + 3]
+            assert np.isin(window, handle_ids).any()
+
+
+def test_same_seed_same_scene_and_different_seeds_differ(env_cache):
+    env = env_cache("ACF-DrinkServe-v1")
+    def snapshot(seed):
+        env.reset(seed=seed)
+        u = env.unwrapped
+        return [(o.category, round(o.yaw, 6), tuple(np.round(o.xy, 6)), tuple(sorted(o.model.params.items())), o.color) for o in u.plan.objects]
+    assert snapshot(11) == snapshot(11)
+    assert snapshot(11) != snapshot(12)
+
+
+def test_task_listing_and_unknown_task():
+    ids = task_ids()
+    for t in ("ACF-GraspMug-v1", "ACF-GraspBottle-v1", "ACF-GraspSpoon-v1", "ACF-Pour-v1", "ACF-Stir-v1", "ACF-DrinkServe-v1"):
+        assert t in ids and task_summaries()[t]
+    with pytest.raises(UserError, match="did you mean 'ACF-GraspMug-v1'.*Known tasks: ACF-DrinkServe-v1"):
+        make_env("ACF-GraspMugg-v1")
+
+
+def test_overfull_table_fails_clearly():
+    rng = np.random.default_rng(0)
+    box = Footprint((0.0, 0.0), (0.06, 0.06))
+    with pytest.raises(PlacementError, match="use fewer objects"):
+        place_footprints([box] * 40, [0.0] * 40, rng, "uncluttered")
+    long = Footprint((0.0, 0.0), (0.15, 0.02))
+    tiny = Workspace(x=(0.0, 0.01), y=(0.0, 0.01))
+    with pytest.raises(PlacementError, match="could not place object 2 of 2"):
+        place_footprints([box, box], [0.0, 0.0], rng, "cluttered", regions={0: tiny, 1: tiny}, tries=30)
+    yaws = list(rng.uniform(-3, 3, 8))
+    small = Footprint((0.01, 0.0), (0.04, 0.04))
+    fps = [long] * 3 + [small] * 5
+    centres = place_footprints(fps, yaws, rng, "cluttered")
+    for i in range(8):
+        for j in range(i):
+            assert not footprints_overlap(fps[i], centres[i], yaws[i], fps[j], centres[j], yaws[j])
