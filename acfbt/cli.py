@@ -45,23 +45,47 @@ def _register_subcommands() -> None:
         mod.register(app)
 
 
+def _click_errors() -> tuple[type[BaseException], ...]:
+    """Usage-error classes of the click typer runs on (typer >= 0.20 vendors its own)."""
+    classes: list[type[BaseException]] = []
+    try:
+        from typer.exceptions import TyperException
+
+        classes.append(TyperException)
+    except ImportError:
+        pass
+    import click
+
+    classes.append(click.exceptions.ClickException)
+    return tuple(classes)
+
+
 def main() -> None:
     """Console-script entry: user mistakes print one line and exit 2, never a traceback."""
-    _register_subcommands()
-    try:
-        app(standalone_mode=False)
-    except UserError as exc:
-        Console(stderr=True).print(f"[red]error:[/red] {exc}", highlight=False)
-        sys.exit(exc.exit_code)
-    except typer.Exit as exc:
-        sys.exit(exc.exit_code)
-    except (typer.Abort, KeyboardInterrupt):
-        Console(stderr=True).print("aborted")
-        sys.exit(130)
-    except Exception as exc:  # click usage errors
-        import click
+    import click
+    from rich.markup import escape
 
-        if isinstance(exc, click.exceptions.ClickException):
-            exc.show()
-            sys.exit(exc.exit_code)
-        raise
+    from acfbt.skills.registry import SkillRegistryError
+
+    err = Console(stderr=True)
+    usage_errors = _click_errors()
+    try:
+        _register_subcommands()
+        rc = app(standalone_mode=False)
+    except (UserError, SkillRegistryError) as exc:
+        err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
+        sys.exit(getattr(exc, "exit_code", 2))
+    except (typer.Exit, click.exceptions.Exit) as exc:
+        sys.exit(exc.exit_code)
+    except (typer.Abort, click.exceptions.Abort, KeyboardInterrupt):
+        err.print("aborted")
+        sys.exit(130)
+    except usage_errors as exc:  # usage errors (exit 2) and other click errors
+        show = getattr(exc, "show", None)
+        if callable(show):
+            show()
+        else:
+            err.print(f"error: {escape(str(exc))}", highlight=False)
+        sys.exit(getattr(exc, "exit_code", 2))
+    # with standalone_mode=False a command's typer.Exit code is returned, not raised
+    sys.exit(rc if isinstance(rc, int) else 0)

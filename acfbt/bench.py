@@ -1,0 +1,68 @@
+"""``acfbt bench [NAME...] [--json]``: measured figures of each part, ratios side by side.
+
+Each benchmark is a function returning a flat dict of figures, measured in this run.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import platform
+import time
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from acfbt.errors import UserError
+
+BENCHMARKS: dict[str, tuple[str, str]] = {
+    "sim": ("acfbt.tasks.bench:bench_sim", "physics steps/s with 0 and 100 particles, render ms, cluttered reset ms"),
+    "tree": ("acfbt.trees.bench:bench_tree_overhead", "tree machinery overhead per tick vs a hand-built py_trees tree"),
+    "validate": ("acfbt.trees.bench:bench_validate_library", "validation time of the whole tree library"),
+    "planning": ("acfbt.skills.motion.bench:bench_planning", "planning and toppra milliseconds per motion"),
+    "perception": ("acfbt.perception.bench:bench_perception", "ACF network inference milliseconds per frame"),
+    "episode": ("acfbt.trees.bench:bench_episodes", "simulated and wall seconds per episode of each paper task"),
+    "eval": ("acfbt.trees.evaluation.bench:bench_eval_workers", "evaluation trials per minute with 1 and 2 workers"),
+}
+
+bench_app = typer.Typer(help="Run benchmarks and print measured figures.", invoke_without_command=True)
+
+
+def run_benchmark(name: str) -> dict:
+    if name not in BENCHMARKS:
+        raise UserError(f"unknown benchmark {name!r}; known: {', '.join(BENCHMARKS)}")
+    target, _ = BENCHMARKS[name]
+    module, func = target.split(":")
+    try:
+        fn = getattr(importlib.import_module(module), func)
+    except (ModuleNotFoundError, AttributeError) as exc:
+        return {"skipped": f"not available: {exc}"}
+    start = time.perf_counter()
+    result = fn()
+    result["bench_wall_s"] = time.perf_counter() - start
+    return result
+
+
+@bench_app.callback()
+def bench(
+    names: list[str] = typer.Argument(None, help=f"benchmarks to run (default all): {', '.join(BENCHMARKS)}"),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
+) -> None:
+    """Run the named benchmarks (all by default) and print their measured figures."""
+    selected = names or list(BENCHMARKS)
+    for n in selected:
+        if n not in BENCHMARKS:
+            raise UserError(f"unknown benchmark {n!r}; known: {', '.join(BENCHMARKS)}")
+    results = {"machine": f"{platform.node()} {platform.processor() or platform.machine()}", "date": time.strftime("%Y-%m-%d")}
+    console = Console(stderr=as_json)
+    for n in selected:
+        console.print(f"[bold]bench {n}[/bold]: {BENCHMARKS[n][1]}")
+        results[n] = run_benchmark(n)
+        if not as_json:
+            table = Table("figure", "value")
+            for k, v in results[n].items():
+                table.add_row(k, f"{v:.3f}" if isinstance(v, float) else str(v))
+            console.print(table)
+    if as_json:
+        print(json.dumps(results, indent=2, default=str))

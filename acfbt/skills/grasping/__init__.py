@@ -1,0 +1,33 @@
+"""Grasp poses from ACFs: the paper's per-part rules (frames) and candidate sets."""
+
+from acfbt.skills.grasping.candidates import (
+    GraspCandidate,
+    RankedCandidate,
+    bottle_candidates,
+    grasp_candidates,
+    mug_candidates,
+    rank_candidates,
+    spoon_candidates,
+)
+from acfbt.skills.grasping.frames import (
+    GraspGeometryError,
+    bottle_frame,
+    mug_handle_frame,
+    pre_grasp,
+    spoon_frame,
+)
+
+__all__ = [
+    "GraspCandidate",
+    "GraspGeometryError",
+    "RankedCandidate",
+    "bottle_candidates",
+    "bottle_frame",
+    "grasp_candidates",
+    "mug_candidates",
+    "mug_handle_frame",
+    "pre_grasp",
+    "rank_candidates",
+    "spoon_candidates",
+    "spoon_frame",
+]

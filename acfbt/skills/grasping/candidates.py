@@ -1,0 +1,289 @@
+"""Grasp candidate sets per part (after the paper's released code) and their ranking.
+
+The released code tried several grasps per part and fell back to a motion planner when a
+straight move failed:
+
+- mug handle: the handle frame rotated by ±10°, ±20° about the container axis and flipped
+  (180° about the approach: fingers swapped); here also tilted down by 30° and 60° from the
+  horizontal toward a top-down grasp of the handle;
+- bottle: 8 approaches around the body axis, 45° apart (optionally at several heights);
+- spoon (stir part): 8 rotations about the stir axis, and offsets of ±3 cm along it.
+
+Each candidate carries the TCP grasp pose and its pre-grasp pose (backed off along -z).
+:func:`rank_candidates` orders them for a robot: reachable and collision-free first
+(grasp and pre-grasp), then by cost (joint distance from the current configuration plus
+a penalty for approaching toward the robot base instead of away from it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.perception.vocabulary import Category, PartClass
+from acfbt.skills.grasping.frames import (
+    PANDA_BASE_POSITION,
+    GraspGeometryError,
+    bottle_frame,
+    flip_fingers,
+    mug_handle_frame,
+    offset_along,
+    pre_grasp,
+    rotate_pose,
+    spoon_frame,
+    tilt_approach_down,
+)
+
+PRE_GRASP_DISTANCE = 0.08
+MUG_YAW_DEG = (0.0, 10.0, -10.0, 20.0, -20.0)
+MUG_TILT_DEG = (0.0, 30.0, 60.0)
+BOTTLE_DIRECTIONS = 8
+SPOON_ROTATIONS = 8
+SPOON_OFFSETS = (0.0, 0.03, -0.03)
+
+
+@dataclass(frozen=True)
+class GraspCandidate:
+    """One grasp: the TCP ``pose`` and ``pre_grasp`` pose (4x4, world), what part it takes,
+    and how it was derived (``label`` and ``params``; the first candidate of a set is the
+    unperturbed rule)."""
+
+    pose: np.ndarray
+    pre_grasp: np.ndarray
+    part: PartClass
+    label: str
+    params: dict = field(default_factory=dict)
+
+    @property
+    def approach(self) -> np.ndarray:
+        return self.pose[:3, 2]
+
+    @property
+    def closing(self) -> np.ndarray:
+        return self.pose[:3, 1]
+
+
+def _candidate(pose, part, label, pre_distance, **params) -> GraspCandidate:
+    return GraspCandidate(np.asarray(pose), pre_grasp(pose, pre_distance), part, label, params)
+
+
+def mug_candidates(
+    handle: ACF,
+    container: ACF,
+    *,
+    yaw_deg: Sequence[float] = MUG_YAW_DEG,
+    tilt_deg: Sequence[float] = MUG_TILT_DEG,
+    flip: bool = True,
+    depth: float = 0.0,
+    pre_distance: float = PRE_GRASP_DISTANCE,
+) -> list[GraspCandidate]:
+    """len(yaw_deg) x len(tilt_deg) x (2 if flip else 1) handle grasps (30 by default):
+    the handle frame tilted down, then rotated about the container axis (through the handle
+    keypoint), then optionally flipped."""
+    base = mug_handle_frame(handle, container, depth=depth)
+    out = []
+    for tilt in tilt_deg:
+        tilted = tilt_approach_down(base, np.deg2rad(tilt))
+        for yaw in yaw_deg:
+            yawed = rotate_pose(tilted, container.axis, np.deg2rad(yaw), point=handle.keypoint)
+            flips = (False, True) if flip else (False,)
+            for flipped in flips:
+                pose = flip_fingers(yawed) if flipped else yawed
+                label = f"mug handle yaw {yaw:+.0f} tilt {tilt:.0f}{' flipped' if flipped else ''}"
+                out.append(
+                    _candidate(
+                        pose,
+                        PartClass.HANDLE,
+                        label,
+                        pre_distance,
+                        yaw_deg=yaw,
+                        tilt_deg=tilt,
+                        flipped=flipped,
+                    )
+                )
+    return out
+
+
+def bottle_candidates(
+    container: ACF,
+    *,
+    directions: int = BOTTLE_DIRECTIONS,
+    heights: Sequence[float] = (0.0,),
+    depth: float = 0.0,
+    base_position=PANDA_BASE_POSITION,
+    pre_distance: float = PRE_GRASP_DISTANCE,
+) -> list[GraspCandidate]:
+    """``directions`` approaches around the body axis (360°/directions apart, the first
+    from the robot base's side) x ``heights`` offsets (m) along the container axis."""
+    base = bottle_frame(container, depth=depth, base_position=base_position)
+    out = []
+    for h in heights:
+        for k in range(directions):
+            angle = 2 * np.pi * k / directions
+            pose = rotate_pose(base, container.axis, angle, point=container.keypoint)
+            pose = offset_along(pose, container.axis, h)
+            out.append(
+                _candidate(
+                    pose,
+                    PartClass.CONTAINER,
+                    f"bottle around {np.rad2deg(angle):.0f} height {h * 100:+.0f} cm",
+                    pre_distance,
+                    around_deg=float(np.rad2deg(angle)),
+                    height=h,
+                )
+            )
+    return out
+
+
+def spoon_candidates(
+    stir: ACF,
+    *,
+    rotations: int = SPOON_ROTATIONS,
+    offsets: Sequence[float] = SPOON_OFFSETS,
+    depth: float = 0.0,
+    pre_distance: float = PRE_GRASP_DISTANCE,
+) -> list[GraspCandidate]:
+    """``rotations`` rotations about the stir axis (the first top-down) x ``offsets`` (m)
+    along it (24 by default)."""
+    base = spoon_frame(stir, depth=depth)
+    out = []
+    for off in offsets:
+        for k in range(rotations):
+            # 0, +45, -45, +90, -90, ...: nearest to top-down first
+            step = (k + 1) // 2 * (1 if k % 2 else -1)
+            angle = 2 * np.pi * step / rotations
+            pose = rotate_pose(base, stir.axis, angle, point=stir.keypoint)
+            pose = offset_along(pose, stir.axis, off)
+            out.append(
+                _candidate(
+                    pose,
+                    PartClass.STIR,
+                    f"spoon rotation {np.rad2deg(angle):+.0f} offset {off * 100:+.0f} cm",
+                    pre_distance,
+                    rotation_deg=float(np.rad2deg(angle)),
+                    offset=off,
+                )
+            )
+    return out
+
+
+def grasp_candidates(
+    obj: ObjectACFs, part: PartClass | str | None = None, **kwargs
+) -> list[GraspCandidate]:
+    """The candidate set for grasping ``obj`` by ``part`` (default: the category's grasp
+    part: mug -> handle, spoon/spatula/hammer -> stir, bottle/bowl -> container)."""
+    if obj.frame != "world":
+        raise GraspGeometryError(
+            f"object {obj.object_id}: ACFs must be in the world frame, got {obj.frame}"
+        )
+    if part is None:
+        part = {
+            Category.MUG: PartClass.HANDLE,
+            Category.SPOON: PartClass.STIR,
+            Category.SPATULA: PartClass.STIR,
+            Category.HAMMER: PartClass.STIR,
+        }.get(obj.category, PartClass.CONTAINER)
+    part = PartClass(part)
+    if part == PartClass.HANDLE:
+        return mug_candidates(obj.part(PartClass.HANDLE), obj.part(PartClass.CONTAINER), **kwargs)
+    if part == PartClass.CONTAINER:
+        return bottle_candidates(obj.part(PartClass.CONTAINER), **kwargs)
+    if part == PartClass.STIR:
+        return spoon_candidates(obj.part(PartClass.STIR), **kwargs)
+    raise GraspGeometryError(f"no grasp rule for the {part.value} part")
+
+
+# --------------------------------------------------------------------------------------
+# ranking
+# --------------------------------------------------------------------------------------
+@dataclass
+class RankedCandidate:
+    """A candidate with what the robot makes of it. ``feasible``: both the pre-grasp and
+    the grasp have a collision-free IK solution (``q_pre_grasp``, ``q_grasp``, the latter
+    seeded from the former so the straight approach is short); ``reason`` says why not."""
+
+    candidate: GraspCandidate
+    feasible: bool
+    cost: float
+    reason: str = ""
+    q_pre_grasp: np.ndarray | None = None
+    q_grasp: np.ndarray | None = None
+    tier: int = 0
+
+    @property
+    def label(self) -> str:
+        return self.candidate.label
+
+
+def approach_side_cost(candidate: GraspCandidate, base_position=PANDA_BASE_POSITION) -> float:
+    """0 when the approach points straight away from the robot base (horizontally, from
+    the base to the grasp point), 2 when it points back at the base."""
+    d = candidate.pose[:3, 3] - np.asarray(base_position, dtype=np.float64)
+    d[2] = 0.0
+    n = np.linalg.norm(d)
+    d = d / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
+    return float(1.0 - np.dot(candidate.approach, d))
+
+
+def rank_candidates(
+    candidates: Sequence[GraspCandidate],
+    planner,
+    q_current,
+    *,
+    side_weight: float = 1.0,
+    joint_weight: float = 1.0,
+    base_position=None,
+    limit: int | None = None,
+) -> list[RankedCandidate]:
+    """Order ``candidates`` for ``planner`` (a ``MotionPlanner``) from ``q_current``.
+
+    Tiers: 0 = pre-grasp and grasp both reachable collision-free; 1 = reachable only when
+    collisions are ignored; 2 = unreachable. Within a tier: cost = joint_weight x joint
+    distance (rad, current -> pre-grasp -> grasp) + side_weight x approach_side_cost.
+    ``limit``: stop evaluating IK once this many feasible candidates are found (the rest
+    are left unranked at the end, tier 3)."""
+    if base_position is None:
+        base_position = (
+            planner.base_pose[:3, 3] if hasattr(planner, "base_pose") else PANDA_BASE_POSITION
+        )
+    q_arm = np.asarray(q_current, dtype=np.float64).reshape(-1)[:7]
+    ranked: list[RankedCandidate] = []
+    feasible = 0
+    for cand in candidates:
+        side = side_weight * approach_side_cost(cand, base_position)
+        if limit is not None and feasible >= limit:
+            ranked.append(RankedCandidate(cand, False, np.inf, "not evaluated", tier=3))
+            continue
+        pre = planner.ik(cand.pre_grasp, q_current)
+        grasp = planner.ik(cand.pose, pre[0] if pre else q_current)
+        if pre and grasp:
+            cost = (
+                joint_weight * (np.linalg.norm(pre[0] - q_arm) + np.linalg.norm(grasp[0] - pre[0]))
+                + side
+            )
+            ranked.append(RankedCandidate(cand, True, float(cost), "", pre[0], grasp[0], tier=0))
+            feasible += 1
+            continue
+        what = "pre-grasp" if not pre else "grasp"
+        free = planner.ik(
+            cand.pre_grasp if not pre else cand.pose, q_current, check_collision=False
+        )
+        if free:
+            ranked.append(
+                RankedCandidate(
+                    cand,
+                    False,
+                    float(side),
+                    f"{what} in collision",
+                    pre[0] if pre else None,
+                    None,
+                    tier=1,
+                )
+            )
+        else:
+            ranked.append(RankedCandidate(cand, False, float(side), f"{what} unreachable", tier=2))
+    ranked.sort(key=lambda r: (r.tier, r.cost))
+    return ranked

@@ -1,0 +1,132 @@
+"""Build py_trees behaviours from a validated ``TreeSpec``."""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import py_trees
+from py_trees.behaviour import Behaviour
+from py_trees.blackboard import Blackboard
+
+from acfbt.skills.api import ref_key
+from acfbt.skills.context import SkillContext
+from acfbt.trees.ports import BlackboardPorts
+from acfbt.trees.sim_timeout import SimTimeout
+from acfbt.trees.spec import NodeSpec, Scope, TreeSpec
+
+
+@dataclass
+class BuiltTree:
+    """A built tree: its root, every behaviour with its path (tree order) and the write log."""
+
+    root: Behaviour
+    nodes: list[tuple[Behaviour, str]]
+    write_log: list[str] = field(default_factory=list)
+
+    def path_of(self) -> dict[int, str]:
+        """Path by ``id(behaviour)``."""
+        return {id(b): p for b, p in self.nodes}
+
+
+def build_tree(spec: TreeSpec, context: SkillContext, *, clear: bool = True) -> BuiltTree:
+    """Build the behaviours of ``spec`` with ``context`` and seed the blackboard.
+
+    The py_trees blackboard is cleared first (``clear``) and gets the ``blackboard:`` entries
+    and every subtree call's literal parameters.
+    """
+    if clear:
+        Blackboard.storage.clear()
+    builder = _Builder(context)
+    root_ports = builder.ports(Scope())
+    for key, value in spec.blackboard.items():
+        root_ports.write(key, value)
+    root = builder.build(spec.root, spec.root.name)
+    return BuiltTree(root=root, nodes=builder.nodes, write_log=builder.log)
+
+
+class _Builder:
+    def __init__(self, context: SkillContext) -> None:
+        self.context = context
+        self.log: list[str] = []
+        self.nodes: list[tuple[Behaviour, str]] = []
+        self._ports: dict[Scope, BlackboardPorts] = {}
+
+    def ports(self, scope: Scope) -> BlackboardPorts:
+        ports = self._ports.get(scope)
+        if ports is None:
+            ports = self._ports[scope] = BlackboardPorts(scope, self.log)
+        return ports
+
+    def build(self, node: NodeSpec, path: str) -> Behaviour:
+        index = len(self.nodes)
+        self.nodes.append((None, path))  # type: ignore[arg-type]  # filled below, keeps tree order
+        children = [
+            self.build(c, f"{path}/{p}")
+            for c, p in zip(node.children, child_paths(node), strict=True)
+        ]
+        behaviour = self._make(node, children)
+        self.nodes[index] = (behaviour, path)
+        return behaviour
+
+    def _make(self, node: NodeSpec, children: list[Behaviour]) -> Behaviour:
+        kind, name, opts = node.kind, node.name, node.options
+        if kind == "skill":
+            assert node.skill is not None and node.params is not None
+            return node.skill.cls(
+                name=name, params=node.params, context=self.context, ports=self.ports(node.scope)
+            )
+        if kind == "sequence":
+            return py_trees.composites.Sequence(name=name, memory=opts["memory"], children=children)
+        if kind == "selector":
+            return py_trees.composites.Selector(name=name, memory=opts["memory"], children=children)
+        if kind == "parallel":
+            policy = (
+                py_trees.common.ParallelPolicy.SuccessOnOne()
+                if opts["policy"] == "one"
+                else py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=True)
+            )
+            return py_trees.composites.Parallel(name=name, policy=policy, children=children)
+        (child,) = children
+        if kind == "call":
+            self._seed_call(node)
+            return py_trees.decorators.PassThrough(name=name, child=child)
+        if kind == "retry":
+            return py_trees.decorators.Retry(name=name, child=child, num_failures=opts["times"])
+        if kind == "repeat":
+            return py_trees.decorators.Repeat(name=name, child=child, num_success=opts["times"])
+        if kind == "inverter":
+            return py_trees.decorators.Inverter(name=name, child=child)
+        if kind == "force_success":
+            return py_trees.decorators.FailureIsSuccess(name=name, child=child)
+        if kind == "force_failure":
+            return py_trees.decorators.SuccessIsFailure(name=name, child=child)
+        if kind == "timeout":
+            context = self.context
+            return SimTimeout(
+                name=name, child=child, seconds=opts["seconds"], clock=lambda: context.sim_time
+            )
+        raise ValueError(f"unknown node kind {kind!r}")  # the loader never produces one
+
+    def _seed_call(self, node: NodeSpec) -> None:
+        """Write a call's literal parameters into the subtree's scope."""
+        body = node.children[0]
+        ports = self.ports(body.scope)
+        for p, value in node.bindings.items():
+            if ref_key(value) is None:
+                ports.write(p, value)
+
+
+def child_paths(node: NodeSpec) -> list[str]:
+    """Path segments of a node's children: their names, ``[i]`` added where names repeat."""
+    names = [c.name for c in node.children]
+    counts = Counter(names)
+    seen: Counter[str] = Counter()
+    out = []
+    for n in names:
+        if counts[n] > 1:
+            out.append(f"{n}[{seen[n]}]")
+            seen[n] += 1
+        else:
+            out.append(n)
+    return out

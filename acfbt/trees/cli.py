@@ -1,0 +1,244 @@
+"""Tree commands of the ``acfbt`` CLI: run, validate, render, schema, skills.
+
+Every command handles user mistakes itself (one located message per error, exit 2), so
+the behaviour is the same under ``acfbt.cli.main`` and typer's test runner.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import typer
+from rich.console import Console
+
+from acfbt.errors import UserError
+from acfbt.trees.episode import EpisodeFactory, default_factory
+
+EPISODE_FACTORY: EpisodeFactory | None = None
+"""Override of ``make_episode`` (tests set it); None uses ``acfbt.trees.episode_factory``."""
+
+VIDEO_EVERY = 5
+"""Ticks between video frames."""
+
+
+def _factory() -> EpisodeFactory:
+    return EPISODE_FACTORY if EPISODE_FACTORY is not None else default_factory()
+
+
+@contextmanager
+def _user_errors() -> Iterator[None]:
+    """Print a user's mistake on stderr (no traceback) and exit with its code."""
+    from acfbt.skills.registry import SkillRegistryError
+
+    try:
+        yield
+    except UserError as exc:
+        _err(str(exc))
+        raise typer.Exit(exc.exit_code) from None
+    except SkillRegistryError as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(2) from None
+
+
+def _err(text: str) -> None:
+    print(text, file=sys.stderr)
+
+
+def run_command(
+    tree: Path = typer.Argument(..., help="the YAML tree file"),
+    seed: int = typer.Option(0, "--seed", help="episode seed"),
+    perception: str | None = typer.Option(
+        None, "--perception", help="estimator name (overrides the file)"
+    ),
+    video: Path | None = typer.Option(None, "--video", help="write an mp4 of the episode"),
+    trace: Path | None = typer.Option(None, "--trace", help="write the JSON Lines trace"),
+    max_sim_time: float = typer.Option(
+        120.0, "--max-sim-time", help="simulated seconds before giving up"
+    ),
+    as_json: bool = typer.Option(False, "--json", help="print one JSON object with the outcome"),
+) -> None:
+    """Run a tree on its task; exit 0 when the task evaluator says success, 1 otherwise."""
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import known_estimators, load_tree
+    from acfbt.trees.spec import PerceptionSpec
+
+    with _user_errors():
+        spec = load_tree(tree)
+        if spec.task is None:
+            raise UserError(f"{tree}: the tree has no 'task:' to run on")
+        perception_spec = spec.perception
+        if perception is not None:
+            known = known_estimators()
+            if known is not None and perception not in known:
+                from acfbt.trees.errors import suggest
+
+                raise UserError(f"unknown estimator {perception!r}{suggest(perception, known)}")
+            perception_spec = PerceptionSpec(name=perception)
+        if max_sim_time <= 0:
+            raise UserError("--max-sim-time must be > 0")
+        episode = _factory()(spec.task, perception_spec, seed)
+    try:
+        callbacks: list[Callable[[Any], None]] = []
+        writer = None
+        if video is not None:
+            from acfbt.trees.video import VideoRecorder
+
+            writer = VideoRecorder(video, episode, every=VIDEO_EVERY)
+            callbacks.append(writer.on_tick)
+        live = _live_display() if (sys.stdout.isatty() and not as_json) else None
+        if live is not None:
+            callbacks.append(live.update)
+        on_tick = (lambda info: [cb(info) for cb in callbacks]) if callbacks else None
+        try:
+            if live is not None:
+                live.start()
+            result = run_tree(spec, episode, max_sim_time, seed=seed, trace=trace, on_tick=on_tick)
+        finally:
+            if live is not None:
+                live.stop()
+            if writer is not None:
+                writer.close()
+    finally:
+        episode.close()
+    out = result.to_json()
+    if result.error is None:
+        del out["error"]
+    if as_json:
+        print(json.dumps(out))
+    else:
+        verdict = "success" if result.task_success else "failure"
+        print(
+            f"{spec.name}: tree {result.status}, task {verdict} ({result.reason}); "
+            f"{result.sim_time:.2f} s simulated, {result.ticks} ticks, {result.wall_time:.2f} s wall"
+        )
+        if result.error:
+            print(f"error: {result.error}", file=sys.stderr)
+    raise typer.Exit(0 if result.task_success else 1)
+
+
+class _LiveDisplay:
+    """A one-line rich status: simulated time, tick, active node and its status."""
+
+    def __init__(self) -> None:
+        from rich.live import Live
+
+        self.console = Console()
+        self.live = Live(console=self.console, refresh_per_second=8, transient=False)
+
+    def start(self) -> None:
+        self.live.start()
+
+    def stop(self) -> None:
+        self.live.stop()
+
+    def update(self, info: Any) -> None:
+        from rich.text import Text
+
+        colour = {"SUCCESS": "green", "FAILURE": "red", "RUNNING": "yellow"}.get(
+            info.status, "white"
+        )
+        text = Text(f"t={info.sim_time:7.2f}s tick {info.tick:5d}  ")
+        text.append(info.active, style="bold")
+        text.append(f"  {info.status}", style=colour)
+        if info.feedback:
+            text.append(f"  {info.feedback}", style="dim")
+        self.live.update(text)
+
+
+def _live_display() -> _LiveDisplay:
+    return _LiveDisplay()
+
+
+def validate_command(trees: list[Path] = typer.Argument(..., help="YAML tree files")) -> None:
+    """Validate tree files: "OK file" per valid file, every located error otherwise."""
+    from acfbt.trees.loader import validate_file
+
+    bad = False
+    with _user_errors():
+        for path in trees:
+            errors = validate_file(path)
+            if errors:
+                bad = True
+                for e in errors:
+                    _err(str(e))
+            else:
+                print(f"OK {path}")
+    if bad:
+        raise typer.Exit(2)
+
+
+def render_command(
+    tree: Path = typer.Argument(..., help="the YAML tree file"),
+    output: Path | None = typer.Option(
+        None, "-o", "--output", help="FILE.svg, FILE.png or FILE.dot"
+    ),
+    ascii_: bool = typer.Option(False, "--ascii", help="print py_trees' ascii tree"),
+    trace: Path | None = typer.Option(
+        None, "--trace", help="colour nodes by their last status in a trace"
+    ),
+) -> None:
+    """Draw a tree (graphviz dot), optionally coloured by a run's trace."""
+    from acfbt.trees.loader import load_tree
+    from acfbt.trees.render import ascii_tree, to_dot, write_graph
+
+    with _user_errors():
+        spec = load_tree(tree)
+        statuses = None
+        if trace is not None:
+            from acfbt.trees.trace import last_statuses, read_trace
+
+            try:
+                statuses = last_statuses(read_trace(str(trace)))
+            except (OSError, ValueError, KeyError, TypeError) as exc:
+                raise UserError(f"{trace}: not a readable trace: {exc}") from None
+        if ascii_:
+            print(ascii_tree(spec))
+            return
+        dot = to_dot(spec, statuses)
+        if output is None:
+            print(dot)
+            return
+        write_graph(dot, output)
+        print(f"wrote {output}")
+
+
+def schema_command() -> None:
+    """Print the JSON Schema of the tree format (built-in nodes and every registered skill)."""
+    from acfbt.trees.schema import tree_schema
+
+    with _user_errors():
+        print(json.dumps(tree_schema(), indent=2))
+
+
+def skills_command(as_json: bool = typer.Option(False, "--json", help="print a JSON list")) -> None:
+    """List the registered skills with summary, source and parameters."""
+    from acfbt.trees.schema import skill_rows
+
+    with _user_errors():
+        rows = skill_rows()
+    if as_json:
+        print(json.dumps(rows, indent=2))
+        return
+    from rich.table import Table
+
+    table = Table("skill", "summary", "source", "parameters")
+    for row in rows:
+        props = row["params"].get("properties", {})
+        required = set(row["params"].get("required", []))
+        params = ", ".join(f"{k}{'' if k in required else '?'}" for k in props)
+        table.add_row(row["name"], row["summary"], row["source"], params)
+    Console().print(table)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the tree commands to the ``acfbt`` app."""
+    app.command("run")(run_command)
+    app.command("validate")(validate_command)
+    app.command("render")(render_command)
+    app.command("schema")(schema_command)
+    app.command("skills")(skills_command)

@@ -1,0 +1,166 @@
+"""Run a validated tree against an ``Episode``: tick until it finishes or the time is up.
+
+A tick that sent no control step (the simulated time did not move) is followed by one
+``episode.idle_step()``, so simulated time always advances. The tree's outcome and the task
+evaluator's verdict are reported separately: they can differ.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, TextIO
+
+from py_trees.blackboard import Blackboard
+from py_trees.common import Status
+
+from acfbt.trees.builder import BuiltTree, build_tree
+from acfbt.trees.episode import Episode
+from acfbt.trees.ports import BlackboardKeyError
+from acfbt.trees.spec import TreeSpec
+from acfbt.trees.trace import TraceRecorder
+
+STALL_TICKS = 1000
+"""Ticks in a row without simulated time advancing after which the episode is broken."""
+
+
+@dataclass(frozen=True)
+class TickInfo:
+    """What a live display or video overlay shows after a tick."""
+
+    tick: int
+    sim_time: float
+    active: str
+    status: str
+    feedback: str
+
+
+@dataclass
+class RunResult:
+    """The outcome of one run.
+
+    ``status``: the tree's (``SUCCESS``, ``FAILURE``, or ``TIMEOUT`` when the simulated time
+    limit stopped it); ``task_success``/``reason``: the task evaluator's verdict.
+    """
+
+    tree: str
+    task: str | None
+    seed: int | None
+    status: str
+    task_success: bool
+    reason: str
+    sim_time: float
+    wall_time: float
+    ticks: int
+    error: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def run_tree(
+    spec: TreeSpec,
+    episode: Episode,
+    max_sim_time: float = 120.0,
+    *,
+    seed: int | None = None,
+    trace: str | Path | TextIO | None = None,
+    on_tick: Callable[[TickInfo], None] | None = None,
+    built: BuiltTree | None = None,
+) -> RunResult:
+    """Build ``spec`` with ``episode.context`` and tick it until SUCCESS, FAILURE or
+    ``max_sim_time`` simulated seconds; then ask the task evaluator.
+
+    ``trace``: a path or a text stream for the JSON Lines trace. ``on_tick`` is called after
+    every tick (live display, video). The episode is not closed here.
+    """
+    start_wall = time.perf_counter()
+    built = built or build_tree(spec, episode.context)
+    root = built.root
+    sink, owned = _open(trace)
+    recorder = TraceRecorder(built.nodes, built.write_log, Blackboard.storage, sink=sink)
+    paths = built.path_of() if on_tick is not None else {}
+    ticks, stall, error = 0, 0, None
+    try:
+        recorder.record(0, episode.sim_time(), event="start")
+        outcome = "TIMEOUT"
+        while episode.sim_time() < max_sim_time:
+            before = episode.sim_time()
+            try:
+                root.tick_once()
+            except BlackboardKeyError as exc:
+                error = str(exc)
+                root.stop(Status.INVALID)
+                outcome = "FAILURE"
+                ticks += 1
+                break
+            ticks += 1
+            finished = root.status in (Status.SUCCESS, Status.FAILURE)
+            if not finished and episode.sim_time() == before:
+                episode.idle_step()
+                stall = stall + 1 if episode.sim_time() == before else 0
+                if stall >= STALL_TICKS:
+                    raise RuntimeError(f"simulated time stuck at {before} for {stall} ticks")
+            if sink is not None:
+                recorder.record(ticks, episode.sim_time())
+            else:
+                built.write_log.clear()
+            if on_tick is not None:
+                tip = root.tip() or root
+                on_tick(
+                    TickInfo(
+                        ticks,
+                        episode.sim_time(),
+                        paths.get(id(tip), tip.name),
+                        tip.status.name,
+                        tip.feedback_message,
+                    )
+                )
+            if finished:
+                outcome = root.status.name
+                break
+        if outcome == "TIMEOUT" or error is not None:
+            if root.status == Status.RUNNING:
+                root.stop(Status.INVALID)
+            recorder.record(ticks, episode.sim_time(), event="halt")
+        success, reason = episode.evaluate()
+        if error is not None and not reason:
+            reason = error
+        result = RunResult(
+            tree=spec.name,
+            task=spec.task.id if spec.task is not None else None,
+            seed=seed,
+            status=outcome,
+            task_success=bool(success),
+            reason=str(reason),
+            sim_time=round(episode.sim_time(), 6),
+            wall_time=round(time.perf_counter() - start_wall, 6),
+            ticks=ticks,
+            error=error,
+        )
+        recorder.emit(
+            {
+                "tick": ticks,
+                "sim_time": result.sim_time,
+                "event": "end",
+                "status": result.status,
+                "task_success": result.task_success,
+                "reason": result.reason,
+            }
+        )
+        return result
+    finally:
+        if owned and sink is not None:
+            sink.close()
+
+
+def _open(trace: str | Path | TextIO | None) -> tuple[TextIO | None, bool]:
+    if trace is None:
+        return None, False
+    if isinstance(trace, str | Path):
+        path = Path(trace)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return path.open("w", encoding="utf-8"), True
+    return trace, False

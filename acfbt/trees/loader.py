@@ -1,0 +1,807 @@
+"""Load and validate a YAML tree file into a ``TreeSpec``, reporting every error at once.
+
+Validation happens before anything runs: YAML syntax, node types and options, each skill's
+parameters (its own pydantic model), ``{key}`` reads that nothing writes, subtree calls and
+their parameters, include paths and cycles, task ids and estimator names.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from acfbt.skills.api import REF_PATTERN, ref_key
+from acfbt.skills.registry import SkillEntry, skills
+from acfbt.trees.errors import TreeError, TreeValidationError, suggest
+from acfbt.trees.nodes import (
+    BUILTIN_NODES,
+    COMPOSITE_OPTIONS,
+    COMPOSITES,
+    DECORATOR_OPTIONS,
+    PARALLEL_POLICIES,
+    PARAM_TYPES,
+    Option,
+    literal_matches,
+)
+from acfbt.trees.spec import NodeSpec, PerceptionSpec, Scope, TaskSpec, TreeSpec
+from acfbt.trees.yamlnodes import YamlLoadError, YNode, parse_yaml
+
+TOP_KEYS = (
+    "name",
+    "description",
+    "task",
+    "perception",
+    "tree",
+    "subtrees",
+    "include",
+    "blackboard",
+)
+SUBTREE_KEYS = ("params", "tree", "description")
+KEY_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+NODE_HINT = "a node is a mapping with one key, its type (such as 'sequence: [...]' or 'detect: {}')"
+
+
+def load_tree(path: str | os.PathLike[str]) -> TreeSpec:
+    """Load and validate a tree file; ``TreeValidationError`` (exit code 2) lists every error."""
+    spec, errors = _Validator().run(str(path))
+    if errors or spec is None:
+        raise TreeValidationError(errors)
+    return spec
+
+
+def validate_file(path: str | os.PathLike[str]) -> list[TreeError]:
+    """Every error of a tree file (an empty list when it is valid)."""
+    return sorted(set(_Validator().run(str(path))[1]))
+
+
+def known_task_ids() -> set[str] | None:
+    """Registered task ids, or None when the task registry is not importable."""
+    return _lazy_names("acfbt.tasks.registry", "task_ids")
+
+
+def known_estimators() -> set[str] | None:
+    """Registered estimator names, or None when the perception registry is not importable."""
+    return _lazy_names("acfbt.perception.estimators", "estimator_names")
+
+
+def _lazy_names(module: str, function: str) -> set[str] | None:
+    try:
+        mod = importlib.import_module(module)
+    except ImportError:
+        return None
+    fn = getattr(mod, function, None)
+    return None if fn is None else set(fn())
+
+
+@dataclass
+class _SubtreeDef:
+    name: str
+    node: YNode
+    params: dict[str, str]
+    param_nodes: dict[str, YNode]
+    tree: YNode | None
+
+
+@dataclass
+class _Ctx:
+    """The state of one blackboard scope while it is being expanded."""
+
+    scope: Scope
+    params: set[str] = field(default_factory=set)
+    unbound: set[str] = field(default_factory=set)  # params whose value is unknown (generic check)
+    subst: dict[str, YNode] = field(default_factory=dict)  # params bound to a literal
+    readable: set[str] = field(default_factory=set)  # keys written before the tree starts
+    stack: tuple[str, ...] = ()
+    writes: set[str] = field(default_factory=set)
+    reads: list[tuple[str, YNode]] = field(default_factory=list)
+    calls: dict[str, int] = field(default_factory=dict)
+    subtree: str | None = None
+
+
+class _Validator:
+    def __init__(self) -> None:
+        self.errors: list[TreeError] = []
+        self.subtrees: dict[str, _SubtreeDef] = {}
+        self.loaded: set[Path] = set()
+        self.skills: dict[str, SkillEntry] = skills()
+
+    # --- files -----------------------------------------------------------------------------
+    def run(self, path: str) -> tuple[TreeSpec | None, list[TreeError]]:
+        top = self._parse_file(path, path)
+        if top is None:
+            return None, self.errors
+        self.loaded.add(Path(path).resolve())
+        self._file_body(top, path, (Path(path).resolve(),), main=True)
+        spec = self._main(top, path)
+        for name in sorted(self.subtrees):  # every subtree on its own, called or not
+            self._generic_subtree(self.subtrees[name])
+        return spec, self.errors
+
+    def _parse_file(self, path: str, display: str) -> YNode | None:
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            self.errors.append(TreeError(display, 1, 1, f"cannot read file: {exc}"))
+            return None
+        try:
+            top = parse_yaml(text, display)
+        except YamlLoadError as exc:
+            self.errors.extend(exc.errors)
+            return None
+        if not top.is_map:
+            self.errors.append(top.error("a tree file must be a mapping with keys such as 'tree:'"))
+            return None
+        return top
+
+    def _file_body(self, top: YNode, display: str, stack: tuple[Path, ...], main: bool) -> None:
+        """Top-level keys, includes and subtree definitions of one file."""
+        for key, key_node in top.keys.items():
+            if key not in TOP_KEYS:
+                self.errors.append(
+                    key_node.error(f"unknown top-level key {key!r}{suggest(key, TOP_KEYS)}")
+                )
+        if "include" in top.value:
+            self._includes(top.value["include"], display, stack)
+        if "subtrees" in top.value:
+            self._subtree_defs(top.value["subtrees"])
+
+    def _includes(self, node: YNode, display: str, stack: tuple[Path, ...]) -> None:
+        entries = node.value if node.is_list else [node]
+        folder = stack[-1].parent
+        for entry in entries:
+            rel = entry.value
+            if not isinstance(rel, str) or not rel:
+                self.errors.append(entry.error("an include is a relative path to a YAML file"))
+                continue
+            if os.path.isabs(rel) or rel.startswith("~"):
+                self.errors.append(entry.error(f"include path {rel!r} must be relative"))
+                continue
+            target = (folder / rel).resolve()
+            if not target.is_relative_to(folder):
+                self.errors.append(
+                    entry.error(f"include path {rel!r} leaves the folder of the including file")
+                )
+                continue
+            if target in stack:
+                cycle = " -> ".join(p.name for p in (*stack[stack.index(target) :], target))
+                self.errors.append(entry.error(f"include cycle: {cycle}"))
+                continue
+            if not target.is_file():
+                self.errors.append(entry.error(f"included file {rel!r} not found"))
+                continue
+            if target in self.loaded:
+                continue
+            self.loaded.add(target)
+            sub_display = os.path.normpath(os.path.join(os.path.dirname(display), rel))
+            top = self._parse_file(str(target), sub_display)
+            if top is not None:
+                self._file_body(top, sub_display, (*stack, target), main=False)
+
+    def _subtree_defs(self, node: YNode) -> None:
+        if not node.is_map:
+            self.errors.append(
+                node.error("'subtrees' must be a mapping of subtree name to definition")
+            )
+            return
+        for name, body in node.value.items():
+            key_node = node.key_node(name)
+            if not KEY_PATTERN.match(name):
+                self.errors.append(key_node.error(f"subtree name {name!r} must be an identifier"))
+                continue
+            if name in self.subtrees:
+                first = self.subtrees[name].node
+                self.errors.append(
+                    key_node.error(
+                        f"subtree {name!r} is defined twice (first at {first.file}:{first.line})"
+                    )
+                )
+                continue
+            if not body.is_map:
+                self.errors.append(body.error(f"subtree {name!r} must be a mapping with 'tree:'"))
+                continue
+            for key, k_node in body.keys.items():
+                if key not in SUBTREE_KEYS:
+                    self.errors.append(
+                        k_node.error(f"unknown subtree key {key!r}{suggest(key, SUBTREE_KEYS)}")
+                    )
+            params, param_nodes = self._param_decls(name, body.value.get("params"))
+            tree = body.value.get("tree")
+            if tree is None:
+                self.errors.append(key_node.error(f"subtree {name!r} has no 'tree:'"))
+            self.subtrees[name] = _SubtreeDef(name, key_node, params, param_nodes, tree)
+
+    def _param_decls(
+        self, name: str, node: YNode | None
+    ) -> tuple[dict[str, str], dict[str, YNode]]:
+        params: dict[str, str] = {}
+        nodes: dict[str, YNode] = {}
+        if node is None or node.value is None:
+            return params, nodes
+        if not node.is_map:
+            self.errors.append(node.error(f"'params' of subtree {name!r} must map names to types"))
+            return params, nodes
+        for p, t in node.value.items():
+            if not KEY_PATTERN.match(p):
+                self.errors.append(
+                    node.key_node(p).error(f"parameter name {p!r} must be an identifier")
+                )
+                continue
+            if t.value not in PARAM_TYPES:
+                self.errors.append(
+                    t.error(
+                        f"unknown parameter type {t.value!r} for {p!r}{suggest(str(t.value), PARAM_TYPES)}"
+                        f" (types: {', '.join(PARAM_TYPES)})"
+                    )
+                )
+                continue
+            params[p] = t.value
+            nodes[p] = node.key_node(p)
+        return params, nodes
+
+    # --- main file ---------------------------------------------------------------------------
+    def _main(self, top: YNode, path: str) -> TreeSpec | None:
+        v = top.value
+        name = v.get("name")
+        if name is not None and not (isinstance(name.value, str) and name.value):
+            self.errors.append(name.error("'name' must be a non-empty string"))
+        description = v.get("description")
+        blackboard = self._blackboard(v.get("blackboard"))
+        task = self._task(v["task"]) if "task" in v else None
+        perception = self._perception(v["perception"]) if "perception" in v else PerceptionSpec()
+        if "tree" not in v:
+            if "subtrees" in v or "include" in v:
+                return None  # a library of subtrees: validated, nothing to run
+            self.errors.append(top.error("missing 'tree:' (the root node of the tree)"))
+            return None
+        ctx = _Ctx(scope=Scope(), readable=set(blackboard))
+        root = self._node(v["tree"], ctx)
+        self._check_reads(ctx)
+        if root is None:
+            return None
+        tree_name = (
+            name.value if name is not None and isinstance(name.value, str) else Path(path).stem
+        )
+        if "name" not in _node_fields(v["tree"]):
+            root.name = tree_name  # the root is named after the tree unless it has its own name
+        return TreeSpec(
+            name=tree_name,
+            file=path,
+            root=root,
+            task=task,
+            perception=perception or PerceptionSpec(),
+            blackboard=blackboard,
+            subtrees=tuple(sorted(self.subtrees)),
+            description=str(description.value) if description is not None else "",
+        )
+
+    def _blackboard(self, node: YNode | None) -> dict[str, Any]:
+        if node is None or node.value is None:
+            return {}
+        if not node.is_map:
+            self.errors.append(node.error("'blackboard' must map keys to initial values"))
+            return {}
+        out = {}
+        for key, value in node.value.items():
+            if not KEY_PATTERN.match(key):
+                self.errors.append(
+                    node.key_node(key).error(f"blackboard key {key!r} must be an identifier")
+                )
+                continue
+            out[key] = value.plain()
+        return out
+
+    def _task(self, node: YNode) -> TaskSpec | None:
+        id_node, options = node, {}
+        if node.is_map:
+            if "id" not in node.value:
+                self.errors.append(node.error("'task' needs an 'id' (a registered task id)"))
+                return None
+            id_node = node.value["id"]
+            options = {k: n.plain() for k, n in node.value.items() if k != "id"}
+        if not isinstance(id_node.value, str) or not id_node.value:
+            self.errors.append(id_node.error("'task' must be a task id or a mapping with 'id'"))
+            return None
+        known = known_task_ids()
+        if known is not None and id_node.value not in known:
+            self.errors.append(
+                id_node.error(f"unknown task {id_node.value!r}{suggest(id_node.value, known)}")
+            )
+        return TaskSpec(id=id_node.value, options=options)
+
+    def _perception(self, node: YNode) -> PerceptionSpec | None:
+        name_node, options = node, {}
+        if node.is_map:
+            if "name" not in node.value:
+                self.errors.append(node.error("'perception' needs a 'name' (an estimator name)"))
+                return None
+            name_node = node.value["name"]
+            options = {k: n.plain() for k, n in node.value.items() if k != "name"}
+        if not isinstance(name_node.value, str) or not name_node.value:
+            self.errors.append(
+                name_node.error("'perception' must be an estimator name or a mapping with 'name'")
+            )
+            return None
+        known = known_estimators()
+        if known is not None and name_node.value not in known:
+            self.errors.append(
+                name_node.error(
+                    f"unknown estimator {name_node.value!r}{suggest(name_node.value, known)}"
+                )
+            )
+        return PerceptionSpec(name=name_node.value, options=options)
+
+    # --- nodes ------------------------------------------------------------------------------
+    def _node(self, y: YNode, ctx: _Ctx) -> NodeSpec | None:
+        if not y.is_map or not y.value:
+            self.errors.append(y.error(f"expected a node: {NODE_HINT}"))
+            return None
+        if "call" in y.value:
+            return self._call(y, ctx)
+        types = [k for k in y.value if k != "name"]
+        if len(types) != 1:
+            what = ", ".join(repr(k) for k in types) or "none"
+            self.errors.append(y.error(f"a node has exactly one type key, got {what}; {NODE_HINT}"))
+            return None
+        kind = types[0]
+        key_node, value = y.key_node(kind), y.value[kind]
+        display = self._display_name(y.value.get("name"), kind)
+        if kind in COMPOSITES:
+            return self._composite(kind, key_node, value, ctx, display)
+        if kind in DECORATOR_OPTIONS:
+            return self._decorator(kind, key_node, value, ctx, display)
+        entry = self.skills.get(kind)
+        if entry is None:
+            known = (*BUILTIN_NODES, *self.skills)
+            self.errors.append(key_node.error(f"unknown node {kind!r}{suggest(kind, known)}"))
+            return None
+        return self._skill(entry, key_node, value, ctx, display)
+
+    def _display_name(self, node: YNode | None, default: str) -> str:
+        if node is None:
+            return default
+        if not isinstance(node.value, str) or not node.value.strip():
+            self.errors.append(node.error("'name' must be a non-empty string"))
+            return default
+        if "/" in node.value:
+            self.errors.append(node.error("'name' must not contain '/' (it separates node paths)"))
+            return default
+        return node.value
+
+    def _options(
+        self, kind: str, key_node: YNode, mapping: YNode, options: tuple[Option, ...], ctx: _Ctx
+    ) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for opt in options:
+            node = mapping.value.get(opt.name)
+            if node is None:
+                if opt.required:
+                    self.errors.append(key_node.error(f"{kind!r} needs {opt.name!r} ({opt.doc})"))
+                else:
+                    out[opt.name] = opt.default
+                continue
+            node = self._subst(node, ctx)
+            if self._is_unbound_ref(node, ctx):
+                out[opt.name] = opt.default
+                continue
+            problem = opt.check(node.value)
+            if problem:
+                self.errors.append(node.error(f"{kind}: {problem}"))
+            out[opt.name] = node.value
+        return out
+
+    def _unknown_keys(self, kind: str, mapping: YNode, allowed: tuple[str, ...]) -> None:
+        for key, k_node in mapping.keys.items():
+            if key not in allowed:
+                self.errors.append(
+                    k_node.error(f"unknown option {key!r} for {kind!r}{suggest(key, allowed)}")
+                )
+
+    def _composite(
+        self, kind: str, key_node: YNode, value: YNode, ctx: _Ctx, display: str
+    ) -> NodeSpec | None:
+        canonical = "selector" if kind == "fallback" else kind
+        options: dict[str, Any] = {}
+        if value.is_list:
+            children_node = value
+            opts = COMPOSITE_OPTIONS[canonical]
+            options = {o.name: o.default for o in opts}
+        elif value.is_map:
+            allowed = ("children", "name", *(o.name for o in COMPOSITE_OPTIONS[canonical]))
+            if canonical == "parallel":
+                allowed = (*allowed, "policy")
+            self._unknown_keys(kind, value, allowed)
+            options = self._options(kind, key_node, value, COMPOSITE_OPTIONS[canonical], ctx)
+            display = self._display_name(value.value.get("name"), display)
+            if canonical == "parallel":
+                options["policy"] = self._policy(value.value.get("policy"))
+            children_node = value.value.get("children")
+            if children_node is None:
+                self.errors.append(key_node.error(f"{kind!r} needs 'children' (a list of nodes)"))
+                return None
+            if not children_node.is_list:
+                self.errors.append(
+                    children_node.error(f"'children' of {kind!r} must be a list of nodes")
+                )
+                return None
+        else:
+            self.errors.append(
+                value.error(f"{kind!r} takes a list of children or a mapping with 'children'")
+            )
+            return None
+        if canonical == "parallel":
+            options.setdefault("policy", "all")
+        if not children_node.value:
+            self.errors.append(children_node.error(f"{kind!r} needs at least one child"))
+            return None
+        children = [self._node(c, ctx) for c in children_node.value]
+        if any(c is None for c in children):
+            return None
+        return NodeSpec(
+            kind=canonical,
+            name=display,
+            children=children,
+            options=options,
+            scope=ctx.scope,
+            file=key_node.file,
+            line=key_node.line,
+        )
+
+    def _policy(self, node: YNode | None) -> str:
+        if node is None:
+            return "all"
+        if node.value not in PARALLEL_POLICIES:
+            self.errors.append(
+                node.error(f"parallel policy must be 'all' or 'one', got {node.value!r}")
+            )
+            return "all"
+        return node.value
+
+    def _decorator(
+        self, kind: str, key_node: YNode, value: YNode, ctx: _Ctx, display: str
+    ) -> NodeSpec | None:
+        opts = DECORATOR_OPTIONS[kind]
+        if not value.is_map:
+            example = ", ".join(f"{o.name}: ..." for o in opts)
+            self.errors.append(
+                value.error(
+                    f"{kind!r} takes a mapping {{{example + ', ' if example else ''}child: ...}}"
+                )
+            )
+            return None
+        self._unknown_keys(kind, value, ("child", "name", *(o.name for o in opts)))
+        options = self._options(kind, key_node, value, opts, ctx)
+        display = self._display_name(value.value.get("name"), display)
+        child_node = value.value.get("child")
+        if child_node is None:
+            self.errors.append(key_node.error(f"{kind!r} needs 'child' (one node)"))
+            return None
+        child = self._node(child_node, ctx)
+        if child is None:
+            return None
+        return NodeSpec(
+            kind=kind,
+            name=display,
+            children=[child],
+            options=options,
+            scope=ctx.scope,
+            file=key_node.file,
+            line=key_node.line,
+        )
+
+    # --- skills -----------------------------------------------------------------------------
+    def _skill(
+        self, entry: SkillEntry, key_node: YNode, value: YNode, ctx: _Ctx, display: str
+    ) -> NodeSpec | None:
+        if value.value is None:
+            value = YNode({}, value.file, value.line, value.col)
+        if not value.is_map:
+            self.errors.append(
+                value.error(
+                    f"parameters of skill {entry.name!r} must be a mapping (use {{}} for none)"
+                )
+            )
+            return None
+        display = self._display_name(value.value.get("name"), display)
+        fields = {k: self._subst(n, ctx) for k, n in value.value.items() if k != "name"}
+        raw = {k: n.plain() for k, n in fields.items()}
+        try:
+            params = entry.cls.Params.model_validate(raw)
+        except ValidationError as exc:
+            self._pydantic_errors(entry, key_node, value, fields, exc, ctx)
+            return None
+        except Exception as exc:  # a plugin's validator raising something else
+            self.errors.append(key_node.error(f"skill {entry.name!r}: invalid parameters: {exc}"))
+            return None
+        try:
+            inputs = entry.cls.input_keys(params)
+            outputs = entry.cls.output_keys(params)
+        except Exception as exc:
+            self.errors.append(
+                key_node.error(f"skill {entry.name!r}: cannot list its ports: {exc}")
+            )
+            return None
+        for key in inputs:
+            ctx.reads.append((key, self._field_with(fields, f"{{{key}}}", key_node)))
+        for key in outputs:
+            if not isinstance(key, str) or not KEY_PATTERN.match(key):
+                where = self._field_with(fields, key, key_node)
+                self.errors.append(
+                    where.error(
+                        f"skill {entry.name!r} writes {key!r}: an output key is a plain name such as 'receiver'"
+                    )
+                )
+                continue
+            ctx.writes.add(key)
+        return NodeSpec(
+            kind="skill",
+            name=display,
+            skill=entry,
+            params=params,
+            scope=ctx.scope,
+            file=key_node.file,
+            line=key_node.line,
+        )
+
+    @staticmethod
+    def _field_with(fields: dict[str, YNode], value: Any, default: YNode) -> YNode:
+        for node in fields.values():
+            if node.value == value:
+                return node
+        return default
+
+    def _pydantic_errors(
+        self,
+        entry: SkillEntry,
+        key_node: YNode,
+        mapping: YNode,
+        fields: dict[str, YNode],
+        exc: ValidationError,
+        ctx: _Ctx,
+    ) -> None:
+        model = entry.cls.Params
+        names = [f.alias or n for n, f in model.model_fields.items()]
+        grouped: dict[tuple[int, int, str], list[str]] = {}
+        located: dict[tuple[int, int, str], YNode] = {}
+        for err in exc.errors():
+            loc = err.get("loc", ())
+            field_name = str(loc[0]) if loc else ""
+            etype = err.get("type", "")
+            if etype == "extra_forbidden":
+                node = mapping.key_node(field_name)
+                msg = (
+                    f"unknown parameter {field_name!r} for skill {entry.name!r}"
+                    f"{suggest(field_name, names)} (parameters: {', '.join(names) or 'none'})"
+                )
+            elif etype == "missing" and len(loc) == 1:
+                node = key_node
+                msg = f"missing required parameter {field_name!r} for skill {entry.name!r}"
+            else:
+                node = (
+                    _follow(fields.get(field_name), loc[1:]) if field_name in fields else key_node
+                )
+                if self._is_unbound_ref(node, ctx):
+                    continue  # a subtree parameter not known yet; checked at each call
+                detail = err.get("msg", "invalid value")
+                if (
+                    etype == "string_pattern_mismatch"
+                    and (err.get("ctx") or {}).get("pattern") == REF_PATTERN.pattern
+                ):
+                    detail = 'must be a blackboard reference such as "{receiver}"'
+                where = f" parameter {field_name!r}" if field_name else ""
+                msg = f"skill {entry.name!r}{where}: {detail} (got {_short(err.get('input'))})"
+            k = (node.line, node.col, node.file)
+            located[k] = node
+            grouped.setdefault(k, [])
+            if msg not in grouped[k]:
+                grouped[k].append(msg)
+        for k, msgs in grouped.items():
+            self.errors.append(located[k].error("; or ".join(msgs) if len(msgs) > 1 else msgs[0]))
+
+    # --- subtrees ---------------------------------------------------------------------------
+    def _subst(self, node: YNode, ctx: _Ctx) -> YNode:
+        """``node`` with subtree parameters bound to literals substituted (deeply)."""
+        if not ctx.subst:
+            return node
+        if isinstance(node.value, str):
+            key = ref_key(node.value)
+            return ctx.subst.get(key, node) if key is not None else node
+        if node.is_map:
+            return YNode(
+                {k: self._subst(v, ctx) for k, v in node.value.items()},
+                node.file,
+                node.line,
+                node.col,
+                node.keys,
+            )
+        if node.is_list:
+            return YNode([self._subst(v, ctx) for v in node.value], node.file, node.line, node.col)
+        return node
+
+    @staticmethod
+    def _is_unbound_ref(node: YNode, ctx: _Ctx) -> bool:
+        key = ref_key(node.value)
+        return key is not None and key in ctx.unbound
+
+    def _call(self, y: YNode, ctx: _Ctx) -> NodeSpec | None:
+        self._unknown_keys("call", y, ("call", "with", "name"))
+        call_node = y.value["call"]
+        display_default = call_node.value if isinstance(call_node.value, str) else "call"
+        display = self._display_name(y.value.get("name"), display_default)
+        name = call_node.value
+        if not isinstance(name, str):
+            self.errors.append(call_node.error("'call' takes the name of a subtree"))
+            return None
+        sub = self.subtrees.get(name)
+        if sub is None:
+            known = sorted(self.subtrees)
+            self.errors.append(
+                call_node.error(
+                    f"unknown subtree {name!r}{suggest(name, known)}"
+                    f" (subtrees: {', '.join(known) or 'none'})"
+                )
+            )
+            return None
+        if name in ctx.stack:
+            cycle = " -> ".join((*ctx.stack[ctx.stack.index(name) :], name))
+            self.errors.append(call_node.error(f"subtree cycle: {cycle}"))
+            return None
+        with_node = y.value.get("with")
+        bindings_in: dict[str, YNode] = {}
+        if with_node is not None and with_node.value is not None:
+            if not with_node.is_map:
+                self.errors.append(with_node.error("'with' maps subtree parameters to values"))
+                return None
+            bindings_in = dict(with_node.value)
+        ok = True
+        for p in bindings_in:
+            if p not in sub.params:
+                ok = False
+                self.errors.append(
+                    with_node.key_node(p).error(
+                        f"unknown parameter {p!r} for subtree {name!r}{suggest(p, sub.params)}"
+                        f" (parameters: {', '.join(sub.params) or 'none'})"
+                    )
+                )
+        for p in sub.params:
+            if p not in bindings_in:
+                ok = False
+                self.errors.append(
+                    y.key_node("call").error(
+                        f"missing parameter {p!r} for subtree {name!r} (pass it with 'with:')"
+                    )
+                )
+        index = ctx.calls.get(name, 0)
+        ctx.calls[name] = index + 1
+        child = _Ctx(
+            scope=Scope(prefix=f"{ctx.scope.prefix}{name}[{index}]/"),
+            params=set(sub.params),
+            stack=(*ctx.stack, name),
+            subtree=name,
+        )
+        remaps: list[tuple[str, str, str, YNode]] = []  # (param, caller key, full key, node)
+        bindings: dict[str, Any] = {}
+        for p, raw in bindings_in.items():
+            if p not in sub.params:
+                continue
+            v = self._subst(raw, ctx)
+            key = ref_key(v.value)
+            if key is not None:
+                remaps.append((p, key, ctx.scope.full_key(key), v))
+                bindings[p] = v.value
+                if key in ctx.unbound:
+                    child.unbound.add(p)
+                continue
+            if not literal_matches(sub.params[p], v.value):
+                ok = False
+                if sub.params[p] == "object":
+                    hint = f'pass a reference such as "{{{p}}}"'
+                else:
+                    hint = f"got {_short(v.value)}"
+                self.errors.append(
+                    v.error(
+                        f"parameter {p!r} of subtree {name!r} must be {_TYPE_NAMES[sub.params[p]]}: {hint}"
+                    )
+                )
+                continue
+            child.subst[p] = v
+            bindings[p] = v.plain()
+        child.scope = Scope(
+            prefix=child.scope.prefix, remap=tuple((p, full) for p, _, full, _ in remaps)
+        )
+        if sub.tree is None:
+            return None
+        body = self._node(sub.tree, child)
+        self._check_reads(child)
+        for p, key, _, v in remaps:
+            if p in child.writes:
+                ctx.writes.add(key)
+            else:
+                ctx.reads.append((key, v))
+        if body is None or not ok:
+            return None
+        return NodeSpec(
+            kind="call",
+            name=display,
+            children=[body],
+            subtree=name,
+            bindings=bindings,
+            scope=ctx.scope,
+            file=call_node.file,
+            line=call_node.line,
+        )
+
+    def _generic_subtree(self, sub: _SubtreeDef) -> None:
+        """Check a subtree on its own, with its parameters unknown (catches unused ones' errors)."""
+        if sub.tree is None:
+            return
+        ctx = _Ctx(
+            scope=Scope(prefix=f"/{sub.name}/"),
+            params=set(sub.params),
+            unbound=set(sub.params),
+            stack=(sub.name,),
+            subtree=sub.name,
+        )
+        self._node(sub.tree, ctx)
+        self._check_reads(ctx)
+
+    def _check_reads(self, ctx: _Ctx) -> None:
+        known = ctx.writes | ctx.params | ctx.readable
+        for key, node in ctx.reads:
+            if key in known:
+                continue
+            if ctx.subtree is not None:
+                where = (
+                    f"in subtree {ctx.subtree!r}: a subtree sees only its parameters and the entries"
+                    " it writes; pass it with 'with:' and declare it in 'params:'"
+                )
+            else:
+                where = "write it with a skill output (such as 'select: {..., as: KEY}') or under 'blackboard:'"
+            self.errors.append(
+                node.error(
+                    f"'{{{key}}}' is read but nothing writes {key!r}{suggest(key, known)} ({where})"
+                )
+            )
+
+
+_TYPE_NAMES = {
+    "str": "a string",
+    "int": "an integer",
+    "float": "a number",
+    "bool": "true or false",
+    "object": "an object reference",
+    "any": "any value",
+}
+
+
+def _node_fields(y: YNode) -> set[str]:
+    """Keys of a node mapping and of its parameter mapping (where a ``name`` may be)."""
+    keys = set(y.value) if y.is_map else set()
+    for k in list(keys):
+        inner = y.value[k]
+        if k != "call" and inner.is_map:
+            keys |= set(inner.value)
+    return keys
+
+
+def _follow(node: YNode | None, loc: tuple[Any, ...]) -> YNode:
+    """The deepest YAML node along a pydantic error location."""
+    assert node is not None
+    for part in loc:
+        if node.is_map and isinstance(part, str) and part in node.value:
+            node = node.value[part]
+        elif node.is_list and isinstance(part, int) and 0 <= part < len(node.value):
+            node = node.value[part]
+        else:
+            break
+    return node
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."

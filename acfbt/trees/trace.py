@@ -1,0 +1,131 @@
+"""The execution trace: per tick, the nodes whose status changed and the blackboard writes.
+
+One JSON object per line, deterministic (node paths, no ids, no colours, rounded times)::
+
+    {"tick": 3, "sim_time": 0.3, "nodes": [{"path": "t/grasp", "status": "SUCCESS",
+     "feedback": "grasped"}], "blackboard": {"/receiver": "bowl:bowl_0"}}
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from typing import Any, TextIO
+
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+
+TIME_DIGITS = 6
+
+
+class TraceRecorder:
+    """Diff node statuses and blackboard writes once per tick.
+
+    ``nodes`` are the built tree's (behaviour, path) pairs; ``write_log`` the list the ports
+    append written keys to (emptied on each ``record``). Records go to ``sink`` as JSON Lines
+    and, with ``keep``, into ``records``.
+    """
+
+    def __init__(
+        self,
+        nodes: list[tuple[Behaviour, str]],
+        write_log: list[str],
+        storage: dict[str, Any],
+        sink: TextIO | None = None,
+        keep: bool = False,
+    ) -> None:
+        self._behaviours = [b for b, _ in nodes]
+        self._paths = [p for _, p in nodes]
+        self._last = [Status.INVALID] * len(nodes)
+        self._log = write_log
+        self._storage = storage
+        self._values: dict[str, Any] = {}
+        self.sink = sink
+        self.keep = keep
+        self.records: list[dict[str, Any]] = []
+        self.last_status: dict[str, str] = {}
+
+    def record(self, tick: int, sim_time: float, event: str | None = None) -> dict[str, Any] | None:
+        """Record what changed since the last call; None (and nothing written) when nothing did."""
+        changed = []
+        last = self._last
+        for i, b in enumerate(self._behaviours):
+            status = b.status
+            if status is not last[i]:
+                last[i] = status
+                changed.append(
+                    {"path": self._paths[i], "status": status.name, "feedback": b.feedback_message}
+                )
+                self.last_status[self._paths[i]] = status.name
+        board = {}
+        if self._log:
+            for key in dict.fromkeys(self._log):
+                value = self._storage.get(key)
+                old = self._values.get(key, _MISSING)
+                if old is not _MISSING and _same(old, value):
+                    continue
+                self._values[key] = value
+                board[key] = jsonable(value)
+            self._log.clear()
+        if not changed and not board and event is None:
+            return None
+        rec: dict[str, Any] = {"tick": tick, "sim_time": round(sim_time, TIME_DIGITS)}
+        if event is not None:
+            rec["event"] = event
+        rec["nodes"] = changed
+        rec["blackboard"] = board
+        self.emit(rec)
+        return rec
+
+    def emit(self, rec: dict[str, Any]) -> None:
+        if self.keep:
+            self.records.append(rec)
+        if self.sink is not None:
+            self.sink.write(json.dumps(rec) + "\n")
+
+
+_MISSING = object()
+
+
+def _same(a: Any, b: Any) -> bool:
+    if a is b:
+        return True
+    try:
+        return bool(type(a) is type(b) and a == b)
+    except Exception:  # numpy arrays and other ambiguous comparisons count as changed
+        return False
+
+
+def jsonable(value: Any) -> Any:
+    """A deterministic JSON form of a blackboard value."""
+    if value is None or isinstance(value, bool | int | str):
+        return value
+    if isinstance(value, float):
+        return round(value, TIME_DIGITS)
+    if isinstance(value, list | tuple):
+        return [jsonable(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    tolist = getattr(value, "tolist", None)
+    if callable(tolist):
+        return jsonable(tolist())
+    if type(value).__str__ is not object.__str__:
+        return str(value)
+    if dataclasses.is_dataclass(value):
+        return {f.name: jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    return f"<{type(value).__name__}>"
+
+
+def read_trace(path: str) -> list[dict[str, Any]]:
+    """The records of a JSON Lines trace file."""
+    with open(path, encoding="utf-8") as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def last_statuses(records: list[dict[str, Any]]) -> dict[str, str]:
+    """The last status of every node path in a trace."""
+    out: dict[str, str] = {}
+    for rec in records:
+        for n in rec.get("nodes", ()):
+            out[n["path"]] = n["status"]
+    return out

@@ -1,0 +1,146 @@
+"""A YAML loader that keeps positions: every value comes back as a ``YNode`` with its mark."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from acfbt.trees.errors import TreeError
+
+
+@dataclass(eq=False)
+class YNode:
+    """A YAML value with its file and 1-based position.
+
+    ``value`` is a scalar, a ``list[YNode]`` or a ``dict[str, YNode]``; for mappings
+    ``keys`` holds the key nodes (for errors about a key itself).
+    """
+
+    value: Any
+    file: str
+    line: int
+    col: int
+    keys: dict[str, YNode] = field(default_factory=dict)
+
+    @property
+    def is_map(self) -> bool:
+        return isinstance(self.value, dict)
+
+    @property
+    def is_list(self) -> bool:
+        return isinstance(self.value, list)
+
+    def error(self, message: str) -> TreeError:
+        return TreeError(self.file, self.line, self.col, message)
+
+    def key_node(self, key: str) -> YNode:
+        """The node of a mapping's key (its position), falling back to the mapping itself."""
+        return self.keys.get(key, self)
+
+    def plain(self) -> Any:
+        """The value as plain Python data (marks dropped)."""
+        if isinstance(self.value, dict):
+            return {k: v.plain() for k, v in self.value.items()}
+        if isinstance(self.value, list):
+            return [v.plain() for v in self.value]
+        return self.value
+
+
+class YamlLoadError(Exception):
+    """The text is not YAML this loader accepts; carries located errors."""
+
+    def __init__(self, errors: list[TreeError]) -> None:
+        self.errors = errors
+        super().__init__("\n".join(map(str, errors)))
+
+
+def _mark(file: str, mark: yaml.Mark | None) -> tuple[int, int]:
+    if mark is None:
+        return 1, 1
+    return mark.line + 1, mark.column + 1
+
+
+def parse_yaml(text: str, file: str) -> YNode:
+    """Parse one YAML document into ``YNode`` s; ``YamlLoadError`` on syntax errors,
+    duplicate keys or non-string keys. An empty document is an empty mapping."""
+    loader = yaml.SafeLoader(text)
+    try:
+        root = loader.get_single_node()
+        if root is None:
+            return YNode({}, file, 1, 1)
+        errors: list[TreeError] = []
+        node = _Converter(loader, file, errors).convert(root)
+    except yaml.MarkedYAMLError as exc:
+        line, col = _mark(file, exc.problem_mark or exc.context_mark)
+        problem = exc.problem or "invalid YAML"
+        context = f" ({exc.context})" if exc.context else ""
+        raise YamlLoadError(
+            [TreeError(file, line, col, f"YAML syntax error: {problem}{context}")]
+        ) from None
+    except yaml.YAMLError as exc:
+        raise YamlLoadError([TreeError(file, 1, 1, f"YAML error: {exc}")]) from None
+    finally:
+        loader.dispose()
+    if errors:
+        raise YamlLoadError(errors)
+    return node
+
+
+MAX_NODES = 200_000
+"""More YAML values than this (after alias expansion) is an error, not a hang."""
+
+
+class _Converter:
+    def __init__(self, loader: yaml.SafeLoader, file: str, errors: list[TreeError]) -> None:
+        self.loader = loader
+        self.file = file
+        self.errors = errors
+        self.count = 0
+        self.active: set[int] = set()  # nodes being converted: a recursive alias is an error
+
+    def convert(self, node: yaml.Node) -> YNode:
+        line, col = _mark(self.file, node.start_mark)
+        self.count += 1
+        if self.count > MAX_NODES:
+            raise YamlLoadError(
+                [TreeError(self.file, line, col, f"document too large (over {MAX_NODES} values)")]
+            )
+        if id(node) in self.active:
+            self.errors.append(TreeError(self.file, line, col, "recursive YAML alias"))
+            return YNode(None, self.file, line, col)
+        self.active.add(id(node))
+        try:
+            return self._convert(node, line, col)
+        finally:
+            self.active.discard(id(node))
+
+    def _convert(self, node: yaml.Node, line: int, col: int) -> YNode:
+        file, errors = self.file, self.errors
+        if isinstance(node, yaml.MappingNode):
+            self.loader.flatten_mapping(node)  # resolves "<<" merge keys
+            values: dict[str, YNode] = {}
+            keys: dict[str, YNode] = {}
+            for key_node, value_node in node.value:
+                key = self.convert(key_node)
+                if not isinstance(key.value, str):
+                    errors.append(key.error(f"mapping keys must be strings, got {key.value!r}"))
+                    continue
+                if key.value in values:
+                    first = keys[key.value]
+                    errors.append(
+                        key.error(f"duplicate key {key.value!r} (first at line {first.line})")
+                    )
+                    continue
+                keys[key.value] = key
+                values[key.value] = self.convert(value_node)
+            return YNode(values, file, line, col, keys)
+        if isinstance(node, yaml.SequenceNode):
+            return YNode([self.convert(n) for n in node.value], file, line, col)
+        try:
+            value = self.loader.construct_object(node, deep=True)
+        except yaml.constructor.ConstructorError as exc:
+            errors.append(TreeError(file, line, col, f"YAML error: {exc.problem}"))
+            value = None
+        return YNode(value, file, line, col)

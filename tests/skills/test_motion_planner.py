@@ -1,0 +1,159 @@
+"""MotionPlanner with the real mplib model of ManiSkill's Panda (built once, ~1 s)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
+from acfbt.skills.motion.collision import build_obstacle_cloud
+from acfbt.skills.motion.planner import (
+    PANDA_REST_QPOS,
+    MotionPlanner,
+    PlanningError,
+    pose_error,
+    to_matrix,
+)
+from acfbt.skills.motion.stream import TrajectoryStream
+
+DT = 0.05
+POS_TOL, ROT_TOL = 0.01, np.deg2rad(2.0)
+
+
+@pytest.fixture(scope="module")
+def planner():
+    p = MotionPlanner(dt=DT)
+    yield p
+
+
+@pytest.fixture(autouse=True)
+def clean_world(planner):
+    planner.clear_obstacle_points()
+    planner.detach()
+    yield
+
+
+def down_pose(x, y, z):
+    pose = np.eye(4)
+    pose[:3, :3] = np.diag([1.0, -1.0, -1.0])  # TCP z pointing down
+    pose[:3, 3] = [x, y, z]
+    return pose
+
+
+def reached(planner, result, target):
+    assert result.success, result.status
+    traj = result.trajectory
+    assert traj.dt == DT and traj.positions.shape[1] == 7
+    np.testing.assert_allclose(traj.start, result.path[0], atol=1e-9)
+    dp, dr = pose_error(planner.fk(traj.end), target)
+    assert dp < POS_TOL and dr < ROT_TOL, (dp, np.rad2deg(dr))
+
+
+def test_world_frame_fk_matches_the_base_offset(planner):
+    tcp = planner.fk(PANDA_REST_QPOS)
+    # the rest pose puts the TCP ~0.615 m in front of the base: near the world origin
+    np.testing.assert_allclose(tcp[:3, 3], [0.0, 0.0, 0.17], atol=0.01)
+    assert tcp[2, 2] < -0.99  # pointing down
+
+
+def test_straight_move_reaches_the_target(planner):
+    target = down_pose(0.05, 0.05, 0.10)
+    res = planner.plan_to_pose(target, PANDA_REST_QPOS, straight=True)
+    assert res.method == "screw"
+    reached(planner, res, target)
+    assert res.planning_ms > 0 and res.toppra_ms > 0
+    # the TCP stays near the straight line between start and goal
+    start = planner.fk(PANDA_REST_QPOS)[:3, 3]
+    for q in res.path[:: max(1, len(res.path) // 5)]:
+        p = planner.fk(q)[:3, 3]
+        d = target[:3, 3] - start
+        off = (p - start) - np.dot(p - start, d) / np.dot(d, d) * d
+        assert np.linalg.norm(off) < 0.01
+
+
+def test_free_move_with_rrt_and_qpos_goal(planner):
+    target = down_pose(0.15, -0.2, 0.2)
+    res = planner.plan_to_pose(target, PANDA_REST_QPOS, straight=False)
+    assert res.method == "rrt"
+    reached(planner, res, target)
+    res2 = planner.plan_to_qpos(PANDA_REST_QPOS, res.trajectory.end)
+    assert res2.success, res2.status
+    np.testing.assert_allclose(res2.trajectory.end, PANDA_REST_QPOS, atol=1e-6)
+
+
+def test_ik_solutions_are_valid(planner):
+    target = down_pose(0.1, 0.1, 0.15)
+    sols = planner.ik(target, PANDA_REST_QPOS)
+    assert sols
+    for q in sols:
+        assert planner.within_limits(q) and not planner.collisions(q)
+        dp, dr = pose_error(planner.fk(q), target)
+        assert dp < 1e-3 and dr < 1e-2
+    assert planner.ik(down_pose(2.0, 0, 0.2), PANDA_REST_QPOS) == []  # out of reach
+
+
+def test_obstacle_points_block_a_straight_move_and_rrt_goes_around(planner):
+    start_q = planner.ik(down_pose(0.0, -0.2, 0.15), PANDA_REST_QPOS)[0]
+    target = down_pose(0.0, 0.2, 0.15)
+    rng = np.random.default_rng(0)
+    wall = np.c_[
+        rng.uniform(-0.08, 0.08, 1500), rng.uniform(-0.01, 0.01, 1500), rng.uniform(0.0, 0.25, 1500)
+    ]
+    cloud = build_obstacle_cloud(wall, link_positions=planner.link_positions(start_q))
+    planner.set_obstacle_points(cloud)
+    res = planner.plan_to_pose(target, start_q, straight=True, fallback=False)
+    assert not res.success and "collision" in res.status
+    res = planner.plan_to_pose(target, start_q, straight=True)  # falls back to RRT
+    assert res.method == "screw->rrt"
+    reached(planner, res, target)
+    for q in res.path:
+        assert not planner.collisions(q)
+
+
+def test_the_table_and_a_held_object(planner):
+    q = PANDA_REST_QPOS
+    assert not planner.plan_to_pose(down_pose(0.05, 0, -0.01), q, straight=True).success
+    # a 12 cm rod held below the TCP cannot go down to 9 cm above the table
+    planner.attach_box([0.03, 0.03, 0.12], [0, 0, 0.06, 1, 0, 0, 0])
+    assert planner.collisions(q) == []
+    res = planner.plan_to_pose(down_pose(0.05, 0, 0.09), q, straight=True, fallback=False)
+    assert not res.success and "collision" in res.status
+    assert planner.plan_to_pose(down_pose(0.05, 0, 0.14), q, straight=True).success
+    planner.detach()
+    assert planner.plan_to_pose(down_pose(0.05, 0, 0.09), q, straight=True).success
+
+
+def test_start_in_collision_is_reported(planner):
+    tcp = planner.fk(PANDA_REST_QPOS)[:3, 3]
+    planner.set_obstacle_points(tcp + np.zeros((1, 3)) + [0, 0, 0.1])
+    res = planner.plan_to_pose(down_pose(0.1, 0.1, 0.2), PANDA_REST_QPOS, straight=False)
+    assert not res.success and "Start state in collision" in res.status
+
+
+def test_bad_inputs(planner):
+    with pytest.raises(PlanningError, match="4x4"):
+        planner.plan_to_pose(np.eye(3), PANDA_REST_QPOS)
+    with pytest.raises(PlanningError, match="joint vector"):
+        planner.plan_to_pose(down_pose(0, 0, 0.2), np.zeros(5))
+    assert not planner.plan_to_qpos(np.full(7, 3.5), PANDA_REST_QPOS).success
+    np.testing.assert_allclose(to_matrix([0, 0, 0, 1, 0, 0, 0]), np.eye(4))
+
+
+def test_rank_mug_candidates_and_stream(planner):
+    handle = ACF("handle", [0.05, 0.07, 0.08], [0, -1, 0])
+    container = ACF("container", [0.05, 0.0, 0.06], [0, 0, 1])
+    mug = ObjectACFs("mug", "mug", {"handle": handle, "container": container})
+    cands = grasp_candidates(mug, yaw_deg=(0.0, 20.0), tilt_deg=(0.0, 30.0))
+    assert len(cands) == 8
+    ranked = rank_candidates(cands, planner, PANDA_REST_QPOS)
+    assert len(ranked) == 8
+    assert ranked[0].feasible
+    tiers = [r.tier for r in ranked]
+    assert tiers == sorted(tiers)
+    best = ranked[0]
+    approach = planner.plan_to_pose(best.candidate.pose, best.q_pre_grasp, straight=True)
+    reached(planner, approach, best.candidate.pose)
+    stream = TrajectoryStream(approach.trajectory, gripper=1.0)
+    actions = [a for _ in range(1000) if not stream.done for a in stream.next_chunk(5)]
+    assert len(actions) == len(approach.trajectory)

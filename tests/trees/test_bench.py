@@ -1,0 +1,27 @@
+"""The benchmark functions run and return their keys (timing targets are checked elsewhere)."""
+
+from __future__ import annotations
+
+from acfbt.trees.bench import bench_tree_overhead, bench_validate_library
+
+
+def test_bench_tree_overhead():
+    out = bench_tree_overhead(ticks=50, repeats=1)
+    assert {"yaml_us_per_tick", "handbuilt_us_per_tick", "overhead_ratio"} <= set(out)
+    assert out["yaml_us_per_tick"] > 0 and out["handbuilt_us_per_tick"] > 0
+
+
+def test_bench_validate_library(fixtures):
+    paths = sorted(fixtures.glob("*.yaml"))
+    out = bench_validate_library(paths)
+    assert out["files"] == len(paths) and out["invalid"] == 0
+
+
+def test_live_display_updates():
+    from acfbt.trees.cli import _LiveDisplay
+    from acfbt.trees.executor import TickInfo
+
+    live = _LiveDisplay()
+    live.start()
+    live.update(TickInfo(1, 0.1, "t/grasp", "RUNNING", "step 1"))
+    live.stop()

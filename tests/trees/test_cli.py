@@ -1,0 +1,216 @@
+"""The tree commands through typer's CliRunner, with a fake episode factory."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+import typer
+from typer.testing import CliRunner
+
+import acfbt.trees.cli as tree_cli
+
+from .fakes import FakeEpisode
+from .helpers import write
+
+
+@pytest.fixture
+def app():
+    app = typer.Typer(no_args_is_help=True, add_completion=False)
+    tree_cli.register(app)
+    return app
+
+
+@pytest.fixture
+def runner():
+    try:
+        return CliRunner(mix_stderr=False)
+    except TypeError:  # newer click always separates stderr
+        return CliRunner()
+
+
+@pytest.fixture
+def episodes(monkeypatch):
+    made: list[FakeEpisode] = []
+    verdict = {"success": True}
+
+    def factory(task, perception, seed):
+        ep = FakeEpisode(success=verdict["success"], camera=True)
+        ep.args = (task, perception, seed)
+        made.append(ep)
+        return ep
+
+    monkeypatch.setattr(tree_cli, "EPISODE_FACTORY", factory)
+    return made, verdict
+
+
+def test_run_json(app, runner, episodes, fixtures, tmp_path):
+    made, _ = episodes
+    trace = tmp_path / "trace.jsonl"
+    res = runner.invoke(
+        app,
+        ["run", str(fixtures / "drink_serve.yaml"), "--json", "--seed", "7", "--trace", str(trace)],
+    )
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.stdout)
+    assert set(out) == {
+        "tree",
+        "task",
+        "seed",
+        "status",
+        "task_success",
+        "reason",
+        "sim_time",
+        "wall_time",
+        "ticks",
+    }
+    assert out["tree"] == "drink_serve" and out["task"] == "ACF-DrinkServe-v1" and out["seed"] == 7
+    assert out["status"] == "SUCCESS" and out["task_success"] is True and out["ticks"] == 8
+    task, perception, seed = made[0].args
+    assert (task.id, perception.name, seed) == ("ACF-DrinkServe-v1", "oracle", 7)
+    assert made[0].closed
+    assert trace.read_text().count("\n") >= 3
+
+
+def test_run_task_failure_exit_1(app, runner, episodes, fixtures):
+    _, verdict = episodes
+    verdict["success"] = False
+    res = runner.invoke(app, ["run", str(fixtures / "drink_serve.yaml"), "--perception", "acfnet"])
+    assert res.exit_code == 1
+    assert "tree SUCCESS, task failure" in res.stdout
+    assert episodes[0][0].args[1].name == "acfnet"
+
+
+def test_run_invalid_exit_2(app, runner, episodes, tmp_path):
+    path = write(tmp_path, "task: X\ntree: {grap: {}}\n")
+    res = runner.invoke(app, ["run", str(path)])
+    assert res.exit_code == 2
+    assert res.stderr.strip() == f"{path}:2:8: unknown node 'grap'; did you mean 'grasp'?"
+    assert episodes[0] == []  # nothing was started
+
+
+def test_run_without_task_exit_2(app, runner, episodes, tmp_path):
+    res = runner.invoke(app, ["run", str(write(tmp_path, "tree: {detect: {}}\n"))])
+    assert res.exit_code == 2 and "no 'task:'" in res.stderr
+
+
+def test_run_video(app, runner, episodes, fixtures, tmp_path):
+    video = tmp_path / "run.mp4"
+    res = runner.invoke(
+        app, ["run", str(fixtures / "timeout.yaml"), "--video", str(video), "--json"]
+    )
+    assert res.exit_code == 0, res.output
+    assert video.exists() and video.stat().st_size > 0
+
+
+def test_validate(app, runner, fixtures, tmp_path):
+    bad = write(tmp_path, "tree:\n  sequence: [detect: {}, plac: {}]\n")
+    res = runner.invoke(app, ["validate", str(fixtures / "drink_serve.yaml"), str(bad)])
+    assert res.exit_code == 2
+    assert res.stdout.strip() == f"OK {fixtures / 'drink_serve.yaml'}"
+    assert res.stderr.strip() == f"{bad}:2:26: unknown node 'plac'; did you mean 'place'?"
+    ok = runner.invoke(app, ["validate", str(fixtures / "retry.yaml")])
+    assert ok.exit_code == 0
+
+
+def test_validate_missing_file(app, runner, tmp_path):
+    res = runner.invoke(app, ["validate", str(tmp_path / "nope.yaml")])
+    assert res.exit_code == 2 and ":1:1: cannot read file" in res.stderr
+
+
+def test_render_dot_and_trace(app, runner, episodes, fixtures, tmp_path):
+    trace = tmp_path / "t.jsonl"
+    runner.invoke(app, ["run", str(fixtures / "timeout.yaml"), "--trace", str(trace)])
+    res = runner.invoke(app, ["render", str(fixtures / "timeout.yaml"), "--trace", str(trace)])
+    assert res.exit_code == 0
+    assert res.stdout.startswith('digraph "timeout_demo"')
+    assert (
+        "#f08a8a" in res.stdout and "#8fd18f" in res.stdout
+    )  # the timeout failed, the tree succeeded
+    out = tmp_path / "tree.dot"
+    assert (
+        runner.invoke(app, ["render", str(fixtures / "drink_serve.yaml"), "-o", str(out)]).exit_code
+        == 0
+    )
+    assert out.read_text().startswith("digraph")
+
+
+@pytest.mark.skipif(shutil.which("dot") is None, reason="graphviz not installed")
+def test_render_svg(app, runner, fixtures, tmp_path):
+    out = tmp_path / "tree.svg"
+    res = runner.invoke(app, ["render", str(fixtures / "drink_serve.yaml"), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    assert "<svg" in out.read_text()
+
+
+def test_render_ascii(app, runner, fixtures):
+    res = runner.invoke(app, ["render", str(fixtures / "drink_serve.yaml"), "--ascii"])
+    assert res.exit_code == 0
+    assert "drink_serve" in res.stdout and "pour_into" in res.stdout
+
+
+def test_render_bad_suffix(app, runner, fixtures, tmp_path):
+    res = runner.invoke(
+        app, ["render", str(fixtures / "retry.yaml"), "-o", str(tmp_path / "x.txt")]
+    )
+    assert res.exit_code == 2
+
+
+def test_schema(app, runner):
+    res = runner.invoke(app, ["schema"])
+    assert res.exit_code == 0
+    schema = json.loads(res.stdout)
+    defs = schema["$defs"]
+    assert {"node_sequence", "node_retry", "node_call", "skill_grasp", "skill_select"} <= set(defs)
+    assert set(schema["properties"]) >= {"tree", "subtrees", "include", "blackboard", "task"}
+    refs = _refs(schema)
+    assert all(r.removeprefix("#/$defs/") in defs for r in refs)
+
+
+def _refs(obj):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            if k == "$ref":
+                yield v
+            else:
+                yield from _refs(v)
+    elif isinstance(obj, list):
+        for v in obj:
+            yield from _refs(v)
+
+
+def test_skills(app, runner):
+    res = runner.invoke(app, ["skills", "--json"])
+    assert res.exit_code == 0
+    rows = json.loads(res.stdout)
+    names = [r["name"] for r in rows]
+    assert names == sorted(names) and "grasp" in names
+    grasp = rows[names.index("grasp")]
+    assert set(grasp) == {"name", "summary", "source", "params"}
+    assert grasp["source"] == "tests" and "object" in grasp["params"]["properties"]
+    table = runner.invoke(app, ["skills"])
+    assert table.exit_code == 0 and "grasp" in table.stdout
+
+
+def test_main_exit_codes(monkeypatch, episodes, fixtures, tmp_path, capsys):
+    import acfbt.cli as top
+
+    app = typer.Typer(no_args_is_help=True, add_completion=False)
+    monkeypatch.setattr(top, "app", app)
+    monkeypatch.setattr(top, "_register_subcommands", lambda: tree_cli.register(app))
+
+    def main(*args):
+        monkeypatch.setattr("sys.argv", ["acfbt", *args])
+        with pytest.raises(SystemExit) as info:
+            top.main()
+        return info.value.code
+
+    assert main("run", str(fixtures / "drink_serve.yaml"), "--json") == 0
+    episodes[1]["success"] = False
+    assert main("run", str(fixtures / "drink_serve.yaml"), "--json") == 1
+    bad = write(tmp_path, "tree: {grap: {}}\n")
+    assert main("validate", str(bad)) == 2
+    assert main("run", "--no-such-option") == 2
+    err = capsys.readouterr().err
+    assert f"{bad}:1:8: unknown node 'grap'" in err and "Traceback" not in err

@@ -1,0 +1,141 @@
+"""The executor: golden traces, blackboard scoping, the simulated-time timeout."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+
+import pytest
+from py_trees.blackboard import Blackboard
+
+from acfbt.trees.executor import run_tree
+from acfbt.trees.loader import load_tree
+from acfbt.trees.spec import Scope
+
+from .conftest import HERE
+from .fakes import FakeEpisode, Timed
+from .helpers import write
+
+GOLDEN = HERE / "golden"
+UPDATE = os.environ.get("ACFBT_UPDATE_GOLDEN") == "1"
+
+
+def _trace(spec, episode, max_sim_time=30.0) -> tuple[str, object]:
+    buf = io.StringIO()
+    result = run_tree(spec, episode, max_sim_time, trace=buf)
+    return buf.getvalue(), result
+
+
+@pytest.mark.parametrize("name", ["drink_serve", "timeout", "retry", "scoping"])
+def test_golden_trace(fixtures, name):
+    spec = load_tree(fixtures / f"{name}.yaml")
+    text, _ = _trace(spec, FakeEpisode())
+    golden = GOLDEN / f"{name}.jsonl"
+    if UPDATE:  # ACFBT_UPDATE_GOLDEN=1 rewrites the golden files
+        golden.write_text(text, encoding="utf-8")
+    assert text == golden.read_text(encoding="utf-8")
+    # deterministic: a second run gives the same bytes
+    again, _ = _trace(load_tree(fixtures / f"{name}.yaml"), FakeEpisode())
+    assert again == text
+    for line in text.splitlines():
+        rec = json.loads(line)
+        assert "\x1b" not in line and "tick" in rec and "sim_time" in rec
+
+
+def test_outcome_and_verdict_differ(fixtures):
+    spec = load_tree(fixtures / "drink_serve.yaml")
+    result = run_tree(spec, FakeEpisode(success=False, reason="liquid spilled"), 30.0)
+    assert result.status == "SUCCESS"
+    assert result.task_success is False and result.reason == "liquid spilled"
+    assert result.ticks == 8 and result.sim_time == pytest.approx(2.8)
+
+
+def test_max_sim_time_stops_the_tree(tmp_path):
+    spec = load_tree(write(tmp_path, "tree: {wait: {}}\n"))
+    episode = FakeEpisode()
+    result = run_tree(spec, episode, 1.0)
+    assert result.status == "TIMEOUT"
+    assert result.sim_time == pytest.approx(1.0)
+    assert Timed.log == [("t", "INVALID")]  # halted at the end (the root is named after the tree)
+
+
+def test_timeout_halts_running_skill(fixtures):
+    spec = load_tree(fixtures / "timeout.yaml")
+    text, result = _trace(spec, FakeEpisode())
+    assert result.status == "SUCCESS"
+    assert ("wait", "INVALID") in Timed.log
+    records = [json.loads(line) for line in text.splitlines()]
+    halted = [n for r in records for n in r.get("nodes", []) if n["path"].endswith("timeout/wait")]
+    assert halted[-1]["status"] == "INVALID"
+    timeout = [n for r in records for n in r.get("nodes", []) if n["path"].endswith("/timeout")]
+    assert timeout[-1] == {
+        "path": "timeout_demo/timeout",
+        "status": "FAILURE",
+        "feedback": "timed out after 0.5 s of simulated time",
+    }
+
+
+def test_idle_step_when_no_control_step(tmp_path):
+    spec = load_tree(write(tmp_path, "tree: {repeat: {times: 3, child: {idle: {}}}}\n"))
+    episode = FakeEpisode()
+    result = run_tree(spec, episode, 10.0)
+    assert result.status == "SUCCESS" and result.ticks == 3
+    assert episode.idle_steps == 2  # not after the last, finishing tick
+
+
+def test_subtree_scoping(fixtures):
+    spec = load_tree(fixtures / "scoping.yaml")
+    episode = FakeEpisode()
+    result = run_tree(spec, episode, 30.0)
+    assert result.status == "SUCCESS"
+    storage = Blackboard.storage
+    # each call writes its own `picked`; the remapped `target` is the caller's `receiver`
+    assert str(storage["/pick[0]/picked"]) == "mug:mug_0"
+    assert str(storage["/pick[1]/picked"]) == "bottle:bottle_0"
+    assert "/picked" not in storage and "/target" not in storage
+    assert storage["/pick[0]/category"] == "mug"
+    calls = [n for n in spec.root.walk() if n.kind == "call"]
+    assert [c.name for c in calls] == ["first", "second"]
+    body_scope = calls[0].children[0].scope
+    assert body_scope == Scope(prefix="/pick[0]/", remap=(("target", "/receiver"),))
+
+
+def test_remapped_output_writes_callers_key(tmp_path):
+    text = """\
+    tree:
+      sequence:
+        - call: choose
+          with: {out: "{chosen}"}
+        - grasp: {object: "{chosen}"}
+    subtrees:
+      choose:
+        params: {out: any}
+        tree: {select: {category: cup, as: out}}
+    """
+    spec = load_tree(write(tmp_path, text))
+    result = run_tree(spec, FakeEpisode(), 10.0)
+    assert result.status == "SUCCESS"
+    assert str(Blackboard.storage["/chosen"]) == "cup:cup_0"
+
+
+def test_read_before_write_fails_the_run(tmp_path):
+    text = """\
+    tree:
+      sequence:
+        - grasp: {object: "{later}"}
+        - select: {category: cup, as: later}
+    """
+    spec = load_tree(write(tmp_path, text))
+    result = run_tree(spec, FakeEpisode(), 10.0)
+    assert result.status == "FAILURE"
+    assert "'later'" in result.error
+
+
+def test_trace_file(tmp_path, fixtures):
+    spec = load_tree(fixtures / "retry.yaml")
+    path = tmp_path / "out" / "trace.jsonl"
+    run_tree(spec, FakeEpisode(), 30.0, trace=path)
+    lines = path.read_text().splitlines()
+    assert json.loads(lines[0])["event"] == "start"
+    assert json.loads(lines[-1])["event"] == "end"
