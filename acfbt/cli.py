@@ -35,7 +35,7 @@ def _register_subcommands() -> None:
     from acfbt.bench import bench_app
 
     app.add_typer(bench_app, name="bench")
-    for module in ("acfbt.trees.cli", "acfbt.perception.cli", "acfbt.skills.cli"):
+    for module in ("acfbt.trees.cli", "acfbt.trees.evaluation.cli", "acfbt.perception.cli", "acfbt.skills.cli"):
         try:
             mod = __import__(module, fromlist=["register"])
         except ModuleNotFoundError as exc:

@@ -40,6 +40,8 @@ class CameraFrame:
     cam2world: np.ndarray
     part_labels: dict[int, PartLabel] = field(default_factory=dict)
     object_labels: dict[int, str] = field(default_factory=dict)
+    robot_mask: np.ndarray | None = None
+    """(H, W) bool: pixels of the robot itself (a model-based self-filter's output)."""
 
     @property
     def shape(self) -> tuple[int, int]:

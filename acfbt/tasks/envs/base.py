@@ -200,6 +200,7 @@ class ACFTableEnv(BaseEnv):
         """Per render-shape segmentation id -> (object, part); per actor id -> object."""
         self.part_ids: dict[int, PartLabel] = {}
         self.object_ids: dict[int, str] = {}
+        self.robot_ids = np.array([link._objs[0].entity.per_scene_id for link in self.agent.robot.links], dtype=np.int64)
         for obj in self.plan.objects:
             entity = obj.actor._objs[0]
             self.object_ids[entity.per_scene_id] = obj.name
@@ -323,6 +324,7 @@ class ACFTableEnv(BaseEnv):
             object_seg = np.zeros(actor_ids.shape, np.int32)
             for aid in self.object_ids:
                 object_seg[actor_ids == aid] = aid
+            robot_mask = np.isin(actor_ids, self.robot_ids)
             params = sensor.get_params()
             cam2world = params["cam2world_gl"][0].numpy().astype(np.float64) @ GL_TO_CV
             frames[name] = CameraFrame(
@@ -330,6 +332,7 @@ class ACFTableEnv(BaseEnv):
                 params["intrinsic_cv"][0].numpy().astype(np.float64), cam2world,
                 part_labels={k: v for k, v in self.part_ids.items() if (part_seg == k).any()},
                 object_labels=dict(self.object_ids),
+                robot_mask=robot_mask,
             )
         return frames
 

@@ -1,0 +1,89 @@
+"""The ``acfnet`` estimator: ACFNet on each camera, decoding, world-frame fusion."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from acfbt.errors import UserError
+from acfbt.perception.acf import ObjectACFs, camera_to_world
+from acfbt.perception.dense import seed_grid
+from acfbt.perception.estimators import register_estimator
+from acfbt.perception.fusion import fuse_objects
+from acfbt.perception.inference import DecodeConfig, PartDetection, decode_frame
+from acfbt.perception.network import ACFNet, NetworkConfig, network_input, to_prediction
+from acfbt.perception.observation import CameraFrame
+
+DEFAULT_CHECKPOINT = Path(__file__).parent / "checkpoints" / "acfnet.pt"
+TRAIN_HINT = (
+    "acfbt dataset generate --out data/acf --scenes 2000 --split train --seed 0 && "
+    "acfbt dataset generate --out data/acf --scenes 200 --split val --seed 1 && "
+    f"acfbt perception train --data data/acf --out {DEFAULT_CHECKPOINT}"
+)
+
+
+class CheckpointError(UserError):
+    """A checkpoint is missing or not an ACFNet checkpoint."""
+
+
+def load_model(checkpoint: Path | str | None = None, device: str = "cpu") -> ACFNet:
+    """Rebuild ACFNet from a checkpoint written by ``acfbt perception train`` (config inside)."""
+    path = Path(checkpoint) if checkpoint is not None else DEFAULT_CHECKPOINT
+    if not path.is_file():
+        raise CheckpointError(
+            f"ACFNet checkpoint {path} does not exist; train one with: {TRAIN_HINT}"
+        )
+    try:
+        state = torch.load(path, map_location=device, weights_only=True)
+        model = ACFNet(NetworkConfig(**state["config"]))
+        model.load_state_dict(state["model"])
+    except (KeyError, RuntimeError, TypeError, ValueError, EOFError) as exc:
+        raise CheckpointError(f"{path} is not a valid ACFNet checkpoint: {exc}") from exc
+    return model.to(device).eval()
+
+
+class FramePredictor:
+    """Runs ACFNet + decoding on single frames (camera frame); also used by evaluation."""
+
+    def __init__(
+        self, model: ACFNet, device: str = "cpu", decode: DecodeConfig | None = None
+    ) -> None:
+        self.model, self.device, self.decode = model.eval(), device, decode or DecodeConfig()
+
+    @torch.no_grad()
+    def predict(self, frame: CameraFrame) -> tuple[list[PartDetection], list[ObjectACFs]]:
+        grid = seed_grid(frame, self.model.config.input_size)
+        x = torch.from_numpy(network_input(frame, grid, self.model.config))[None].to(self.device)
+        pred = to_prediction(self.model(x))
+        return decode_frame(pred, grid, frame.intrinsics, frame.name, self.decode)
+
+
+@register_estimator("acfnet")
+class ACFNetEstimator:
+    """The learned estimator; ``checkpoint`` defaults to the shipped ``checkpoints/acfnet.pt``."""
+
+    def __init__(
+        self,
+        checkpoint: str | Path | None = None,
+        device: str = "cpu",
+        merge_radius_m: float = 0.03,
+        num_threads: int | None = 2,
+    ) -> None:
+        if num_threads:
+            torch.set_num_threads(num_threads)
+        self.predictor = FramePredictor(load_model(checkpoint, device), device)
+        self.merge_radius_m = merge_radius_m
+        self.last_latency_ms: float = 0.0
+
+    def estimate(self, observation: dict[str, CameraFrame], env: Any = None) -> list[ObjectACFs]:
+        t0 = time.perf_counter()
+        world: list[ObjectACFs] = []
+        for frame in observation.values():
+            _, objects = self.predictor.predict(frame)
+            world += camera_to_world(objects, frame.cam2world)
+        fused = fuse_objects(world, self.merge_radius_m)
+        self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
+        return fused

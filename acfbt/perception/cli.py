@@ -1,0 +1,129 @@
+"""CLI: ``acfbt dataset generate`` and ``acfbt perception train|evaluate``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from acfbt.errors import UserError
+
+dataset_app = typer.Typer(help="Generate ACF training / evaluation datasets.", no_args_is_help=True)
+perception_app = typer.Typer(help="Train and evaluate the ACF network.", no_args_is_help=True)
+console = Console()
+
+
+@dataset_app.command("generate")
+def generate_command(
+    out: Path = typer.Option(..., "--out", help="dataset root; samples go to OUT/SPLIT/"),
+    scenes: int = typer.Option(
+        ..., "--scenes", help="number of scenes (each gives one sample per camera)"
+    ),
+    split: str = typer.Option("train", "--split", help="train|val|test|novel"),
+    seed: int = typer.Option(
+        0, "--seed", help="base seed; scene i uses a seed derived from (seed, i)"
+    ),
+    clutter: str = typer.Option("mixed", "--clutter", help="uncluttered|cluttered|mixed"),
+    workers: int = typer.Option(1, "--workers", help="parallel simulator processes"),
+    num_objects: int = typer.Option(
+        None, "--num-objects", help="objects per scene (env default if omitted)"
+    ),
+) -> None:
+    """Render scenes from ACF-Scene-v1 into OUT/SPLIT (resumes an interrupted run)."""
+    from acfbt.perception.generate import generate_dataset
+
+    d = generate_dataset(
+        out,
+        scenes=scenes,
+        split=split,
+        seed=seed,
+        clutter=clutter,
+        workers=workers,
+        num_objects=num_objects,
+    )
+    console.print(f"dataset split written to {d}")
+
+
+@perception_app.command("train")
+def train_command(
+    data: Path = typer.Option(
+        ..., "--data", help="dataset root (DATA/train, DATA/val) or one split dir"
+    ),
+    out: Path = typer.Option(
+        ..., "--out", help="best checkpoint path (.pt); last-epoch state goes beside it"
+    ),
+    variant: str = typer.Option("endpoints", "--variant", help="endpoints|vector"),
+    epochs: int = typer.Option(30, "--epochs"),
+    batch_size: int = typer.Option(4, "--batch-size"),
+    lr: float = typer.Option(1e-3, "--lr"),
+    weight_decay: float = typer.Option(1e-3, "--weight-decay"),
+    resume: bool = typer.Option(
+        False, "--resume", help="continue from the last-epoch state beside --out"
+    ),
+    seed: int = typer.Option(0, "--seed"),
+) -> None:
+    """Train ACFNet (Adam, seeded, validation each epoch, best checkpoint kept)."""
+    from acfbt.perception.dense import VARIANTS
+    from acfbt.perception.train import TrainConfig, train
+
+    if variant not in VARIANTS:
+        raise UserError(f"unknown --variant {variant!r}; expected one of: {', '.join(VARIANTS)}")
+    result = train(
+        data,
+        out,
+        variant=variant,
+        resume=resume,
+        config=TrainConfig(
+            epochs=epochs, batch_size=batch_size, lr=lr, weight_decay=weight_decay, seed=seed
+        ),
+    )
+    console.print(
+        f"best validation loss {result['best_val']:.4f}; checkpoint {result['checkpoint']}"
+    )
+
+
+@perception_app.command("evaluate")
+def evaluate_command(
+    data: Path = typer.Option(..., "--data", help="dataset root (uses DATA/test) or one split dir"),
+    checkpoint: Path = typer.Option(
+        None, "--checkpoint", help="ACFNet checkpoint (default: the shipped one)"
+    ),
+    split: str = typer.Option(
+        None, "--split", help="split subdirectory (default: test if present)"
+    ),
+    as_json: bool = typer.Option(False, "--json", help="print the report as JSON"),
+    plot: Path = typer.Option(None, "--plot", help="write AP-vs-threshold curves to this PNG"),
+    limit: int = typer.Option(None, "--limit", help="evaluate at most this many views"),
+) -> None:
+    """Per-part mAP at 10°|2cm, 15°|2cm, 10°|5cm, 15°|5cm, mug detection AP, latency."""
+    import torch
+
+    from acfbt.perception.acfnet import FramePredictor, load_model
+    from acfbt.perception.evaluate import evaluate_dataset, plot_accuracy
+
+    torch.set_num_threads(2)
+    predictor = FramePredictor(load_model(checkpoint))
+    report, acc = evaluate_dataset(data, predictor.predict, split=split, limit=limit)
+    if plot is not None:
+        plot_accuracy(acc, plot)
+    if as_json:
+        print(json.dumps(report, indent=2))
+        return
+    table = Table("part", *report["map"]["mean"].keys())
+    for part, row in report["map"].items():
+        table.add_row(part, *("-" if v is None else f"{v:.3f}" for v in row.values()))
+    console.print(table)
+    det = report["detection_ap"]
+    console.print(
+        f"mug detection AP: uncluttered {det['mug_uncluttered']}, cluttered {det['mug_cluttered']}"
+    )
+    console.print(f"latency {report['latency_ms']:.1f} ms/frame over {report['images']} images")
+
+
+def register(app: typer.Typer) -> None:
+    """Attach the ``dataset`` and ``perception`` sub-apps to the main CLI."""
+    app.add_typer(dataset_app, name="dataset")
+    app.add_typer(perception_app, name="perception")

@@ -1,0 +1,241 @@
+"""Decoding a dense prediction into part ACFs and objects (one camera view, camera frame).
+
+1. Hough voting: pixels predicted as class c vote ``seed + keypoint offset``; mean shift
+   clusters the votes into part instances (cluster centre = keypoint).
+2. Axis: each instance's voters also vote both endpoints; each endpoint is the mean-shift
+   mode of its votes reached from their median and the axis is ``normalise(e2 - e1)`` (paper: "a directed link
+   between endpoints"); ACF-Vector: the normalised mean predicted axis.
+3. Confidence: mean class probability of the voters x support ``n / (n + n0)``, where n is
+   the number of votes within one bandwidth of the keypoint.
+4. Part affinity fields: each handle (scoop) instance's mean PAF within its mask is its
+   direction to the container (stir) it belongs to; the linked-class instance whose
+   projected keypoint best agrees in direction, within a plausible 3D distance, is chosen.
+5. Category from the part composition, geometry deciding bottle/bowl and spoon/spatula.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.perception.dense import PART_CLASSES, DensePrediction, SeedGrid, project
+from acfbt.perception.meanshift import dominant_mode, mean_shift
+from acfbt.perception.vocabulary import Category, PartClass
+
+
+@dataclass
+class DecodeConfig:
+    """Decoding thresholds (metres, pixels on the seed grid)."""
+
+    bandwidth_m: float = 0.02
+    kernel: str = "gaussian"
+    min_pixels: int = 8
+    max_instances: int = 8
+    support_n0: float = 10.0
+    max_seeds: int = 128
+    max_points: int = 512
+    link_min_cos: float = 0.5
+    link_max_m: dict = field(
+        default_factory=lambda: {PartClass.HANDLE: 0.15, PartClass.SCOOP: 0.25}
+    )
+    bowl_max_aspect: float = 0.8
+    spatula_max_rms_m: float = 0.002
+
+
+@dataclass
+class PartDetection:
+    """One detected part instance in the camera frame."""
+
+    part: PartClass
+    keypoint: np.ndarray
+    axis: np.ndarray
+    confidence: float
+    support: int
+    endpoints: np.ndarray | None = None  # (2, 3) tail, head
+    paf: np.ndarray | None = None  # (2,) mean image direction to the linked part
+    points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # the voters' seeds
+
+    def acf(self, frame: str) -> ACF:
+        return ACF(
+            self.part,
+            self.keypoint,
+            self.axis,
+            confidence=float(np.clip(self.confidence, 0, 1)),
+            frame=frame,
+        )
+
+
+def _normalise(v: np.ndarray, fallback=(0.0, 0.0, 1.0)) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v / n if n > 1e-9 else np.asarray(fallback, dtype=np.float64)
+
+
+def detect_parts(
+    pred: DensePrediction, grid: SeedGrid, cfg: DecodeConfig | None = None
+) -> list[PartDetection]:
+    """Part instances by Hough voting + mean shift, per class (camera frame)."""
+    cfg = cfg or DecodeConfig()
+    labels = pred.seg_prob.argmax(0)
+    out: list[PartDetection] = []
+    for ci, part in enumerate(PART_CLASSES):
+        m = (labels == ci + 1) & grid.valid
+        if int(m.sum()) < cfg.min_pixels:
+            continue
+        seeds = grid.points[m].astype(np.float64)
+        prob = pred.seg_prob[ci + 1][m]
+        votes = seeds + pred.keypoint[ci][:, m].T
+        ms = mean_shift(
+            votes, cfg.bandwidth_m, cfg.kernel, max_seeds=cfg.max_seeds, max_points=cfg.max_points
+        )
+        for k, centre in enumerate(ms.centers[: cfg.max_instances]):
+            members = ms.labels == k
+            if int(members.sum()) < cfg.min_pixels:
+                continue
+            inliers = int((np.linalg.norm(votes[members] - centre, axis=1) < cfg.bandwidth_m).sum())
+            if inliers < cfg.min_pixels // 2:
+                continue
+            conf = float(prob[members].mean()) * inliers / (inliers + cfg.support_n0)
+            ends = None
+            if pred.endpoint1 is not None:
+                e = []
+                for field_ in (pred.endpoint1, pred.endpoint2):
+                    ev = seeds[members] + field_[ci][:, m].T[members]
+                    e.append(dominant_mode(ev, cfg.bandwidth_m, cfg.kernel))
+                ends = np.stack(e)
+                axis = _normalise(ends[1] - ends[0])
+            else:
+                axis = _normalise(pred.axis[ci][:, m].T[members].mean(0))
+            paf = pred.paf[ci][:, m].T[members].mean(0)
+            out.append(
+                PartDetection(
+                    part,
+                    centre,
+                    axis,
+                    conf,
+                    inliers,
+                    ends,
+                    paf / max(float(np.linalg.norm(paf)), 1e-9),
+                    seeds[members],
+                )
+            )
+    return out
+
+
+def associate(
+    parts: list[PartDetection], intrinsics: np.ndarray, cfg: DecodeConfig | None = None
+) -> list[list[PartDetection]]:
+    """Group parts into objects with the part-affinity fields; unlinked handles/scoops are dropped."""
+    cfg = cfg or DecodeConfig()
+    groups: list[list[PartDetection]] = [
+        [p] for p in parts if p.part in (PartClass.CONTAINER, PartClass.STIR)
+    ]
+    pairs = []
+    for si, s in enumerate(parts):
+        target = {PartClass.HANDLE: PartClass.CONTAINER, PartClass.SCOOP: PartClass.STIR}.get(
+            s.part
+        )
+        if target is None:
+            continue
+        us = project(s.keypoint, intrinsics)
+        for gi, g in enumerate(groups):
+            t = g[0]
+            if t.part != target:
+                continue
+            dist = float(np.linalg.norm(t.keypoint - s.keypoint))
+            limit = cfg.link_max_m[s.part]
+            if dist > limit:
+                continue
+            du = project(t.keypoint, intrinsics) - us
+            cos = (
+                float(np.dot(s.paf, du / max(float(np.linalg.norm(du)), 1e-9)))
+                if s.paf is not None
+                else 1.0
+            )
+            if cos >= cfg.link_min_cos:
+                pairs.append((cos - 0.5 * dist / limit, si, gi))
+    used_s, used_g = set(), set()
+    for _, si, gi in sorted(pairs, reverse=True):
+        if si in used_s or gi in used_g:
+            continue
+        used_s.add(si)
+        used_g.add(gi)
+        groups[gi].append(parts[si])
+    return groups
+
+
+def container_aspect(p: PartDetection) -> float:
+    """Height / width of a container: height from the endpoints (else the voters' extent
+    along the axis), width as twice the 90th-percentile voter distance from the axis line."""
+    rel = p.points - p.keypoint
+    along = rel @ p.axis
+    height = (
+        float(np.linalg.norm(p.endpoints[1] - p.endpoints[0]))
+        if p.endpoints is not None
+        else float(np.ptp(along))
+        if len(along)
+        else 0.0
+    )
+    radial = np.linalg.norm(rel - along[:, None] * p.axis, axis=1)
+    width = 2.0 * float(np.percentile(radial, 90)) if len(radial) else 0.0
+    return height / max(width, 1e-6)
+
+
+def scoop_flatness_rms(p: PartDetection) -> float:
+    """RMS distance of the scoop's voters to their best-fit plane (a concave spoon is not flat)."""
+    if len(p.points) < 10:
+        return float("inf")
+    q = p.points - p.points.mean(0)
+    return float(np.linalg.svd(q, compute_uv=False)[-1] / np.sqrt(len(q)))
+
+
+def categorise(group: list[PartDetection], cfg: DecodeConfig | None = None) -> Category | None:
+    """The object category of a group of parts (None: no category has these parts)."""
+    cfg = cfg or DecodeConfig()
+    by = {p.part: p for p in group}
+    kinds = set(by)
+    if kinds == {PartClass.CONTAINER, PartClass.HANDLE}:
+        return Category.MUG
+    if kinds == {PartClass.STIR, PartClass.SCOOP}:
+        flat = scoop_flatness_rms(by[PartClass.SCOOP]) < cfg.spatula_max_rms_m
+        return Category.SPATULA if flat else Category.SPOON
+    if kinds == {PartClass.STIR}:
+        return Category.HAMMER
+    if kinds == {PartClass.CONTAINER}:
+        return (
+            Category.BOWL
+            if container_aspect(by[PartClass.CONTAINER]) < cfg.bowl_max_aspect
+            else Category.BOTTLE
+        )
+    return None
+
+
+def decode_objects(
+    parts: list[PartDetection], intrinsics: np.ndarray, frame: str, cfg: DecodeConfig | None = None
+) -> list[ObjectACFs]:
+    """Objects (camera frame ``frame``) from part detections, ordered by confidence."""
+    objects = []
+    for g in associate(parts, intrinsics, cfg):
+        cat = categorise(g, cfg)
+        if cat is None:
+            continue
+        conf = float(np.mean([p.confidence for p in g]))
+        objects.append((conf, cat, {p.part: p.acf(frame) for p in g}))
+    objects.sort(key=lambda o: -o[0])
+    return [
+        ObjectACFs(f"det_{i}", cat, parts_, confidence=float(np.clip(conf, 0, 1)))
+        for i, (conf, cat, parts_) in enumerate(objects)
+    ]
+
+
+def decode_frame(
+    pred: DensePrediction,
+    grid: SeedGrid,
+    intrinsics: np.ndarray,
+    frame: str,
+    cfg: DecodeConfig | None = None,
+) -> tuple[list[PartDetection], list[ObjectACFs]]:
+    """Parts and objects of one view in its camera frame."""
+    parts = detect_parts(pred, grid, cfg)
+    return parts, decode_objects(parts, intrinsics, frame, cfg)

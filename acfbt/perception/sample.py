@@ -1,0 +1,109 @@
+"""One labelled camera view: a ``CameraFrame`` plus the ground-truth parts it shows.
+
+Ground truth arrives from the simulator in the world frame (``ground_truth_parts()``);
+training targets and per-image metrics use the camera frame, so ``GTPart`` converts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from acfbt.perception.acf import check_transform
+from acfbt.perception.observation import CameraFrame
+from acfbt.perception.vocabulary import PartClass, parse_part
+
+
+@dataclass(frozen=True)
+class GTPart:
+    """A ground-truth part ACF: keypoint, endpoints (tail, head) and unit axis (tail -> head).
+
+    ``seg_id`` is the part's id in ``CameraFrame.part_seg`` of the view (None: not visible).
+    """
+
+    object_id: str
+    category: str
+    part: PartClass
+    keypoint: np.ndarray
+    endpoints: np.ndarray
+    axis: np.ndarray
+    linked_object_part: str | None = None
+    seg_id: int | None = None
+
+    @classmethod
+    def from_dict(cls, d: dict, seg_id: int | None = None) -> GTPart:
+        """From a ``ground_truth_parts()`` dict; endpoints are ordered so e2 - e1 follows the axis."""
+        axis = np.asarray(d["axis"], dtype=np.float64).reshape(3)
+        axis = axis / max(np.linalg.norm(axis), 1e-12)
+        ends = np.asarray(d["endpoints"], dtype=np.float64).reshape(2, 3)
+        if np.dot(ends[1] - ends[0], axis) < 0:
+            ends = ends[::-1].copy()
+        return cls(
+            object_id=str(d["object_id"]),
+            category=str(d["category"]),
+            part=parse_part(d["part"]),
+            keypoint=np.asarray(d["keypoint"], dtype=np.float64).reshape(3),
+            endpoints=ends,
+            axis=axis,
+            linked_object_part=d.get("linked_object_part"),
+            seg_id=seg_id if seg_id is not None else d.get("seg_id"),
+        )
+
+    def to_dict(self) -> dict:
+        return {
+            "object_id": self.object_id,
+            "category": self.category,
+            "part": self.part.value,
+            "keypoint": self.keypoint.tolist(),
+            "endpoints": self.endpoints.tolist(),
+            "axis": self.axis.tolist(),
+            "linked_object_part": self.linked_object_part,
+            "seg_id": self.seg_id,
+        }
+
+    def transformed(self, transform: np.ndarray) -> GTPart:
+        """This part re-expressed by the 4x4 rigid ``transform``."""
+        t = check_transform("transform", transform)
+        r, p = t[:3, :3], t[:3, 3]
+        return replace(
+            self,
+            keypoint=r @ self.keypoint + p,
+            endpoints=self.endpoints @ r.T + p,
+            axis=r @ self.axis,
+        )
+
+
+@dataclass
+class Sample:
+    """One stored camera view: the frame, its GT parts in the CAMERA frame, and metadata."""
+
+    frame: CameraFrame
+    parts: list[GTPart]
+    meta: dict = field(default_factory=dict)
+
+    def visible_parts(self, min_pixels: int = 1) -> list[GTPart]:
+        """Parts with at least ``min_pixels`` pixels of valid depth in this view."""
+        out = []
+        seg, valid = self.frame.part_seg, self.frame.depth > 0
+        for p in self.parts:
+            if (
+                p.seg_id is not None
+                and int(np.count_nonzero((seg == p.seg_id) & valid)) >= min_pixels
+            ):
+                out.append(p)
+        return out
+
+
+def attach_seg_ids(parts: list[dict], frame: CameraFrame) -> list[GTPart]:
+    """Join world-frame GT part dicts with the frame's ``part_labels`` and move them to the camera frame."""
+    by_key = {
+        (str(lab.object_id), parse_part(lab.part).value): int(sid)
+        for sid, lab in frame.part_labels.items()
+    }
+    world2cam = np.linalg.inv(check_transform("cam2world", frame.cam2world))
+    out = []
+    for d in parts:
+        seg_id = by_key.get((str(d["object_id"]), parse_part(d["part"]).value))
+        out.append(GTPart.from_dict(d, seg_id=seg_id).transformed(world2cam))
+    return out

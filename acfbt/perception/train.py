@@ -1,0 +1,198 @@
+"""Training ACFNet (paper: Adam, lr 1e-3, weight decay 1e-3).
+
+Seeded; a rich progress bar shows each loss term; validation after every epoch; the best
+(lowest validation loss) weights are kept at ``out`` with the network config (so the
+estimator can rebuild the net); the full state of the last epoch (model, optimiser, epoch,
+history) is kept beside it at ``<out stem>.last.pt`` for ``--resume``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch.utils.data import DataLoader, Subset
+
+from acfbt.errors import UserError
+from acfbt.perception.dataset import ACFDataset
+from acfbt.perception.losses import LossWeights, acf_loss
+from acfbt.perception.network import ACFNet, NetworkConfig, count_parameters
+from acfbt.perception.storage import MANIFEST
+
+
+@dataclass
+class TrainConfig:
+    epochs: int = 30
+    batch_size: int = 4
+    lr: float = 1e-3
+    weight_decay: float = 1e-3
+    seed: int = 0
+    val_fraction: float = 0.1
+    max_steps_per_epoch: int | None = None
+
+
+def last_state_path(out: Path) -> Path:
+    """Where the resumable last-epoch state of checkpoint ``out`` lives."""
+    out = Path(out)
+    return out.with_name(out.stem + ".last.pt")
+
+
+def _datasets(data: Path, net: NetworkConfig, cfg: TrainConfig):
+    data = Path(data)
+    if (data / "train" / MANIFEST).is_file():
+        train = ACFDataset(data, "train", net)
+        if (data / "val" / MANIFEST).is_file():
+            return train, ACFDataset(data, "val", net)
+    else:
+        train = ACFDataset(data, None, net)
+    n = len(train)
+    if n < 2:
+        return train, train
+    order = np.random.default_rng(cfg.seed).permutation(n)
+    k = max(1, int(round(cfg.val_fraction * n)))
+    return Subset(train, sorted(order[k:].tolist())), Subset(train, sorted(order[:k].tolist()))
+
+
+@torch.no_grad()
+def evaluate_loss(model: ACFNet, loader: DataLoader, weights: LossWeights) -> dict[str, float]:
+    """Mean loss terms over ``loader``."""
+    model.eval()
+    sums: dict[str, float] = {}
+    n = 0
+    for batch in loader:
+        terms = acf_loss(model(batch["image"]), batch, weights).items()
+        for k, v in terms.items():
+            sums[k] = sums.get(k, 0.0) + v
+        n += 1
+    return {k: v / max(n, 1) for k, v in sums.items()}
+
+
+def train(
+    data: Path,
+    out: Path,
+    variant: str = "endpoints",
+    config: TrainConfig | None = None,
+    network: NetworkConfig | None = None,
+    weights: LossWeights | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    num_threads: int = 2,
+) -> dict:
+    """Train on ``data`` (``data/train`` [+ ``data/val``], or a split dir); returns the history."""
+    cfg = config or TrainConfig()
+    weights = weights or LossWeights()
+    torch.set_num_threads(num_threads)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    state = None
+    if resume:
+        last = last_state_path(out)
+        if not last.is_file():
+            raise UserError(
+                f"cannot resume: no last-epoch state at {last} (train without --resume first)"
+            )
+        state = torch.load(last, map_location="cpu", weights_only=True)
+        net_cfg = NetworkConfig(**state["config"])
+    else:
+        net_cfg = (
+            NetworkConfig(**network.to_dict())
+            if network is not None
+            else NetworkConfig(variant=variant)
+        )
+    torch.manual_seed(cfg.seed)
+    model = ACFNet(net_cfg)
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    start, best, history = 0, math.inf, []
+    if state is not None:
+        model.load_state_dict(state["model"])
+        opt.load_state_dict(state["optimizer"])
+        start, best, history = (
+            int(state["epoch"]) + 1,
+            float(state["best_val"]),
+            list(state["history"]),
+        )
+        torch.set_rng_state(state["torch_rng"])
+    train_set, val_set = _datasets(data, net_cfg, cfg)
+    gen = torch.Generator().manual_seed(cfg.seed + start)
+    loader = DataLoader(
+        train_set,
+        batch_size=cfg.batch_size,
+        shuffle=True,
+        generator=gen,
+        drop_last=len(train_set) > cfg.batch_size,
+    )
+    val_loader = DataLoader(val_set, batch_size=cfg.batch_size)
+    steps = (
+        len(loader)
+        if cfg.max_steps_per_epoch is None
+        else min(len(loader), cfg.max_steps_per_epoch)
+    )
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("{task.fields[terms]}"),
+        disable=not progress,
+    )
+    with bar:
+        task = bar.add_task("train", total=(cfg.epochs - start) * steps, terms="")
+        for epoch in range(start, cfg.epochs):
+            model.train()
+            sums: dict[str, float] = {}
+            for step, batch in enumerate(loader):
+                if step >= steps:
+                    break
+                loss = acf_loss(model(batch["image"]), batch, weights)
+                opt.zero_grad()
+                loss.total.backward()
+                opt.step()
+                for k, v in loss.items().items():
+                    sums[k] = sums.get(k, 0.0) + v
+                terms = " ".join(f"{k} {v:.4f}" for k, v in loss.items().items())
+                bar.update(
+                    task, advance=1, description=f"epoch {epoch + 1}/{cfg.epochs}", terms=terms
+                )
+            val = evaluate_loss(model, val_loader, weights)
+            record = {
+                "epoch": epoch,
+                "train": {k: v / max(steps, 1) for k, v in sums.items()},
+                "val": val,
+            }
+            history.append(record)
+            if val["total"] < best:
+                best = val["total"]
+                torch.save(
+                    {
+                        "config": net_cfg.to_dict(),
+                        "model": model.state_dict(),
+                        "epoch": epoch,
+                        "val_loss": best,
+                        "train_config": asdict(cfg),
+                        "parameters": count_parameters(model),
+                    },
+                    out,
+                )
+            torch.save(
+                {
+                    "config": net_cfg.to_dict(),
+                    "model": model.state_dict(),
+                    "optimizer": opt.state_dict(),
+                    "epoch": epoch,
+                    "best_val": best,
+                    "history": history,
+                    "torch_rng": torch.get_rng_state(),
+                },
+                last_state_path(out),
+            )
+            if progress:
+                bar.console.log(
+                    f"epoch {epoch + 1}: train {record['train'].get('total', float('nan')):.4f} "
+                    f"val {val['total']:.4f} (best {best:.4f})"
+                )
+    return {"history": history, "best_val": best, "checkpoint": str(out)}

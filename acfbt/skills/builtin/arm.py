@@ -1,0 +1,166 @@
+"""Arm skills: ``lift``, ``retreat``, ``home``, ``wait``, ``release``, ``place``."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from acfbt.skills.motion.planner import PANDA_REST_QPOS
+from acfbt.skills.motion.stream import GRIPPER_OPEN
+from acfbt.skills.registry import register_skill
+from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
+from acfbt.skills.api import SkillParams
+
+
+def _translated(pose: np.ndarray, delta) -> np.ndarray:
+    out = pose.copy()
+    out[:3, 3] += np.asarray(delta, dtype=np.float64)
+    return out
+
+
+class LiftParams(SkillParams):
+    height: float = Field(default=0.15, gt=0.0, le=0.4, description="metres straight up")
+
+
+@register_skill("lift")
+class Lift(ScriptedSkill):
+    """Lift the gripper (and what it holds) straight up."""
+
+    summary = "move the gripper straight up by `height` metres; fails if a held object slipped"
+    Params = LiftParams
+
+    def script(self):
+        robot = self.robot
+        target = _translated(robot.tcp_pose(), [0, 0, self.params.height])
+
+        def still_holding():
+            if robot.held is not None and not robot.holds_something():
+                robot.release_hold()
+                return "object slipped during lift"
+            return None
+
+        return [Phase(f"lift {self.params.height:.2f} m", planned(robot, target, "lift", straight=True), check=still_holding)]
+
+    def done_message(self) -> str:
+        return f"lifted {self.params.height:.2f} m"
+
+
+class RetreatParams(SkillParams):
+    distance: float = Field(default=0.1, gt=0.0, le=0.4, description="metres back along the approach axis")
+
+
+@register_skill("retreat")
+class Retreat(ScriptedSkill):
+    """Back the gripper away along its approach axis (TCP -z)."""
+
+    summary = "move the gripper back along its approach axis by `distance` metres"
+    Params = RetreatParams
+
+    def script(self):
+        robot = self.robot
+        tcp = robot.tcp_pose()
+        target = _translated(tcp, -self.params.distance * tcp[:3, 2])
+        return [Phase("retreat", planned(robot, target, "retreat", straight=True))]
+
+
+class HomeParams(SkillParams):
+    pass
+
+
+@register_skill("home")
+class Home(ScriptedSkill):
+    """Move the arm to its rest configuration."""
+
+    summary = "move the arm to the rest configuration"
+    Params = HomeParams
+
+    def script(self):
+        robot = self.robot
+
+        def start():
+            result = robot.plan_qpos(PANDA_REST_QPOS, "home")
+            if not result.success:
+                raise SkillFailure(f"planner found no path home: {result.status}")
+            return robot.stream(result)
+
+        return [Phase("go home", start)]
+
+
+class WaitParams(SkillParams):
+    seconds: float = Field(default=1.0, ge=0.0, le=60.0, description="simulated seconds to hold still")
+
+
+@register_skill("wait")
+class Wait(ScriptedSkill):
+    """Hold still for some simulated time (let liquid settle, say)."""
+
+    summary = "hold still for `seconds` of simulated time"
+    Params = WaitParams
+
+    def script(self):
+        robot = self.robot
+        steps = int(round(self.params.seconds / robot.u.control_timestep))
+        return [Phase(f"wait {self.params.seconds:.1f} s", lambda: HoldStream(robot.hold_q, robot.gripper, steps))]
+
+
+class ReleaseParams(SkillParams):
+    back_off: float = Field(default=0.06, ge=0.0, le=0.3, description="metres to back off along the approach axis after opening")
+
+
+@register_skill("release")
+class Release(ScriptedSkill):
+    """Open the gripper, forget the held object, and back off along the approach axis."""
+
+    summary = "open the gripper and back off along the approach axis"
+    Params = ReleaseParams
+
+    def script(self):
+        robot = self.robot
+
+        def forget():
+            robot.release_hold()
+            return None
+
+        phases = [Phase("open gripper", gripping(robot, GRIPPER_OPEN, 0.5), check=forget, gripper=GRIPPER_OPEN)]
+        if self.params.back_off > 0:
+            def back_off_target():
+                tcp = robot.tcp_pose()
+                return _translated(tcp, -self.params.back_off * tcp[:3, 2])
+
+            phases.append(Phase("back off", planned(robot, back_off_target, "back off", straight=True)))
+        return phases
+
+    def done_message(self) -> str:
+        return "released"
+
+
+class PlaceParams(SkillParams):
+    at: list[float] | None = Field(default=None, min_length=2, max_length=2, description="world x, y to put the object down at; default where it was grasped")
+    clearance: float = Field(default=0.01, ge=0.0, le=0.05, description="metres above the resting height to stop at")
+
+
+@register_skill("place")
+class Place(ScriptedSkill):
+    """Put the held object down upright: back where it was grasped, or at `at`."""
+
+    summary = "put the held object down upright where it was grasped (or at `at`)"
+    Params = PlaceParams
+
+    def script(self):
+        robot = self.robot
+        if robot.held is None:
+            raise SkillFailure("place needs a held object; nothing is held")
+        grasp_tcp = robot.held.grasp_tcp_world
+        offset = np.zeros(3)
+        if self.params.at is not None:
+            anchor = np.mean([a.keypoint for a in robot.held.object_at_grasp.parts.values()], axis=0)
+            offset[:2] = np.asarray(self.params.at) - anchor[:2]
+        down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
+        above = _translated(down, [0, 0, 0.08])
+        return [
+            Phase("carry above the place", planned(robot, above, "above place")),
+            Phase("lower to the table", planned(robot, down, "place", straight=True)),
+        ]
+
+    def done_message(self) -> str:
+        return "placed"

@@ -1,0 +1,115 @@
+"""``grasp``: take an object by one of its parts, with the paper's candidate search.
+
+The grasp frame comes from the part's ACF (``acfbt.skills.grasping``): a mug at the
+handle keypoint with the frame from the handle and container axes, a bottle at the
+container keypoint closing across the body, a spoon at the stir part aligned with the
+stir axis. Candidates (the paper's released code) are ranked by IK feasibility,
+collision and approach cost; each is tried in turn: free move to the pre-grasp pose,
+straight approach along the approach axis, close, check that the fingers hold something.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from acfbt.perception.vocabulary import PartClass
+from acfbt.skills.api import Ref, SkillParams
+from acfbt.skills.grasping import grasp_candidates, rank_candidates
+from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
+from acfbt.skills.registry import register_skill
+from acfbt.skills.robot import CATEGORY_SIZE
+from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, gripping, planned
+from acfbt.skills.world_model import anchor
+
+
+class GraspParams(SkillParams):
+    object: Ref = Field(description="blackboard reference to the object (from `select`)")
+    part: PartClass | None = Field(default=None, description="part to grasp; default the category's grasp part")
+    attempts: int = Field(default=4, ge=1, le=30, description="candidates to try before failing")
+    pre_distance: float = Field(default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)")
+
+
+@register_skill("grasp")
+class Grasp(ScriptedSkill):
+    """Grasp an object by its part's ACF, trying ranked candidates until one holds."""
+
+    summary = "grasp an object by a part's ACF (candidate search: move, approach, close, check)"
+    Params = GraspParams
+
+    def script(self):
+        robot, world = self.robot, self.context.world
+        if robot.held is not None:
+            raise SkillFailure(f"already holding {robot.held.object_id}; release it first")
+        ref = self.arg("object")
+        obj = world.get(ref)
+        self._object = obj
+        candidates = grasp_candidates(obj, self.params.part, pre_distance=self.params.pre_distance)
+        size = np.asarray(CATEGORY_SIZE.get(obj.category.value, (0.1, 0.1, 0.1)))
+        self._without_target = [(anchor(obj), float(np.linalg.norm(size / 2)) + 0.01)]
+        robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
+        ranked = rank_candidates(candidates, robot.planner, robot.q(), limit=self.params.attempts)
+        self._queue = [r for r in ranked if r.feasible]
+        self._total = len(candidates)
+        self._tried: list[str] = []
+        if not self._queue:
+            reasons = sorted({r.reason for r in ranked if r.reason})
+            raise SkillFailure(f"no reachable grasp among {len(candidates)} candidates ({'; '.join(reasons[:2])})")
+        return self._candidate_phases()
+
+    def _candidate_phases(self) -> list[Phase]:
+        robot = self.robot
+        ranked = self._queue.pop(0)
+        cand = ranked.candidate
+        self._current = cand.label
+        self._tried.append(cand.label)
+
+        def to_pre_grasp():
+            robot.set_obstacles()  # the free move must avoid the target too
+            result = robot.plan_qpos(ranked.q_pre_grasp, "pre-grasp")
+            if not result.success:
+                raise SkillFailure(f"planner found no path to pre-grasp ({cand.label}): {result.status}")
+            return robot.stream(result, GRIPPER_OPEN)
+
+        def approach():
+            robot.set_obstacles(exclude=self._without_target)
+            return planned(robot, cand.pose, "approach", straight=True, fallback=False)()
+
+        def holds():
+            if not robot.holds_something():
+                return f"gripper closed on nothing ({cand.label})"
+            robot.take_hold(self._object.object_id, self._object)
+            return None
+
+        return [
+            Phase(f"move to pre-grasp ({cand.label})", to_pre_grasp, gripper=GRIPPER_OPEN),
+            Phase(f"approach ({cand.label})", approach),
+            Phase("close gripper", gripping(robot, GRIPPER_CLOSED, 0.6), check=holds, gripper=GRIPPER_CLOSED),
+        ]
+
+    def recover(self, phase: Phase, message: str):
+        self._last_error = message
+        if not self._queue or len(self._tried) >= self.params.attempts:
+            return None
+        robot = self.robot
+        phases = []
+        if robot.gripper < 0:  # a failed close: open and back off before the next candidate
+            def back_off():
+                tcp = robot.tcp_pose()
+                tcp[:3, 3] -= self.params.pre_distance * tcp[:3, 2]
+                return tcp
+
+            phases += [
+                Phase("open gripper", gripping(robot, GRIPPER_OPEN, 0.4), gripper=GRIPPER_OPEN),
+                Phase("back off", planned(robot, back_off, "back off", straight=True)),
+            ]
+        return phases + self._candidate_phases()
+
+    def update(self):
+        status = super().update()
+        if status.name == "FAILURE" and getattr(self, "_tried", None) and len(self._tried) > 1:
+            self.feedback_message = f"no grasp held after {len(self._tried)} of {self._total} candidates; last: {self.feedback_message}"
+        return status
+
+    def done_message(self) -> str:
+        return f"grasped {self._object.object_id} ({self._current})"

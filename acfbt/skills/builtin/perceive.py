@@ -1,0 +1,105 @@
+"""``detect`` and ``select``: perception into the world model, and choosing an object."""
+
+from __future__ import annotations
+
+from collections import Counter
+from typing import Literal
+
+import numpy as np
+import py_trees
+from pydantic import Field, model_validator
+
+from acfbt.perception.vocabulary import PART_ACTIONS, Action, Category, PartClass
+from acfbt.skills.api import Skill, SkillParams
+from acfbt.skills.registry import register_skill
+from acfbt.skills.world_model import anchor
+
+AFFORDANCES = sorted({p.value for p in PartClass} | {a.value for a in Action})
+
+
+class DetectParams(SkillParams):
+    cameras: list[Literal["left", "right"]] = Field(default=["left", "right"], description="RGB-D cameras to use")
+
+
+@register_skill("detect")
+class Detect(Skill):
+    """Run the configured estimator on the RGB-D cameras and update the world model."""
+
+    summary = "perceive ACFs from both RGB-D cameras and update the world model"
+    Params = DetectParams
+
+    def update(self) -> py_trees.common.Status:
+        ctx = self.context
+        frames = ctx.env.observe(tuple(self.params.cameras))
+        detections = ctx.estimator.estimate(frames, env=ctx.env)
+        robot = ctx.robot
+        keep = set()
+        if robot is not None:
+            robot.camera_points = [
+                f.points_world()[(f.depth > 0) & ~(f.robot_mask if f.robot_mask is not None else False)] for f in frames.values()
+            ]
+            if robot.held is not None:
+                keep = {robot.held.object_id}
+                ctx.world.set(robot.held_acfs_world())
+        # the held object is followed from the gripper, not re-detected
+        if keep:
+            held_anchor = anchor(ctx.world.get(next(iter(keep))))
+            detections = [d for d in detections if np.linalg.norm(anchor(d) - held_anchor) > 0.06]
+        ids = ctx.world.update(detections, keep=keep)
+        if not ids and not keep:
+            return self.fail("no objects detected")
+        counts = Counter(ctx.world.get(i).category.value for i in ids)
+        summary = ", ".join(f"{n} {c}" for c, n in sorted(counts.items()))
+        return self.succeed(f"detected {len(ids)} objects: {summary}")
+
+
+class SelectParams(SkillParams):
+    category: Category | None = Field(default=None, description="object category to choose")
+    affordance: str | None = Field(default=None, description=f"part or action the object must afford: {', '.join(AFFORDANCES)}")
+    rule: Literal["nearest", "farthest", "leftmost", "rightmost"] = Field(default="nearest", description="which of the matches: nearest to / farthest from the robot base, or by world y")
+    as_: str = Field(alias="as", pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", description="blackboard key to write the object reference to")
+
+    @model_validator(mode="after")
+    def _needs_a_criterion(self):
+        if self.category is None and self.affordance is None:
+            raise ValueError("select needs 'category' or 'affordance'")
+        if self.affordance is not None and self.affordance not in AFFORDANCES:
+            raise ValueError(f"unknown affordance {self.affordance!r}; expected one of: {', '.join(AFFORDANCES)}")
+        return self
+
+
+def affords(obj, affordance: str) -> bool:
+    parts = set(obj.parts)
+    if affordance in {p.value for p in PartClass}:
+        return PartClass(affordance) in parts
+    return any(Action(affordance) in PART_ACTIONS[p] for p in parts)
+
+
+@register_skill("select")
+class Select(Skill):
+    """Choose an object of the world model and write a reference to it on the blackboard."""
+
+    summary = "choose a detected object by category or affordance and write a reference under `as`"
+    Params = SelectParams
+    output_fields = ("as_",)
+
+    def update(self) -> py_trees.common.Status:
+        p = self.params
+        world = self.context.world
+        matches = [o for o in world.objects() if (p.category is None or o.category == p.category) and (p.affordance is None or affords(o, p.affordance))]
+        robot = self.context.robot
+        if robot is not None and robot.held is not None:
+            matches = [o for o in matches if o.object_id != robot.held.object_id] or matches
+        want = p.category.value if p.category is not None else f"object affording {p.affordance}"
+        if not matches:
+            return self.fail(f"no {want} in the world model (run detect first?)")
+        base = robot.planner.base_pose[:3, 3] if robot is not None else np.zeros(3)
+        key = {
+            "nearest": lambda o: np.linalg.norm(anchor(o)[:2] - base[:2]),
+            "farthest": lambda o: -np.linalg.norm(anchor(o)[:2] - base[:2]),
+            "leftmost": lambda o: -anchor(o)[1],
+            "rightmost": lambda o: anchor(o)[1],
+        }[p.rule]
+        chosen = min(matches, key=key)
+        self.ports.write(p.as_, world.ref(chosen.object_id))
+        return self.succeed(f"selected {chosen.object_id} as {p.as_}")

@@ -1,0 +1,116 @@
+"""``stir``: the paper's stirring rule from a spoon's and a container's ACFs.
+
+Align the spoon's stir axis with the receiver's container axis (head down), descend
+until the scoop keypoint reaches the container keypoint, then move back and forth along
+the scoop axis; lift out.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from acfbt.skills.api import Ref, SkillParams
+from acfbt.skills.motion.cartesian import ik_chain, rotation_about
+from acfbt.skills.motion.stream import TrajectoryStream
+from acfbt.skills.motion.timing import time_parameterize
+from acfbt.skills.registry import register_skill
+from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, planned
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+class StirParams(SkillParams):
+    in_: Ref = Field(alias="in", description="blackboard reference to the container to stir in")
+    strokes: int = Field(default=3, ge=1, le=20, description="back-and-forth strokes along the scoop axis")
+    amplitude: float = Field(default=0.015, gt=0.0, le=0.05, description="stroke half-length (m)")
+    clearance: float = Field(default=0.006, ge=0.0, le=0.03, description="stop this far above the container keypoint (m)")
+    speed: float = Field(default=0.4, gt=0.0, le=1.0, description="speed scale of the strokes")
+
+
+def _frame(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Orthonormal frame with first axis ``a`` and second ``b`` (b made orthogonal to a)."""
+    a = a / np.linalg.norm(a)
+    b = b - np.dot(b, a) * a
+    b /= np.linalg.norm(b)
+    return np.stack([a, b, np.cross(a, b)], axis=1)
+
+
+@register_skill("stir")
+class Stir(ScriptedSkill):
+    """Stir in a container with the held spoon, by the paper's alignment rule."""
+
+    summary = "stir in `in` with the held spoon: align stir axis with the container axis, descend, strokes along the scoop axis"
+    Params = StirParams
+
+    def script(self):
+        robot, p = self.robot, self.params
+        if robot.held is None:
+            raise SkillFailure("stir needs a held spoon; grasp one first")
+        spoon = robot.held_acfs_world()
+        if not (spoon.has("stir") and spoon.has("scoop")):
+            raise SkillFailure(f"the held {spoon.category.value} has no stir and scoop parts")
+        receiver = self.context.world.get(self.arg("in_"))
+        if not receiver.has("container"):
+            raise SkillFailure(f"{receiver.object_id} has no container part to stir in")
+        container = receiver.part("container")
+        stir, scoop = spoon.part("stir"), spoon.part("scoop")
+        tcp = robot.tcp_pose()
+        current = _frame(stir.axis, scoop.axis)
+        # the container's keypoint is at its geometric centre: its top is about as far above
+        depth_to_rim = max(0.02, float(np.dot(container.keypoint, UP)))
+        self._receiver = receiver.object_id
+        reasons = []
+        for k in range(8):
+            heading = rotation_about(UP, k * np.pi / 4) @ np.array([1.0, 0.0, 0.0])
+            desired = _frame(-container.axis, heading)  # stir axis head-down, scoop axis horizontal
+            rotation = desired @ current.T
+
+            def tcp_for(scoop_point):
+                out = np.eye(4)
+                out[:3, :3] = rotation @ tcp[:3, :3]
+                out[:3, 3] = scoop_point + rotation @ (tcp[:3, 3] - scoop.keypoint)
+                return out
+
+            bottom = container.keypoint + p.clearance * container.axis
+            above = bottom + (depth_to_rim + 0.06) * container.axis
+            stroke_axis = rotation @ scoop.axis
+            strokes = []
+            for _ in range(p.strokes):
+                strokes += [bottom + p.amplitude * stroke_axis, bottom - p.amplitude * stroke_axis]
+            strokes.append(bottom)
+            poses = [tcp_for(above), tcp_for(bottom)] + [tcp_for(s) for s in strokes]
+            seeds = robot.planner.ik(poses[0], robot.q())
+            if not seeds:
+                reasons.append("pose above the container unreachable")
+                continue
+            path, why = ik_chain(robot.planner, poses[1:], seeds[0], check_collision=False)
+            if path is None:
+                reasons.append(why)
+                continue
+            break
+        else:
+            raise SkillFailure(f"no reachable stirring pose ({reasons[-1] if reasons else 'no candidates'})")
+        above_tcp, bottom_tcp, stroke_tcps = poses[0], poses[1], poses[2:]
+        radius = depth_to_rim * 2.5
+
+        def enter_without_container_points():
+            robot.set_obstacles(exclude=[(container.keypoint, radius)])
+            return planned(robot, bottom_tcp, "descend into the container", straight=True, fallback=False)()
+
+        def do_strokes():
+            path, why = ik_chain(robot.planner, stroke_tcps, robot.q(), check_collision=False)
+            if path is None:
+                raise SkillFailure(f"stirring strokes unreachable: {why}")
+            traj = time_parameterize(path, robot.planner.vel_limits, robot.planner.acc_limits, robot.planner.dt, p.speed)
+            return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=1)
+
+        return [
+            Phase("bring the spoon head-down above the container", planned(robot, above_tcp, "above the container")),
+            Phase("descend to the container keypoint", enter_without_container_points),
+            Phase(f"stir {p.strokes} strokes", do_strokes),
+            Phase("lift the spoon out", planned(robot, above_tcp, "lift out", straight=True)),
+        ]
+
+    def done_message(self) -> str:
+        return f"stirred in {self._receiver}"

@@ -1,0 +1,213 @@
+"""The robot as skills see it: joint state, TCP pose, the planner, streaming of timed
+trajectories one control step at a time, the gripper with a grasp check, the obstacle
+cloud from the depth cameras, and the held object.
+
+One ``RobotSession`` lives per env; ``reset()`` starts a new episode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from acfbt.perception.acf import ObjectACFs
+from acfbt.skills.motion.collision import build_obstacle_cloud
+from acfbt.skills.motion.planner import MotionPlanner, PlanResult
+from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
+
+GRASP_MIN_FINGER = 0.0025
+"""A closed gripper whose fingers stay wider apart than this (m per finger) holds something."""
+
+HELD_FILTER_MARGIN = 0.015
+"""Camera points this close to the held object's box are taken as the object itself."""
+
+CATEGORY_SIZE = {
+    "bottle": (0.075, 0.075, 0.20),
+    "mug": (0.11, 0.11, 0.11),
+    "bowl": (0.16, 0.16, 0.08),
+    "spoon": (0.21, 0.04, 0.024),
+    "spatula": (0.22, 0.056, 0.024),
+    "hammer": (0.19, 0.10, 0.03),
+}
+"""Category size priors (m) for the box that stands in for a held object while planning."""
+
+
+@dataclass
+class HeldObject:
+    """What the gripper holds: its world-model id and its ACFs in the TCP frame, captured at
+    grasp time, so its frames can be followed from the gripper pose while it is carried."""
+
+    object_id: str
+    acfs_in_tcp: ObjectACFs
+    grasp_tcp_world: np.ndarray
+    object_at_grasp: ObjectACFs
+    size: np.ndarray = None
+    """Extents (m) of the box standing in for it while planning."""
+
+
+@dataclass
+class MotionRecord:
+    label: str
+    method: str
+    status: str
+    planning_ms: float
+    toppra_ms: float
+    duration_s: float
+
+
+@dataclass
+class RobotSession:
+    """Panda in a ManiSkill ACF env, driven in ``pd_joint_pos``."""
+
+    env: object
+    planner: MotionPlanner = None
+    gripper: float = GRIPPER_OPEN
+    held: HeldObject | None = None
+    hold_q: np.ndarray | None = None
+    motions: list[MotionRecord] = field(default_factory=list)
+    camera_points: list[np.ndarray] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.u = self.env.unwrapped
+        if self.planner is None:
+            self.planner = MotionPlanner(dt=self.u.control_timestep)
+
+    # --- episode ---------------------------------------------------------------------------
+    def reset(self) -> None:
+        self.gripper = GRIPPER_OPEN
+        self.held = None
+        self.motions = []
+        self.camera_points = []
+        self.planner.detach()
+        self.planner.clear_obstacle_points()
+        self.hold_q = self.q()
+
+    # --- state -----------------------------------------------------------------------------
+    def qpos(self) -> np.ndarray:
+        return self.u.agent.robot.get_qpos()[0].numpy().astype(np.float64)
+
+    def q(self) -> np.ndarray:
+        return self.qpos()[:7]
+
+    def finger_width(self) -> float:
+        """Mean finger joint value (m per finger)."""
+        return float(np.mean(self.qpos()[7:9]))
+
+    def tcp_pose(self) -> np.ndarray:
+        return np.asarray(self.u.agent.tcp.pose.sp.to_transformation_matrix(), dtype=np.float64)
+
+    def holds_something(self) -> bool:
+        """The gripper is closed but its fingers are kept apart: an object is between them."""
+        return self.gripper < 0 and self.finger_width() > GRASP_MIN_FINGER
+
+    # --- stepping ------------------------------------------------------------------------------
+    def step(self, action: np.ndarray) -> None:
+        self.env.step(action)
+
+    def hold_step(self) -> None:
+        """One control step holding the arm at ``hold_q`` with the current gripper command."""
+        if self.hold_q is None:
+            self.hold_q = self.q()
+        self.step(make_action(self.hold_q, self.gripper))
+
+    def hold_here(self) -> None:
+        """Hold still where the arm is now (after an interruption)."""
+        self.hold_q = self.q()
+
+    def stream(self, result: PlanResult, gripper: float | None = None) -> TrajectoryStream:
+        g = self.gripper if gripper is None else gripper
+        return TrajectoryStream(result.trajectory, gripper=g, settle_steps=2)
+
+    # --- planning ----------------------------------------------------------------------------
+    def _record(self, label: str, result: PlanResult) -> PlanResult:
+        duration = result.trajectory.duration if result.trajectory is not None else 0.0
+        self.motions.append(MotionRecord(label, result.method, result.status, result.planning_ms, result.toppra_ms, duration))
+        return result
+
+    def plan_pose(self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True) -> PlanResult:
+        fingers = 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)
+        result = self.planner.plan_to_pose(target, self.qpos(), straight=straight, fallback=fallback, fingers=fingers)
+        return self._record(label, result)
+
+    def plan_qpos(self, q_goal: np.ndarray, label: str) -> PlanResult:
+        fingers = 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)
+        return self._record(label, self.planner.plan_to_qpos(q_goal, self.qpos(), fingers=fingers))
+
+    def set_obstacles(self, exclude: list[tuple[np.ndarray, float]] = ()) -> int:
+        """Rebuild the planner's obstacle cloud from the last camera points (world),
+        removing the robot, the held object's box, the table, and ``exclude`` spheres."""
+        if not self.camera_points:
+            self.planner.clear_obstacle_points()
+            return 0
+        held_box = None
+        if self.held is not None:
+            held_box = self._held_box_in_tcp()
+        # the cameras' robot pixels were already removed by the self-filter (robot mask), so
+        # no coarse link-capsule filtering here: it would also erase objects near the hand
+        cloud = build_obstacle_cloud(
+            self.camera_points,
+            link_positions=None,
+            tcp_pose=self.tcp_pose() if held_box is not None else None,
+            held_box_in_tcp=held_box[0] if held_box is not None else None,
+            held_half_extents=held_box[1] + HELD_FILTER_MARGIN if held_box is not None else None,
+            exclude=list(exclude),
+        )
+        self.planner.set_obstacle_points(cloud)
+        return len(cloud)
+
+    def _held_box_in_tcp(self) -> tuple[np.ndarray, np.ndarray]:
+        """Pose (4x4, TCP frame) and half extents of the box standing in for the held object.
+
+        Containers: centred on the container keypoint, z along the container axis.
+        Utensils: x along the stir axis, centred between the stir and scoop keypoints
+        (or 4 cm toward the head), z along the world vertical at grasp time."""
+        acfs = self.held.acfs_in_tcp
+        up = np.linalg.inv(self.held.grasp_tcp_world)[:3, :3] @ np.array([0.0, 0.0, 1.0])
+        pose = np.eye(4)
+        if acfs.has("container"):
+            c = acfs.part("container")
+            z = c.axis
+            x = np.cross(up, z) if abs(np.dot(up, z)) < 0.9 else np.cross([1.0, 0, 0], z)
+            x /= np.linalg.norm(x)
+            pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
+            pose[:3, 3] = c.keypoint
+        else:
+            stir = next(iter(acfs.parts.values()))
+            x = stir.axis
+            z = up - np.dot(up, x) * x
+            z = z / np.linalg.norm(z) if np.linalg.norm(z) > 1e-6 else np.cross(x, [0, 1.0, 0])
+            pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
+            centre = np.mean([a.keypoint for a in acfs.parts.values()], axis=0) if len(acfs.parts) > 1 else stir.keypoint + 0.04 * x
+            pose[:3, 3] = centre
+        return pose, self.held.size / 2
+
+    # --- held object ---------------------------------------------------------------------------
+    def take_hold(self, object_id: str, acfs_world: ObjectACFs, table_z: float = 0.0) -> None:
+        """Remember the grasped object and attach its stand-in box to the planner.
+
+        The box takes the category's size prior; a container standing on the table is as
+        tall as twice its keypoint's height (the keypoint is its geometric centre)."""
+        tcp = self.tcp_pose()
+        size = np.asarray(CATEGORY_SIZE.get(acfs_world.category.value, (0.1, 0.1, 0.1)), dtype=np.float64)
+        if acfs_world.has("container"):
+            half_height = acfs_world.part("container").keypoint[2] - table_z
+            if 0.01 < half_height < size[2]:
+                size[2] = 2 * half_height - 0.01
+        self.held = HeldObject(object_id, acfs_world.transformed(np.linalg.inv(tcp), "tcp"), tcp, acfs_world, size)
+        pose, half = self._held_box_in_tcp()
+        self.planner.attach_box(2 * half, pose)
+        self.set_obstacles()
+
+    def release_hold(self) -> None:
+        self.held = None
+        self.planner.detach()
+
+    def held_acfs_world(self) -> ObjectACFs | None:
+        """The held object's ACFs now, from the gripper pose and the grasp-time transform."""
+        if self.held is None:
+            return None
+        return self.held.acfs_in_tcp.transformed(self.tcp_pose(), "world")
+
+
+__all__ = ["RobotSession", "HeldObject", "GRIPPER_OPEN", "GRIPPER_CLOSED"]

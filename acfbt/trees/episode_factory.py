@@ -1,0 +1,97 @@
+"""The real episode: a ManiSkill ACF task env, the robot session (planner, streaming),
+the configured estimator and a fresh world model, reset with the trial's seed.
+
+``EpisodePool`` keeps one env, planner and estimator per (task, perception) and resets
+them per trial, so batch evaluation does not rebuild the simulator every episode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from acfbt.errors import UserError
+from acfbt.skills.context import SkillContext
+from acfbt.skills.world_model import WorldModel
+from acfbt.trees.spec import PerceptionSpec, TaskSpec
+
+
+def _estimator(spec: PerceptionSpec, seed: int):
+    from acfbt.perception.estimators import make_estimator
+
+    options = dict(spec.options)
+    if spec.name == "oracle":
+        options.setdefault("seed", seed)
+    try:
+        return make_estimator(spec.name, **options)
+    except (ValueError, TypeError, FileNotFoundError) as exc:
+        raise UserError(f"perception {spec.name!r}: {exc}") from None
+
+
+class SimEpisode:
+    """One seeded episode of a task env (the ``Episode`` protocol)."""
+
+    def __init__(self, env, robot, estimator, seed: int, owns_env: bool) -> None:
+        self.env = env
+        self.u = env.unwrapped
+        self.robot = robot
+        self.seed = seed
+        self._owns_env = owns_env
+        env.reset(seed=seed)
+        robot.reset()
+        self.context = SkillContext(env=self.u, robot=robot, estimator=estimator, world=WorldModel(), seed=seed)
+
+    def sim_time(self) -> float:
+        return self.u.sim_time
+
+    def evaluate(self) -> tuple[bool, str]:
+        success, reason, _ = self.u.task_result()
+        return bool(success), reason
+
+    def metrics(self) -> dict:
+        return self.u.task_result()[2]
+
+    def idle_step(self) -> None:
+        self.robot.hold_step()
+
+    def frame(self) -> np.ndarray | None:
+        return self.u.render_human()
+
+    def close(self) -> None:
+        if self._owns_env:
+            self.env.close()
+
+
+def _build(task_spec: TaskSpec):
+    from acfbt.skills.robot import RobotSession
+    from acfbt.tasks.registry import make_env
+
+    try:
+        env = make_env(task_spec.id, **dict(task_spec.options))
+    except ValueError as exc:
+        raise UserError(f"task {task_spec.id}: {exc}") from None
+    return env, RobotSession(env)
+
+
+def make_episode(task_spec: TaskSpec, perception_spec: PerceptionSpec, seed: int) -> SimEpisode:
+    """A fresh env for one episode (closed with the episode)."""
+    env, robot = _build(task_spec)
+    return SimEpisode(env, robot, _estimator(perception_spec, seed), seed, owns_env=True)
+
+
+class EpisodePool:
+    """Reuses one env + robot session per task spec across episodes."""
+
+    def __init__(self) -> None:
+        self._cache: dict[str, tuple] = {}
+
+    def get(self, task_spec: TaskSpec, perception_spec: PerceptionSpec, seed: int) -> SimEpisode:
+        key = repr((task_spec.id, sorted(dict(task_spec.options).items())))
+        if key not in self._cache:
+            self._cache[key] = _build(task_spec)
+        env, robot = self._cache[key]
+        return SimEpisode(env, robot, _estimator(perception_spec, seed), seed, owns_env=False)
+
+    def close(self) -> None:
+        for env, _ in self._cache.values():
+            env.close()
+        self._cache.clear()

@@ -1,0 +1,66 @@
+"""``acfbt bench eval``: evaluation trials per minute with 1 and 2 local workers.
+
+Measured on a real library tree with the real episode factory (worker start-up and env
+builds included, as in a real run); skipped with a reason when either is missing.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from acfbt.errors import UserError
+from acfbt.trees.evaluation.runner import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN, evaluate
+from acfbt.trees.evaluation.suite import library_dir, plan_trials, tree_rows
+
+BENCH_TREE = "grasp_bottle.yaml"
+
+
+def bench_eval_workers(
+    trials: int = 6,
+    *,
+    tree: str | Path | None = None,
+    trial_fn: str = DEFAULT_TRIAL_FN,
+    provider_fn: str = DEFAULT_PROVIDER_FN,
+    workers: tuple[int, ...] = (1, 2),
+) -> dict[str, Any]:
+    """Trials per minute of ``trials`` trials with each worker count, and their ratio."""
+    path = Path(tree) if tree is not None else library_dir() / BENCH_TREE
+    if not path.is_file():
+        return {"skipped": f"no tree {path}"}
+    if tree is None and importlib.util.find_spec("acfbt.trees.episode_factory") is None:
+        return {"skipped": "no episode factory (acfbt.trees.episode_factory)"}
+    try:
+        rows = tree_rows([path], trials=trials)
+    except UserError as exc:
+        return {"skipped": f"{path}: {exc}"}
+    plan = plan_trials(rows, seed=0)
+    out: dict[str, Any] = {"tree": path.name, "trials": trials}
+    with tempfile.TemporaryDirectory(prefix="acfbt-bench-eval-") as tmp:
+        for k in workers:
+            start = time.perf_counter()
+            try:
+                records = evaluate(
+                    plan,
+                    workers=k,
+                    out=Path(tmp) / f"w{k}.jsonl",
+                    trial_fn=trial_fn,
+                    provider_fn=provider_fn,
+                )
+            except UserError as exc:
+                return {"skipped": str(exc)}
+            elapsed = time.perf_counter() - start
+            errors = [r for r in records if r.status == "ERROR"]
+            if len(errors) == len(records):
+                return {"skipped": f"every trial failed with an error: {errors[0].error}"}
+            out[f"trials_per_min_{k}w"] = 60.0 * len(records) / elapsed
+            out[f"wall_s_{k}w"] = elapsed
+            out[f"errors_{k}w"] = len(errors)
+            out[f"success_rate_{k}w"] = sum(r.task_success for r in records) / len(records)
+    if len(workers) >= 2:
+        a, b = workers[0], workers[-1]
+        out[f"ratio_{b}w_over_{a}w"] = out[f"trials_per_min_{b}w"] / out[f"trials_per_min_{a}w"]
+    return out

@@ -1,0 +1,144 @@
+"""The results file: one JSON object per finished trial (JSON Lines), appended and synced at
+once, so a crash loses nothing and ``--resume`` runs only what is missing.
+
+A torn last line (a crash mid-write) is ignored with a warning and its trial redone; any
+other malformed line is an error naming ``file:line``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import warnings
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from acfbt.errors import UserError
+
+
+@dataclass
+class TrialRecord:
+    """One finished trial.
+
+    ``status``: the tree's SUCCESS / FAILURE / TIMEOUT, or ERROR when the trial raised or
+    killed its worker (``error`` says what). ``reason``: the task evaluator's;
+    ``failure_reason``:
+    why the trial counts as failed (None on success), e.g. ``"root/grasp: no grasp found"``,
+    ``"evaluator: object dropped"``, ``"timeout: root/pour"``, ``"crash: worker died ..."``.
+    """
+
+    row: str
+    tree: str
+    seed: int
+    perception: str
+    status: str
+    task_success: bool
+    reason: str
+    failure_reason: str | None
+    sim_time: float
+    wall_time: float
+    ticks: int
+    error: str | None = None
+    video: str | None = None
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return (self.tree, self.perception, self.seed)
+
+    def to_json(self) -> dict[str, Any]:
+        out = asdict(self)
+        if out["video"] is None:
+            del out["video"]
+        return out
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> TrialRecord:
+        names = {f.name for f in fields(cls)}
+        missing = {"tree", "seed", "perception", "status", "task_success"} - set(data)
+        if missing:
+            raise ValueError(f"missing {', '.join(sorted(missing))}")
+        kwargs = {k: v for k, v in data.items() if k in names}
+        kwargs.setdefault("row", "")
+        kwargs.setdefault("reason", "")
+        kwargs.setdefault("failure_reason", None)
+        for k in ("sim_time", "wall_time"):
+            kwargs[k] = float(kwargs.get(k, 0.0))
+        kwargs["ticks"] = int(kwargs.get("ticks", 0))
+        kwargs["seed"] = int(kwargs["seed"])
+        kwargs["task_success"] = bool(kwargs["task_success"])
+        return cls(**kwargs)
+
+
+def read_results(path: str | Path) -> list[TrialRecord]:
+    """The records of a results file ([] when it does not exist)."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except OSError as exc:
+        raise UserError(f"{path}: cannot read results: {exc}") from None
+    lines = text.split("\n")
+    # the last element is "" when the file ends in a newline (a complete last record)
+    torn_possible = not text.endswith("\n")
+    records: list[TrialRecord] = []
+    last = max((i for i, line in enumerate(lines) if line.strip()), default=-1)
+    for i, line in enumerate(lines):
+        if not line.strip():
+            continue
+        try:
+            data = json.loads(line)
+            if not isinstance(data, dict):
+                raise ValueError("not a JSON object")
+            records.append(TrialRecord.from_json(data))
+        except (ValueError, TypeError) as exc:
+            if i == last and (torn_possible or isinstance(exc, json.JSONDecodeError)):
+                warnings.warn(
+                    f"{path}:{i + 1}: ignoring a truncated last line (an interrupted write); "
+                    "its trial will be run again",
+                    stacklevel=2,
+                )
+                continue
+            raise UserError(f"{path}:{i + 1}: malformed result line: {exc}") from None
+    return records
+
+
+class ResultsWriter:
+    """Appends records to a JSON Lines file, each flushed and fsynced before returning."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._repair_tail()
+        self._f = self.path.open("a", encoding="utf-8")
+
+    def _repair_tail(self) -> None:
+        """Drop a torn last line so the next record starts on a line of its own."""
+        if not self.path.exists():
+            return
+        with self.path.open("rb+") as f:
+            data = f.read()
+            if not data or data.endswith(b"\n"):
+                return
+            cut = data.rfind(b"\n") + 1
+            try:
+                json.loads(data[cut:])
+            except ValueError:
+                f.truncate(cut)  # torn: read_results ignored it, the trial is redone
+            else:
+                f.write(b"\n")  # a complete record missing its newline
+
+    def append(self, record: TrialRecord) -> None:
+        self._f.write(json.dumps(record.to_json()) + "\n")
+        self._f.flush()
+        os.fsync(self._f.fileno())
+
+    def close(self) -> None:
+        self._f.close()
+
+    def __enter__(self) -> ResultsWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -1,0 +1,80 @@
+import numpy as np
+import pytest
+
+from acfbt.perception import estimators
+from acfbt.perception.acfnet import CheckpointError
+from acfbt.perception.estimators import (
+    Estimator,
+    EstimatorRegistryError,
+    estimator_names,
+    make_estimator,
+    register_estimator,
+)
+from acfbt.perception.metrics import axis_angle_deg
+from acfbt.perception.synthetic import SyntheticSceneEnv
+
+
+@pytest.fixture
+def env():
+    e = SyntheticSceneEnv(num_objects=4, width=64, height=48)
+    e.reset(seed=3)
+    return e
+
+
+def test_builtins_are_registered_and_unknown_names_are_listed():
+    assert {"oracle", "acfnet"} <= set(estimator_names())
+    with pytest.raises(ValueError, match="known estimators: .*acfnet.*oracle"):
+        make_estimator("nope")
+
+
+def test_duplicate_names_name_both_sources():
+    class A:
+        def estimate(self, observation, env=None):
+            return []
+
+    class B(A):
+        pass
+
+    register_estimator("dup_test", source="pkg-a")(A)
+    try:
+        with pytest.raises(EstimatorRegistryError, match="pkg-a.*pkg-b"):
+            register_estimator("dup_test", source="pkg-b")(B)
+    finally:
+        estimators._REGISTRY.pop("dup_test", None)
+
+
+def test_oracle_without_noise_is_ground_truth(env):
+    est = make_estimator("oracle")
+    assert isinstance(est, Estimator)
+    out = est.estimate(env.observe(), env=env)
+    assert [o.object_id for o in out] == [o.object_id for o in env.ground_truth_acfs()]
+    with pytest.raises(ValueError, match="needs the env"):
+        est.estimate({})
+
+
+def _errors(est, env, calls=60):
+    truth = {(o.object_id, p): a for o in env.ground_truth_acfs() for p, a in o.parts.items()}
+    kp, ang = [], []
+    for _ in range(calls):
+        for o in est.estimate({}, env=env):
+            for p, a in o.parts.items():
+                t = truth[(o.object_id, p)]
+                kp.append(np.linalg.norm(a.keypoint - t.keypoint))
+                ang.append(axis_angle_deg(a.axis, t.axis))
+    return np.array(kp), np.array(ang)
+
+
+def test_oracle_noise_is_deterministic_and_has_the_requested_magnitude(env):
+    a = _errors(make_estimator("oracle", keypoint_noise_m=0.01, axis_noise_deg=5.0, seed=7), env)
+    b = _errors(make_estimator("oracle", keypoint_noise_m=0.01, axis_noise_deg=5.0, seed=7), env)
+    c = _errors(make_estimator("oracle", keypoint_noise_m=0.01, axis_noise_deg=5.0, seed=8), env)
+    assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+    assert not np.array_equal(a[0], c[0])
+    kp, ang = a
+    assert np.sqrt(np.mean(kp**2)) == pytest.approx(0.01, rel=0.1)
+    assert np.sqrt(np.mean(ang**2)) == pytest.approx(5.0, rel=0.1)
+
+
+def test_acfnet_missing_checkpoint_says_how_to_train(tmp_path):
+    with pytest.raises(CheckpointError, match="acfbt perception train"):
+        make_estimator("acfnet", checkpoint=tmp_path / "missing.pt")

@@ -1,0 +1,100 @@
+import numpy as np
+import pytest
+
+from acfbt.perception.acf import camera_to_world
+from acfbt.perception.dense import build_targets, prediction_from_targets, seed_grid
+from acfbt.perception.evaluate import evaluate_samples
+from acfbt.perception.fusion import fuse_objects
+from acfbt.perception.inference import decode_frame
+from acfbt.perception.sample import Sample, attach_seg_ids
+from acfbt.perception.synthetic import SyntheticSceneEnv
+
+
+def _scene(seed, categories=("mug", "bottle", "bowl", "spoon", "spatula", "hammer"), n=4):
+    env = SyntheticSceneEnv(num_objects=n, width=160, height=120, categories=categories)
+    env.reset(seed=seed)
+    return env
+
+
+def _perfect(frame, parts, variant="endpoints"):
+    grid = seed_grid(frame, (160, 120))
+    return decode_frame(
+        prediction_from_targets(build_targets(frame, parts, grid), variant),
+        grid,
+        frame.intrinsics,
+        frame.name,
+    )
+
+
+@pytest.mark.parametrize("variant", ["endpoints", "vector"])
+def test_perfect_predictions_recover_the_ground_truth_acfs(variant):
+    env = _scene(seed=2)
+    gt_world = {o.object_id: o for o in env.ground_truth_acfs()}
+    fused_in = []
+    for frame in env.observe().values():
+        parts = attach_seg_ids(env.ground_truth_parts(), frame)
+        visible = Sample(frame, parts).visible_parts(20)
+        dets, objects = _perfect(frame, parts, variant)
+        assert len(dets) == len(visible)
+        for p in visible:
+            d = min(
+                (d for d in dets if d.part == p.part),
+                key=lambda d: np.linalg.norm(d.keypoint - p.keypoint),
+            )
+            assert np.linalg.norm(d.keypoint - p.keypoint) < 1e-4
+            assert np.dot(d.axis, p.axis) > 1 - 1e-6
+            assert 0.5 < d.confidence <= 1.0
+        # grouping and categories: each detected object equals one GT object
+        for o in objects:
+            kp = next(iter(o.parts.values())).keypoint
+            match = [p for p in visible if np.linalg.norm(p.keypoint - kp) < 1e-4]
+            assert match and o.category.value == match[0].category
+            assert {p.part for p in visible if p.object_id == match[0].object_id} == set(o.parts)
+        fused_in += camera_to_world(objects, frame.cam2world)
+    fused = fuse_objects(fused_in)
+    assert len(fused) == len(gt_world)
+    for o in fused:
+        gt = min(
+            gt_world.values(),
+            key=lambda g: min(
+                np.linalg.norm(a.keypoint - g.parts[p].keypoint) if p in g.parts else 9
+                for p, a in o.parts.items()
+            ),
+        )
+        assert o.category == gt.category and set(o.parts) == set(gt.parts)
+        for p, a in o.parts.items():
+            assert np.linalg.norm(a.keypoint - gt.parts[p].keypoint) < 1e-4 and a.frame == "world"
+
+
+def test_paf_links_the_right_handle_to_each_mug():
+    env = _scene(seed=5, categories=("mug",), n=3)
+    for frame in env.observe().values():
+        parts = attach_seg_ids(env.ground_truth_parts(), frame)
+        _, objects = _perfect(frame, parts)
+        by_kp = {tuple(np.round(p.keypoint, 4)): p.object_id for p in parts}
+        for o in objects:
+            ids = {by_kp[tuple(np.round(a.keypoint, 4))] for a in o.parts.values()}
+            assert len(ids) == 1
+
+
+def test_evaluation_of_perfect_predictions_scores_one():
+    samples = []
+    for seed in (0, 1):
+        env = _scene(seed)
+        for frame in env.observe().values():
+            samples.append(
+                Sample(
+                    frame,
+                    attach_seg_ids(env.ground_truth_parts(), frame),
+                    {"clutter": "uncluttered"},
+                )
+            )
+    report, _ = evaluate_samples(
+        samples,
+        lambda f: _perfect(f, next(s.parts for s in samples if s.frame is f)),
+        min_gt_pixels=20,
+    )
+    assert report["images"] == 4
+    for k, v in report["map"]["mean"].items():
+        assert v == pytest.approx(1.0), k
+    assert report["detection_ap"]["mug_cluttered"] is None

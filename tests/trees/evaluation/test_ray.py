@@ -1,0 +1,29 @@
+"""The Ray backend gives the same records as the local one for the same seeds."""
+
+from __future__ import annotations
+
+import pytest
+
+from acfbt.trees.evaluation.runner import evaluate
+from acfbt.trees.evaluation.suite import plan_trials, tree_rows
+
+from .trialfns import PROVIDER_FN, TRIAL_FN
+
+ray = pytest.importorskip("ray")
+
+
+def _comparable(records):
+    return sorted(
+        (r.row, r.seed, r.status, r.task_success, r.reason, r.failure_reason, r.sim_time, r.ticks)
+        for r in records
+    )
+
+
+def test_ray_matches_local(fixtures, calls):
+    rows = tree_rows([fixtures / "scoping.yaml", fixtures / "retry.yaml"], trials=3)
+    plan = plan_trials(rows, seed=2)
+    fakes = {"trial_fn": TRIAL_FN, "provider_fn": PROVIDER_FN}
+    local = evaluate(plan, workers=2, backend="local", **fakes)
+    remote = evaluate(plan, workers=2, backend="ray", **fakes)
+    assert len(remote) == len(plan)
+    assert _comparable(remote) == _comparable(local)

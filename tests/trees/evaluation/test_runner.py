@@ -1,0 +1,86 @@
+"""The runner with local worker processes: crashes are recorded, resume redoes nothing,
+workers keep their env, failure reasons name the failed node."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+
+from acfbt.errors import UserError
+from acfbt.trees.evaluation.results import read_results
+from acfbt.trees.evaluation.runner import evaluate
+from acfbt.trees.evaluation.suite import plan_trials, tree_rows
+
+from ..helpers import write
+from .trialfns import PROVIDER_FN, TRIAL_FN, invocations, workers_and_providers
+
+FAKES = {"trial_fn": TRIAL_FN, "provider_fn": PROVIDER_FN}
+
+FAILING = """\
+name: failing
+task: Fake-v1
+tree:
+  sequence:
+    - detect: {}
+    - fail: {times: 5}
+"""
+
+
+def test_crashes_are_recorded_and_resume_redoes_nothing(tmp_path, calls, fixtures, monkeypatch):
+    monkeypatch.setenv("ACFBT_EVAL_CRASH", "exit:2,kill:4")
+    rows = tree_rows([fixtures / "scoping.yaml"], trials=7)
+    plan = plan_trials(rows, seed=0)
+    out = tmp_path / "results.jsonl"
+    records = evaluate(plan, workers=2, out=out, **FAKES)
+
+    assert [r.seed for r in records] == list(range(7))
+    by_seed = {r.seed: r for r in records}
+    assert by_seed[2].status == "ERROR" and "seed 2" in by_seed[2].error
+    assert by_seed[2].failure_reason == "crash: worker died (exit code 1)"
+    assert by_seed[4].status == "ERROR" and "seed 4" in by_seed[4].error
+    assert by_seed[4].failure_reason == "crash: worker died (killed by signal 9 (SIGKILL))"
+    for s in (0, 1, 3, 5, 6):
+        assert by_seed[s].status == "SUCCESS"
+        assert by_seed[s].task_success is (s % 3 != 0)
+    assert by_seed[0].failure_reason == "evaluator: fake verdict"
+    assert invocations(calls) == [("scoping", s) for s in range(7)]  # each exactly once
+    assert sorted(r.seed for r in read_results(out)) == list(range(7))
+    # each worker process built its provider (env) once and kept it
+    pids = Counter(pid for pid, _ in workers_and_providers(calls))
+    assert all(n == 1 for n in pids.values())
+
+    monkeypatch.delenv("ACFBT_EVAL_CRASH")
+    again = evaluate(plan, workers=2, out=out, resume=True, **FAKES)
+    assert again == records  # the same records, read back
+    assert len(invocations(calls)) == 7  # nothing redone
+    assert len(out.read_text().splitlines()) == 7
+
+    more = plan_trials(tree_rows([fixtures / "scoping.yaml"], trials=9), seed=0)
+    evaluate(more, workers=1, out=out, resume=True, **FAKES)
+    assert invocations(calls) == sorted(
+        [("scoping", s) for s in range(7)] + [("scoping", 7), ("scoping", 8)]
+    )
+
+
+def test_existing_results_need_resume(tmp_path, fixtures):
+    out = tmp_path / "results.jsonl"
+    out.write_text("\n")
+    plan = plan_trials(tree_rows([fixtures / "scoping.yaml"], trials=1))
+    with pytest.raises(UserError, match="pass --resume to continue it or --out another file"):
+        evaluate(plan, out=out, **FAKES)
+    with pytest.raises(UserError, match="unknown backend 'slurm'"):
+        evaluate(plan, backend="slurm", **FAKES)
+    with pytest.raises(UserError, match="cannot import"):
+        evaluate(plan, trial_fn="no.such.module:fn")
+
+
+def test_failure_reasons(tmp_path, calls, fixtures):
+    failing = write(tmp_path, FAILING, "failing.yaml")
+    rows = tree_rows([failing, fixtures / "timeout.yaml"], trials=1)
+    plan = plan_trials(rows, seed=3, max_sim_time=0.3)  # seed 3: the fake evaluator says no
+    got = {r.row: r for r in evaluate(plan, workers=1, **FAKES)}
+    assert got["failing"].status == "FAILURE"
+    assert got["failing"].failure_reason == "failing/fail: failed run 1"
+    assert got["timeout_demo"].status == "TIMEOUT"
+    assert got["timeout_demo"].failure_reason.startswith("timeout: timeout_demo/")
