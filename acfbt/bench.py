@@ -17,16 +17,39 @@ from rich.table import Table
 from acfbt.errors import UserError
 
 BENCHMARKS: dict[str, tuple[str, str]] = {
-    "sim": ("acfbt.tasks.bench:bench_sim", "physics steps/s with 0 and 100 particles, render ms, cluttered reset ms"),
-    "tree": ("acfbt.trees.bench:bench_tree_overhead", "tree machinery overhead per tick vs a hand-built py_trees tree"),
-    "validate": ("acfbt.trees.bench:bench_validate_library", "validation time of the whole tree library"),
-    "planning": ("acfbt.skills.motion.bench:bench_planning", "planning and toppra milliseconds per motion"),
-    "perception": ("acfbt.perception.bench:bench_perception", "ACF network inference milliseconds per frame"),
-    "episode": ("acfbt.trees.bench:bench_episodes", "simulated and wall seconds per episode of each paper task"),
-    "eval": ("acfbt.trees.evaluation.bench:bench_eval_workers", "evaluation trials per minute with 1 and 2 workers"),
+    "sim": (
+        "acfbt.tasks.bench:bench_sim",
+        "physics steps/s with 0 and 100 particles, render ms, cluttered reset ms",
+    ),
+    "tree": (
+        "acfbt.trees.bench:bench_tree_overhead",
+        "tree machinery overhead per tick vs a hand-built py_trees tree",
+    ),
+    "validate": (
+        "acfbt.trees.bench:bench_validate_library",
+        "validation time of the whole tree library",
+    ),
+    "planning": (
+        "acfbt.skills.motion.bench:bench_planning",
+        "planning and toppra milliseconds per motion",
+    ),
+    "perception": (
+        "acfbt.perception.bench:bench_perception",
+        "ACF network inference milliseconds per frame",
+    ),
+    "episode": (
+        "acfbt.trees.bench:bench_episodes",
+        "simulated and wall seconds per episode of each paper task",
+    ),
+    "eval": (
+        "acfbt.trees.evaluation.bench:bench_eval_workers",
+        "evaluation trials per minute with 1 and 2 workers",
+    ),
 }
 
-bench_app = typer.Typer(help="Run benchmarks and print measured figures.", invoke_without_command=True)
+bench_app = typer.Typer(
+    help="Run benchmarks and print measured figures.", invoke_without_command=True
+)
 
 
 def run_benchmark(name: str) -> dict:
@@ -46,7 +69,9 @@ def run_benchmark(name: str) -> dict:
 
 @bench_app.callback()
 def bench(
-    names: list[str] = typer.Argument(None, help=f"benchmarks to run (default all): {', '.join(BENCHMARKS)}"),
+    names: list[str] = typer.Argument(
+        None, help=f"benchmarks to run (default all): {', '.join(BENCHMARKS)}"
+    ),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object"),
 ) -> None:
     """Run the named benchmarks (all by default) and print their measured figures."""
@@ -54,7 +79,10 @@ def bench(
     for n in selected:
         if n not in BENCHMARKS:
             raise UserError(f"unknown benchmark {n!r}; known: {', '.join(BENCHMARKS)}")
-    results = {"machine": f"{platform.node()} {platform.processor() or platform.machine()}", "date": time.strftime("%Y-%m-%d")}
+    results = {
+        "machine": f"{platform.node()} {platform.processor() or platform.machine()}",
+        "date": time.strftime("%Y-%m-%d"),
+    }
     console = Console(stderr=as_json)
     for n in selected:
         console.print(f"[bold]bench {n}[/bold]: {BENCHMARKS[n][1]}")

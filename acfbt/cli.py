@@ -11,7 +11,11 @@ from rich.table import Table
 
 from acfbt.errors import UserError
 
-app = typer.Typer(help="acfbt: affordance coordinate frames and behaviour trees for manipulation.", no_args_is_help=True, add_completion=False)
+app = typer.Typer(
+    help="acfbt: affordance coordinate frames and behaviour trees for manipulation.",
+    no_args_is_help=True,
+    add_completion=False,
+)
 console = Console()
 
 
@@ -35,7 +39,12 @@ def _register_subcommands() -> None:
     from acfbt.bench import bench_app
 
     app.add_typer(bench_app, name="bench")
-    for module in ("acfbt.trees.cli", "acfbt.trees.evaluation.cli", "acfbt.perception.cli", "acfbt.skills.cli"):
+    for module in (
+        "acfbt.trees.cli",
+        "acfbt.trees.evaluation.cli",
+        "acfbt.perception.cli",
+        "acfbt.skills.cli",
+    ):
         try:
             mod = __import__(module, fromlist=["register"])
         except ModuleNotFoundError as exc:

@@ -113,10 +113,14 @@ class ObjectACFs:
         parts = {parse_part(k): v for k, v in self.parts.items()}
         for key, acf in parts.items():
             if acf.part != key:
-                raise ValueError(f"object {self.object_id}: part {key.value} holds an ACF of {acf.part.value}")
+                raise ValueError(
+                    f"object {self.object_id}: part {key.value} holds an ACF of {acf.part.value}"
+                )
         frames = {a.frame for a in parts.values()}
         if len(frames) > 1:
-            raise ValueError(f"object {self.object_id}: parts are in different frames {sorted(frames)}")
+            raise ValueError(
+                f"object {self.object_id}: parts are in different frames {sorted(frames)}"
+            )
         object.__setattr__(self, "parts", parts)
 
     @property
@@ -128,14 +132,18 @@ class ObjectACFs:
         key = parse_part(part)
         if key not in self.parts:
             have = ", ".join(p.value for p in self.parts) or "none"
-            raise KeyError(f"object {self.object_id} ({self.category.value}) has no {key.value} part; it has: {have}")
+            raise KeyError(
+                f"object {self.object_id} ({self.category.value}) has no {key.value} part; it has: {have}"
+            )
         return self.parts[key]
 
     def has(self, part: PartClass | str) -> bool:
         return parse_part(part) in self.parts
 
     def transformed(self, transform, frame: str) -> ObjectACFs:
-        return replace(self, parts={k: a.transformed(transform, frame) for k, a in self.parts.items()})
+        return replace(
+            self, parts={k: a.transformed(transform, frame) for k, a in self.parts.items()}
+        )
 
     def to_dict(self) -> dict:
         return {

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from acfbt.perception.acf import ObjectACFs
-from acfbt.skills.motion.collision import build_obstacle_cloud
+from acfbt.skills.motion.collision import build_obstacle_cloud, remove_held_object_points
 from acfbt.skills.motion.planner import MotionPlanner, PlanResult
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
 
@@ -122,12 +122,20 @@ class RobotSession:
     # --- planning ----------------------------------------------------------------------------
     def _record(self, label: str, result: PlanResult) -> PlanResult:
         duration = result.trajectory.duration if result.trajectory is not None else 0.0
-        self.motions.append(MotionRecord(label, result.method, result.status, result.planning_ms, result.toppra_ms, duration))
+        self.motions.append(
+            MotionRecord(
+                label, result.method, result.status, result.planning_ms, result.toppra_ms, duration
+            )
+        )
         return result
 
-    def plan_pose(self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True) -> PlanResult:
+    def plan_pose(
+        self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True
+    ) -> PlanResult:
         fingers = 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)
-        result = self.planner.plan_to_pose(target, self.qpos(), straight=straight, fallback=fallback, fingers=fingers)
+        result = self.planner.plan_to_pose(
+            target, self.qpos(), straight=straight, fallback=fallback, fingers=fingers
+        )
         return self._record(label, result)
 
     def plan_qpos(self, q_goal: np.ndarray, label: str) -> PlanResult:
@@ -178,8 +186,13 @@ class RobotSession:
             z = up - np.dot(up, x) * x
             z = z / np.linalg.norm(z) if np.linalg.norm(z) > 1e-6 else np.cross(x, [0, 1.0, 0])
             pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
-            centre = np.mean([a.keypoint for a in acfs.parts.values()], axis=0) if len(acfs.parts) > 1 else stir.keypoint + 0.04 * x
-            pose[:3, 3] = centre
+            # the head ends a little beyond the scoop keypoint; the rest of the length is handle
+            head = (
+                acfs.part("scoop").keypoint + 0.025 * x
+                if acfs.has("scoop")
+                else stir.keypoint + 0.08 * x
+            )
+            pose[:3, 3] = head - 0.5 * self.held.size[0] * x
         return pose, self.held.size / 2
 
     # --- held object ---------------------------------------------------------------------------
@@ -189,14 +202,25 @@ class RobotSession:
         The box takes the category's size prior; a container standing on the table is as
         tall as twice its keypoint's height (the keypoint is its geometric centre)."""
         tcp = self.tcp_pose()
-        size = np.asarray(CATEGORY_SIZE.get(acfs_world.category.value, (0.1, 0.1, 0.1)), dtype=np.float64)
+        size = np.asarray(
+            CATEGORY_SIZE.get(acfs_world.category.value, (0.1, 0.1, 0.1)), dtype=np.float64
+        )
         if acfs_world.has("container"):
             half_height = acfs_world.part("container").keypoint[2] - table_z
             if 0.01 < half_height < size[2]:
                 size[2] = 2 * half_height - 0.01
-        self.held = HeldObject(object_id, acfs_world.transformed(np.linalg.inv(tcp), "tcp"), tcp, acfs_world, size)
+        self.held = HeldObject(
+            object_id, acfs_world.transformed(np.linalg.inv(tcp), "tcp"), tcp, acfs_world, size
+        )
         pose, half = self._held_box_in_tcp()
         self.planner.attach_box(2 * half, pose)
+        # the object's points seen where it stood are gone with it
+        self.camera_points = [
+            remove_held_object_points(
+                p, tcp_pose=tcp, box_in_tcp=pose, half_extents=half + HELD_FILTER_MARGIN
+            )
+            for p in self.camera_points
+        ]
         self.set_obstacles()
 
     def release_hold(self) -> None:

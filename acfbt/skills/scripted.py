@@ -78,7 +78,9 @@ class ScriptedSkill(Skill):
         except (KeyError, ValueError) as exc:  # unresolved references, bad frames
             self._phases = []
             self._failed = str(exc).strip("'\"")
-        self.feedback_message = self._phases[0].label if self._phases else (self._failed or "nothing to do")
+        self.feedback_message = (
+            self._phases[0].label if self._phases else (self._failed or "nothing to do")
+        )
 
     def _fail_phase(self, phase: Phase, message: str) -> str | None:
         replacement = self.recover(phase, message)
@@ -134,11 +136,21 @@ class ScriptedSkill(Skill):
             self._stream = None
 
 
-def planned(robot, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True, gripper: float | None = None):
+def planned(
+    robot,
+    target: np.ndarray,
+    label: str,
+    *,
+    straight: bool = False,
+    fallback: bool = True,
+    gripper: float | None = None,
+):
     """A phase start function: plan to a TCP pose; SkillFailure with the planner's reason."""
 
     def start():
-        result = robot.plan_pose(target() if callable(target) else target, label, straight=straight, fallback=fallback)
+        result = robot.plan_pose(
+            target() if callable(target) else target, label, straight=straight, fallback=fallback
+        )
         if not result.success:
             raise SkillFailure(f"planner found no path to {label}: {result.status}")
         return robot.stream(result, gripper)

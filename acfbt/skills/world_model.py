@@ -49,7 +49,9 @@ class WorldModel:
     def get(self, ref: ObjectRef | str) -> ObjectACFs:
         key = ref.object_id if isinstance(ref, ObjectRef) else str(ref)
         if key not in self._objects:
-            raise KeyError(f"object {key} is not in the world model (known: {', '.join(self._objects) or 'none'})")
+            raise KeyError(
+                f"object {key} is not in the world model (known: {', '.join(self._objects) or 'none'})"
+            )
         return self._objects[key]
 
     def ref(self, object_id: str) -> ObjectRef:

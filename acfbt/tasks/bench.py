@@ -28,7 +28,9 @@ def bench_sim(steps: int = 100, frames: int = 10, resets: int = 5, seed: int = 0
     env.reset(seed=seed)
     sps0 = _steps_per_second(env, steps)
     out["control_steps_per_s_0_particles"] = sps0
-    out["physics_steps_per_s_0_particles"] = sps0 * env.unwrapped.sim_freq / env.unwrapped.control_freq
+    out["physics_steps_per_s_0_particles"] = (
+        sps0 * env.unwrapped.sim_freq / env.unwrapped.control_freq
+    )
     u = env.unwrapped
     u.observe()  # the first picture compiles shaders
     start = time.perf_counter()
@@ -47,7 +49,9 @@ def bench_sim(steps: int = 100, frames: int = 10, resets: int = 5, seed: int = 0
     env.reset(seed=seed)
     sps100 = _steps_per_second(env, steps)
     out["control_steps_per_s_100_particles"] = sps100
-    out["physics_steps_per_s_100_particles"] = sps100 * env.unwrapped.sim_freq / env.unwrapped.control_freq
+    out["physics_steps_per_s_100_particles"] = (
+        sps100 * env.unwrapped.sim_freq / env.unwrapped.control_freq
+    )
     out["particle_slowdown_ratio"] = sps0 / sps100
     env.close()
 

@@ -33,9 +33,15 @@ class CameraRig:
         configs = []
         for i, (name, eye) in enumerate(zip(RGBD_CAMERAS, (self.left_eye, self.right_eye))):
             pose = sapien_utils.look_at(eye=np.asarray(eye) + jitter[i], target=self.target)
-            configs.append(CameraConfig(name, pose, self.width, self.height, self.fov, 0.05, 3.0, shader_pack="default"))
+            configs.append(
+                CameraConfig(
+                    name, pose, self.width, self.height, self.fov, 0.05, 3.0, shader_pack="default"
+                )
+            )
         return configs
 
     def human_config(self) -> CameraConfig:
         pose = sapien_utils.look_at(eye=self.human_eye, target=(-0.05, 0.0, 0.10))
-        return CameraConfig(HUMAN_CAMERA, pose, self.human_size[0], self.human_size[1], np.deg2rad(60), 0.05, 5.0)
+        return CameraConfig(
+            HUMAN_CAMERA, pose, self.human_size[0], self.human_size[1], np.deg2rad(60), 0.05, 5.0
+        )

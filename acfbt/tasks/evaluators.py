@@ -43,17 +43,43 @@ class GraspTracker:
             self.held_since = None
 
     def result(self, name: str) -> tuple[bool, str, dict]:
-        metrics = {"max_lift_m": round(self.max_lift, 4), "longest_hold_s": round(self.longest_hold, 3)}
+        metrics = {
+            "max_lift_m": round(self.max_lift, 4),
+            "longest_hold_s": round(self.longest_hold, 3),
+        }
         if self.succeeded:
-            return True, f"{name} lifted {self.max_lift:.3f} m and held {HOLD_SECONDS:.1f} s", metrics
+            return (
+                True,
+                f"{name} lifted {self.max_lift:.3f} m and held {HOLD_SECONDS:.1f} s",
+                metrics,
+            )
         if self.dropped:
-            return False, f"{name} was dropped after {self.longest_hold:.2f} s (lifted {self.max_lift:.3f} m)", metrics
+            return (
+                False,
+                f"{name} was dropped after {self.longest_hold:.2f} s (lifted {self.max_lift:.3f} m)",
+                metrics,
+            )
         if self.max_lift < LIFT_HEIGHT:
-            return False, f"{name} not lifted {LIFT_HEIGHT:.2f} m (max lift {self.max_lift:.3f} m)", metrics
-        return False, f"{name} lifted but held only {self.longest_hold:.2f} s of {HOLD_SECONDS:.1f} s", metrics
+            return (
+                False,
+                f"{name} not lifted {LIFT_HEIGHT:.2f} m (max lift {self.max_lift:.3f} m)",
+                metrics,
+            )
+        return (
+            False,
+            f"{name} lifted but held only {self.longest_hold:.2f} s of {HOLD_SECONDS:.1f} s",
+            metrics,
+        )
 
 
-def pour_result(source: str, receiver: str, initial: int, in_source: int, in_receiver: int, initial_in_receiver: int = 0) -> tuple[bool, str, dict]:
+def pour_result(
+    source: str,
+    receiver: str,
+    initial: int,
+    in_source: int,
+    in_receiver: int,
+    initial_in_receiver: int = 0,
+) -> tuple[bool, str, dict]:
     """Pour success: particles received / particles lost by the pourer > 0.7 (paper), with at
     least 30 % of the pourer's liquid poured (an untouched pourer is no pour)."""
     lost = initial - in_source
@@ -63,8 +89,16 @@ def pour_result(source: str, receiver: str, initial: int, in_source: int, in_rec
     if lost < POUR_MIN_FRACTION * initial:
         return False, f"{source} poured only {lost} of {initial} particles", metrics
     if ratio <= POUR_RATIO:
-        return False, f"{receiver} received {received} of {lost} particles poured from {source} (ratio {ratio:.2f} <= {POUR_RATIO})", metrics
-    return True, f"{receiver} received {received} of {lost} particles poured from {source} (ratio {ratio:.2f})", metrics
+        return (
+            False,
+            f"{receiver} received {received} of {lost} particles poured from {source} (ratio {ratio:.2f} <= {POUR_RATIO})",
+            metrics,
+        )
+    return (
+        True,
+        f"{receiver} received {received} of {lost} particles poured from {source} (ratio {ratio:.2f})",
+        metrics,
+    )
 
 
 @dataclass
@@ -77,7 +111,9 @@ class StirTracker:
     last_inside: np.ndarray | None = field(default=None)
 
     def update(self, scoop: np.ndarray, container_keypoint: np.ndarray, inside: bool) -> None:
-        self.min_distance = min(self.min_distance, float(np.linalg.norm(scoop - container_keypoint)))
+        self.min_distance = min(
+            self.min_distance, float(np.linalg.norm(scoop - container_keypoint))
+        )
         if inside:
             if self.last_inside is not None:
                 self.travel_inside += float(np.linalg.norm(scoop - self.last_inside))
@@ -86,10 +122,25 @@ class StirTracker:
             self.last_inside = None
 
     def result(self, spoon: str, receiver: str) -> tuple[bool, str, dict]:
-        metrics = {"min_distance_m": round(self.min_distance, 4), "travel_inside_m": round(self.travel_inside, 4)}
+        metrics = {
+            "min_distance_m": round(self.min_distance, 4),
+            "travel_inside_m": round(self.travel_inside, 4),
+        }
         if self.min_distance >= STIR_DISTANCE:
             d = "never" if not np.isfinite(self.min_distance) else f"{self.min_distance:.3f} m"
-            return False, f"{spoon}'s scoop came no closer than {d} to {receiver}'s keypoint (need < {STIR_DISTANCE} m)", metrics
+            return (
+                False,
+                f"{spoon}'s scoop came no closer than {d} to {receiver}'s keypoint (need < {STIR_DISTANCE} m)",
+                metrics,
+            )
         if self.travel_inside < STIR_MIN_TRAVEL:
-            return False, f"{spoon} stirred only {self.travel_inside:.3f} m inside {receiver} (need {STIR_MIN_TRAVEL} m)", metrics
-        return True, f"{spoon} reached {self.min_distance:.3f} m from {receiver}'s keypoint and stirred {self.travel_inside:.3f} m", metrics
+            return (
+                False,
+                f"{spoon} stirred only {self.travel_inside:.3f} m inside {receiver} (need {STIR_MIN_TRAVEL} m)",
+                metrics,
+            )
+        return (
+            True,
+            f"{spoon} reached {self.min_distance:.3f} m from {receiver}'s keypoint and stirred {self.travel_inside:.3f} m",
+            metrics,
+        )

@@ -98,7 +98,10 @@ def place_footprints(
         )
     centres = np.full((len(footprints), 2), np.nan)
     placed: list[np.ndarray] = []
-    order = sorted(range(len(footprints)), key=lambda i: (i not in regions, -footprints[i].half[0] * footprints[i].half[1]))
+    order = sorted(
+        range(len(footprints)),
+        key=lambda i: (i not in regions, -footprints[i].half[0] * footprints[i].half[1]),
+    )
     for i in order:
         ws = regions.get(i, spec.workspace)
         for _ in range(tries):
@@ -117,6 +120,10 @@ def place_footprints(
     return centres
 
 
-def footprints_overlap(fp_a: Footprint, xy_a, yaw_a, fp_b: Footprint, xy_b, yaw_b, pad: float = 0.0) -> bool:
+def footprints_overlap(
+    fp_a: Footprint, xy_a, yaw_a, fp_b: Footprint, xy_b, yaw_b, pad: float = 0.0
+) -> bool:
     """Whether two placed footprints overlap (for tests and checks)."""
-    return _overlap(_corners(fp_a, np.asarray(xy_a), yaw_a, pad), _corners(fp_b, np.asarray(xy_b), yaw_b, pad))
+    return _overlap(
+        _corners(fp_a, np.asarray(xy_a), yaw_a, pad), _corners(fp_b, np.asarray(xy_b), yaw_b, pad)
+    )

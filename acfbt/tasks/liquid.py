@@ -42,19 +42,25 @@ def build_particles(scene, spec: LiquidSpec, name: str):
     return actors
 
 
-def fill_positions(cavity: Cavity, count: int, radius: float, rng: np.random.Generator) -> np.ndarray:
+def fill_positions(
+    cavity: Cavity, count: int, radius: float, rng: np.random.Generator
+) -> np.ndarray:
     """Object-frame sphere centres stacked in layers inside ``cavity`` (jittered grid)."""
     pitch = 2.0 * radius * 1.08
     r_max = cavity.radius_bottom - radius - 0.002
     grid = np.arange(-r_max, r_max + 1e-9, pitch)
     layer = np.array([(x, y) for x in grid for y in grid if np.hypot(x, y) <= r_max])
     if len(layer) == 0:
-        raise ValueError(f"container cavity of radius {cavity.radius_bottom:.3f} m is too small for particles")
+        raise ValueError(
+            f"container cavity of radius {cavity.radius_bottom:.3f} m is too small for particles"
+        )
     points = []
     z = cavity.floor_z + radius + 0.001
     while len(points) < count:
         if z > cavity.rim_z - radius:
-            raise ValueError(f"{count} particles of radius {radius} m do not fit in the container cavity")
+            raise ValueError(
+                f"{count} particles of radius {radius} m do not fit in the container cavity"
+            )
         for xy in layer:
             if len(points) == count:
                 break
@@ -64,13 +70,17 @@ def fill_positions(cavity: Cavity, count: int, radius: float, rng: np.random.Gen
     return np.asarray(points)
 
 
-def inside_mask(points_world: np.ndarray, object_pose: np.ndarray, cavity: Cavity, margin: float = 0.0) -> np.ndarray:
+def inside_mask(
+    points_world: np.ndarray, object_pose: np.ndarray, cavity: Cavity, margin: float = 0.0
+) -> np.ndarray:
     """Which world points lie inside a container's cavity (the container at ``object_pose``)."""
     world2obj = np.linalg.inv(object_pose)
     local = points_world @ world2obj[:3, :3].T + world2obj[:3, 3]
     return cavity.contains(local, margin=margin)
 
 
-def spilled_mask(points_world: np.ndarray, inside_any: np.ndarray, table_z: float = 0.0) -> np.ndarray:
+def spilled_mask(
+    points_world: np.ndarray, inside_any: np.ndarray, table_z: float = 0.0
+) -> np.ndarray:
     """Particles resting low on the table and inside no container."""
     return (points_world[:, 2] < table_z + 0.03) & ~inside_any

@@ -38,7 +38,9 @@ class SimEpisode:
         self._owns_env = owns_env
         env.reset(seed=seed)
         robot.reset()
-        self.context = SkillContext(env=self.u, robot=robot, estimator=estimator, world=WorldModel(), seed=seed)
+        self.context = SkillContext(
+            env=self.u, robot=robot, estimator=estimator, world=WorldModel(), seed=seed
+        )
 
     def sim_time(self) -> float:
         return self.u.sim_time

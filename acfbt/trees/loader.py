@@ -514,6 +514,12 @@ class _Validator:
             params = entry.cls.Params.model_validate(raw)
         except ValidationError as exc:
             self._pydantic_errors(entry, key_node, value, fields, exc, ctx)
+            # what it would write still counts, so one bad parameter is not reported twice
+            for name in entry.cls.output_fields:
+                info = entry.cls.Params.model_fields.get(name)
+                written = raw.get(info.alias or name) if info is not None else None
+                if isinstance(written, str) and KEY_PATTERN.match(written):
+                    ctx.writes.add(written)
             return None
         except Exception as exc:  # a plugin's validator raising something else
             self.errors.append(key_node.error(f"skill {entry.name!r}: invalid parameters: {exc}"))

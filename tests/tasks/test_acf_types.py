@@ -2,7 +2,14 @@ import numpy as np
 import pytest
 
 from acfbt.perception.acf import ACF, ObjectACFs, camera_to_world, check_transform, world_to_camera
-from acfbt.perception.vocabulary import OBJECT_PARTS, PART_ACTIONS, Action, Category, PartClass, category_from_parts
+from acfbt.perception.vocabulary import (
+    OBJECT_PARTS,
+    PART_ACTIONS,
+    Action,
+    Category,
+    PartClass,
+    category_from_parts,
+)
 
 
 def test_tables_follow_the_paper():
@@ -21,7 +28,10 @@ def test_tables_follow_the_paper():
         ({"part": "handle", "keypoint": [0, np.nan, 0], "axis": [0, 0, 1]}, "must be finite"),
         ({"part": "handle", "keypoint": [0, 0], "axis": [0, 0, 1]}, "must be a 3-vector"),
         ({"part": "handle", "keypoint": [0, 0, 0], "axis": [0, 0, 2]}, "unit vector"),
-        ({"part": "handle", "keypoint": [0, 0, 0], "axis": [0, 0, 1], "confidence": 1.5}, "confidence"),
+        (
+            {"part": "handle", "keypoint": [0, 0, 0], "axis": [0, 0, 1], "confidence": 1.5},
+            "confidence",
+        ),
     ],
 )
 def test_acf_validates_on_construction(kwargs, message):

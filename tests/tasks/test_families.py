@@ -9,7 +9,9 @@ from acfbt.tasks.objects import FAMILIES
 def _instances(category):
     family = FAMILIES[category]
     rng = np.random.default_rng(3)
-    return [family.build(family.sample(rng, split)) for split in ("train", "novel") for _ in range(5)]
+    return [
+        family.build(family.sample(rng, split)) for split in ("train", "novel") for _ in range(5)
+    ]
 
 
 @pytest.mark.parametrize("category", ["bottle", "bowl", "mug"])

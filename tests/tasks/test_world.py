@@ -6,9 +6,15 @@ import sapien
 
 from acfbt.errors import UserError
 from acfbt.tasks.evaluators import GraspTracker, pour_result
-from acfbt.tasks.layout import Footprint, Workspace, PlacementError, footprints_overlap, place_footprints
-from acfbt.tasks.registry import make_env, task_ids, task_summaries
+from acfbt.tasks.layout import (
+    Footprint,
+    PlacementError,
+    Workspace,
+    footprints_overlap,
+    place_footprints,
+)
 from acfbt.tasks.objects import FAMILIES
+from acfbt.tasks.registry import make_env, task_ids, task_summaries
 
 
 def _hold_still(env, steps):
@@ -34,7 +40,9 @@ def test_every_family_comes_to_rest_upright(env_cache, split):
         for obj in u.plan.objects:
             now = u.object_pose(obj.name)
             assert _tilt_deg(now) < 3.0, f"{obj.category} tipped over ({_tilt_deg(now):.1f} deg)"
-            assert np.linalg.norm(now[:3, 3] - start[obj.name][:3, 3]) < 0.01, f"{obj.category} slid"
+            assert np.linalg.norm(now[:3, 3] - start[obj.name][:3, 3]) < 0.01, (
+                f"{obj.category} slid"
+            )
 
 
 def test_acfs_follow_the_object(env_cache):
@@ -48,7 +56,9 @@ def test_acfs_follow_the_object(env_cache):
     after = u.object_acfs(mug)
     m = moved.to_transformation_matrix()
     local = mug.model.parts["handle"].keypoint
-    np.testing.assert_allclose(after.part("handle").keypoint, m[:3, :3] @ local + m[:3, 3], atol=1e-5)
+    np.testing.assert_allclose(
+        after.part("handle").keypoint, m[:3, :3] @ local + m[:3, 3], atol=1e-5
+    )
     assert not np.allclose(after.part("handle").keypoint, before.part("handle").keypoint)
     np.testing.assert_allclose(after.part("container").axis, [0, 0, 1], atol=1e-5)
 
@@ -71,7 +81,9 @@ def test_pour_ratio_from_moved_particles(env_cache):
     particles = u.particles["pourer"]
     bowl = u.object_acfs(u.object("receiver")).part("container").keypoint
     for i, actor in enumerate(particles[:20]):  # 20 into the bowl
-        actor.set_pose(sapien.Pose(p=bowl + [0.01 * (i % 4) - 0.015, 0.01 * (i // 4 % 4) - 0.015, 0.0]))
+        actor.set_pose(
+            sapien.Pose(p=bowl + [0.01 * (i % 4) - 0.015, 0.01 * (i // 4 % 4) - 0.015, 0.0])
+        )
     for i, actor in enumerate(particles[20:25]):  # 5 spilled on the table, far away
         actor.set_pose(sapien.Pose(p=[0.3, 0.3 + 0.02 * i, 0.005]))
     success, reason, metrics = u.task_result()
@@ -129,7 +141,11 @@ def test_cameras_give_rgbd_with_correct_depth_and_part_masks(env_cache):
         assert frame.rgb.shape == (240, 320, 3) and frame.rgb.std() > 5
         assert (frame.depth > 0).mean() > 0.9
         # depth agrees with known geometry: container pixels of the mug's wall lie on its surface
-        ids = [k for k, v in frame.part_labels.items() if v.object_id == "target" and v.part == "container"]
+        ids = [
+            k
+            for k, v in frame.part_labels.items()
+            if v.object_id == "target" and v.part == "container"
+        ]
         mask = np.isin(frame.part_seg, ids)
         assert mask.sum() > 50
         pts = frame.points_world()[mask]
@@ -156,19 +172,39 @@ def test_cameras_give_rgbd_with_correct_depth_and_part_masks(env_cache):
 
 def test_same_seed_same_scene_and_different_seeds_differ(env_cache):
     env = env_cache("ACF-DrinkServe-v1")
+
     def snapshot(seed):
         env.reset(seed=seed)
         u = env.unwrapped
-        return [(o.category, round(o.yaw, 6), tuple(np.round(o.xy, 6)), tuple(sorted(o.model.params.items())), o.color) for o in u.plan.objects]
+        return [
+            (
+                o.category,
+                round(o.yaw, 6),
+                tuple(np.round(o.xy, 6)),
+                tuple(sorted(o.model.params.items())),
+                o.color,
+            )
+            for o in u.plan.objects
+        ]
+
     assert snapshot(11) == snapshot(11)
     assert snapshot(11) != snapshot(12)
 
 
 def test_task_listing_and_unknown_task():
     ids = task_ids()
-    for t in ("ACF-GraspMug-v1", "ACF-GraspBottle-v1", "ACF-GraspSpoon-v1", "ACF-Pour-v1", "ACF-Stir-v1", "ACF-DrinkServe-v1"):
+    for t in (
+        "ACF-GraspMug-v1",
+        "ACF-GraspBottle-v1",
+        "ACF-GraspSpoon-v1",
+        "ACF-Pour-v1",
+        "ACF-Stir-v1",
+        "ACF-DrinkServe-v1",
+    ):
         assert t in ids and task_summaries()[t]
-    with pytest.raises(UserError, match="did you mean 'ACF-GraspMug-v1'.*Known tasks: ACF-DrinkServe-v1"):
+    with pytest.raises(
+        UserError, match="did you mean 'ACF-GraspMug-v1'.*Known tasks: ACF-DrinkServe-v1"
+    ):
         make_env("ACF-GraspMugg-v1")
 
 
@@ -180,7 +216,9 @@ def test_overfull_table_fails_clearly():
     long = Footprint((0.0, 0.0), (0.15, 0.02))
     tiny = Workspace(x=(0.0, 0.01), y=(0.0, 0.01))
     with pytest.raises(PlacementError, match="could not place object 2 of 2"):
-        place_footprints([box, box], [0.0, 0.0], rng, "cluttered", regions={0: tiny, 1: tiny}, tries=30)
+        place_footprints(
+            [box, box], [0.0, 0.0], rng, "cluttered", regions={0: tiny, 1: tiny}, tries=30
+        )
     yaws = list(rng.uniform(-3, 3, 8))
     small = Footprint((0.01, 0.0), (0.04, 0.04))
     fps = [long] * 3 + [small] * 5

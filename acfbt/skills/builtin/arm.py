@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from acfbt.skills.api import SkillParams
 from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
-from acfbt.skills.api import SkillParams
 
 
 def _translated(pose: np.ndarray, delta) -> np.ndarray:
@@ -39,14 +39,22 @@ class Lift(ScriptedSkill):
                 return "object slipped during lift"
             return None
 
-        return [Phase(f"lift {self.params.height:.2f} m", planned(robot, target, "lift", straight=True), check=still_holding)]
+        return [
+            Phase(
+                f"lift {self.params.height:.2f} m",
+                planned(robot, target, "lift", straight=True),
+                check=still_holding,
+            )
+        ]
 
     def done_message(self) -> str:
         return f"lifted {self.params.height:.2f} m"
 
 
 class RetreatParams(SkillParams):
-    distance: float = Field(default=0.1, gt=0.0, le=0.4, description="metres back along the approach axis")
+    distance: float = Field(
+        default=0.1, gt=0.0, le=0.4, description="metres back along the approach axis"
+    )
 
 
 @register_skill("retreat")
@@ -87,7 +95,9 @@ class Home(ScriptedSkill):
 
 
 class WaitParams(SkillParams):
-    seconds: float = Field(default=1.0, ge=0.0, le=60.0, description="simulated seconds to hold still")
+    seconds: float = Field(
+        default=1.0, ge=0.0, le=60.0, description="simulated seconds to hold still"
+    )
 
 
 @register_skill("wait")
@@ -100,11 +110,21 @@ class Wait(ScriptedSkill):
     def script(self):
         robot = self.robot
         steps = int(round(self.params.seconds / robot.u.control_timestep))
-        return [Phase(f"wait {self.params.seconds:.1f} s", lambda: HoldStream(robot.hold_q, robot.gripper, steps))]
+        return [
+            Phase(
+                f"wait {self.params.seconds:.1f} s",
+                lambda: HoldStream(robot.hold_q, robot.gripper, steps),
+            )
+        ]
 
 
 class ReleaseParams(SkillParams):
-    back_off: float = Field(default=0.06, ge=0.0, le=0.3, description="metres to back off along the approach axis after opening")
+    back_off: float = Field(
+        default=0.06,
+        ge=0.0,
+        le=0.3,
+        description="metres to back off along the approach axis after opening",
+    )
 
 
 @register_skill("release")
@@ -121,13 +141,23 @@ class Release(ScriptedSkill):
             robot.release_hold()
             return None
 
-        phases = [Phase("open gripper", gripping(robot, GRIPPER_OPEN, 0.5), check=forget, gripper=GRIPPER_OPEN)]
+        phases = [
+            Phase(
+                "open gripper",
+                gripping(robot, GRIPPER_OPEN, 0.5),
+                check=forget,
+                gripper=GRIPPER_OPEN,
+            )
+        ]
         if self.params.back_off > 0:
+
             def back_off_target():
                 tcp = robot.tcp_pose()
                 return _translated(tcp, -self.params.back_off * tcp[:3, 2])
 
-            phases.append(Phase("back off", planned(robot, back_off_target, "back off", straight=True)))
+            phases.append(
+                Phase("back off", planned(robot, back_off_target, "back off", straight=True))
+            )
         return phases
 
     def done_message(self) -> str:
@@ -135,8 +165,15 @@ class Release(ScriptedSkill):
 
 
 class PlaceParams(SkillParams):
-    at: list[float] | None = Field(default=None, min_length=2, max_length=2, description="world x, y to put the object down at; default where it was grasped")
-    clearance: float = Field(default=0.01, ge=0.0, le=0.05, description="metres above the resting height to stop at")
+    at: list[float] | None = Field(
+        default=None,
+        min_length=2,
+        max_length=2,
+        description="world x, y to put the object down at; default where it was grasped",
+    )
+    clearance: float = Field(
+        default=0.01, ge=0.0, le=0.05, description="metres above the resting height to stop at"
+    )
 
 
 @register_skill("place")
@@ -153,7 +190,9 @@ class Place(ScriptedSkill):
         grasp_tcp = robot.held.grasp_tcp_world
         offset = np.zeros(3)
         if self.params.at is not None:
-            anchor = np.mean([a.keypoint for a in robot.held.object_at_grasp.parts.values()], axis=0)
+            anchor = np.mean(
+                [a.keypoint for a in robot.held.object_at_grasp.parts.values()], axis=0
+            )
             offset[:2] = np.asarray(self.params.at) - anchor[:2]
         down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
         above = _translated(down, [0, 0, 0.08])

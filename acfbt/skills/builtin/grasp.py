@@ -25,9 +25,13 @@ from acfbt.skills.world_model import anchor
 
 class GraspParams(SkillParams):
     object: Ref = Field(description="blackboard reference to the object (from `select`)")
-    part: PartClass | None = Field(default=None, description="part to grasp; default the category's grasp part")
+    part: PartClass | None = Field(
+        default=None, description="part to grasp; default the category's grasp part"
+    )
     attempts: int = Field(default=4, ge=1, le=30, description="candidates to try before failing")
-    pre_distance: float = Field(default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)")
+    pre_distance: float = Field(
+        default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)"
+    )
 
 
 @register_skill("grasp")
@@ -54,7 +58,9 @@ class Grasp(ScriptedSkill):
         self._tried: list[str] = []
         if not self._queue:
             reasons = sorted({r.reason for r in ranked if r.reason})
-            raise SkillFailure(f"no reachable grasp among {len(candidates)} candidates ({'; '.join(reasons[:2])})")
+            raise SkillFailure(
+                f"no reachable grasp among {len(candidates)} candidates ({'; '.join(reasons[:2])})"
+            )
         return self._candidate_phases()
 
     def _candidate_phases(self) -> list[Phase]:
@@ -68,7 +74,9 @@ class Grasp(ScriptedSkill):
             robot.set_obstacles()  # the free move must avoid the target too
             result = robot.plan_qpos(ranked.q_pre_grasp, "pre-grasp")
             if not result.success:
-                raise SkillFailure(f"planner found no path to pre-grasp ({cand.label}): {result.status}")
+                raise SkillFailure(
+                    f"planner found no path to pre-grasp ({cand.label}): {result.status}"
+                )
             return robot.stream(result, GRIPPER_OPEN)
 
         def approach():
@@ -84,7 +92,12 @@ class Grasp(ScriptedSkill):
         return [
             Phase(f"move to pre-grasp ({cand.label})", to_pre_grasp, gripper=GRIPPER_OPEN),
             Phase(f"approach ({cand.label})", approach),
-            Phase("close gripper", gripping(robot, GRIPPER_CLOSED, 0.6), check=holds, gripper=GRIPPER_CLOSED),
+            Phase(
+                "close gripper",
+                gripping(robot, GRIPPER_CLOSED, 0.6),
+                check=holds,
+                gripper=GRIPPER_CLOSED,
+            ),
         ]
 
     def recover(self, phase: Phase, message: str):
@@ -94,6 +107,7 @@ class Grasp(ScriptedSkill):
         robot = self.robot
         phases = []
         if robot.gripper < 0:  # a failed close: open and back off before the next candidate
+
             def back_off():
                 tcp = robot.tcp_pose()
                 tcp[:3, 3] -= self.params.pre_distance * tcp[:3, 2]

@@ -18,7 +18,9 @@ AFFORDANCES = sorted({p.value for p in PartClass} | {a.value for a in Action})
 
 
 class DetectParams(SkillParams):
-    cameras: list[Literal["left", "right"]] = Field(default=["left", "right"], description="RGB-D cameras to use")
+    cameras: list[Literal["left", "right"]] = Field(
+        default=["left", "right"], description="RGB-D cameras to use"
+    )
 
 
 @register_skill("detect")
@@ -36,7 +38,10 @@ class Detect(Skill):
         keep = set()
         if robot is not None:
             robot.camera_points = [
-                f.points_world()[(f.depth > 0) & ~(f.robot_mask if f.robot_mask is not None else False)] for f in frames.values()
+                f.points_world()[
+                    (f.depth > 0) & ~(f.robot_mask if f.robot_mask is not None else False)
+                ]
+                for f in frames.values()
             ]
             if robot.held is not None:
                 keep = {robot.held.object_id}
@@ -55,16 +60,27 @@ class Detect(Skill):
 
 class SelectParams(SkillParams):
     category: Category | None = Field(default=None, description="object category to choose")
-    affordance: str | None = Field(default=None, description=f"part or action the object must afford: {', '.join(AFFORDANCES)}")
-    rule: Literal["nearest", "farthest", "leftmost", "rightmost"] = Field(default="nearest", description="which of the matches: nearest to / farthest from the robot base, or by world y")
-    as_: str = Field(alias="as", pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", description="blackboard key to write the object reference to")
+    affordance: str | None = Field(
+        default=None, description=f"part or action the object must afford: {', '.join(AFFORDANCES)}"
+    )
+    rule: Literal["nearest", "farthest", "leftmost", "rightmost"] = Field(
+        default="nearest",
+        description="which of the matches: nearest to / farthest from the robot base, or by world y",
+    )
+    as_: str = Field(
+        alias="as",
+        pattern=r"^[A-Za-z_][A-Za-z0-9_]*$",
+        description="blackboard key to write the object reference to",
+    )
 
     @model_validator(mode="after")
     def _needs_a_criterion(self):
         if self.category is None and self.affordance is None:
             raise ValueError("select needs 'category' or 'affordance'")
         if self.affordance is not None and self.affordance not in AFFORDANCES:
-            raise ValueError(f"unknown affordance {self.affordance!r}; expected one of: {', '.join(AFFORDANCES)}")
+            raise ValueError(
+                f"unknown affordance {self.affordance!r}; expected one of: {', '.join(AFFORDANCES)}"
+            )
         return self
 
 
@@ -86,7 +102,12 @@ class Select(Skill):
     def update(self) -> py_trees.common.Status:
         p = self.params
         world = self.context.world
-        matches = [o for o in world.objects() if (p.category is None or o.category == p.category) and (p.affordance is None or affords(o, p.affordance))]
+        matches = [
+            o
+            for o in world.objects()
+            if (p.category is None or o.category == p.category)
+            and (p.affordance is None or affords(o, p.affordance))
+        ]
         robot = self.context.robot
         if robot is not None and robot.held is not None:
             matches = [o for o in matches if o.object_id != robot.held.object_id] or matches

@@ -13,26 +13,69 @@ from pydantic import Field
 
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
-from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.motion.stream import TrajectoryStream
+from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, planned
+from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure
 
 UP = np.array([0.0, 0.0, 1.0])
 
 
 class PourParams(SkillParams):
     into: Ref = Field(description="blackboard reference to the receiving container")
-    height: float = Field(default=0.15, gt=0.0, le=0.4, description="H: pourer keypoint height above the receiver keypoint (m)")
-    radius: float = Field(default=0.05, ge=0.0, le=0.2, description="R: horizontal offset of the pourer keypoint from the receiver keypoint (m)")
-    tilt_deg: float = Field(default=125.0, gt=30.0, le=170.0, description="final angle of the pourer's container axis from vertical")
-    hold_s: float = Field(default=2.5, ge=0.0, le=20.0, description="seconds to hold the tilt")
-    tilt_speed: float = Field(default=0.35, gt=0.0, le=1.0, description="speed scale of the tilting motion")
+    height: float = Field(
+        default=0.15,
+        gt=0.0,
+        le=0.4,
+        description="H: pourer keypoint height above the receiver keypoint (m)",
+    )
+    radius: float | None = Field(
+        default=None,
+        ge=0.0,
+        le=0.2,
+        description="R: horizontal offset of the pourer keypoint from the receiver keypoint (m); default: so the pourer's mouth ends `mouth_lead` short of the receiver keypoint (5 cm for the paper's mugs)",
+    )
+    mouth_lead: float = Field(
+        default=0.015,
+        ge=-0.05,
+        le=0.05,
+        description="with the default R: how far short of the receiver keypoint the tilted mouth stops (m)",
+    )
+    tilt_deg: float = Field(
+        default=130.0,
+        gt=30.0,
+        le=170.0,
+        description="final angle of the pourer's container axis from vertical",
+    )
+    hold_s: float = Field(default=3.0, ge=0.0, le=20.0, description="seconds to hold the tilt")
+    tilt_speed: float = Field(
+        default=0.12, gt=0.0, le=1.0, description="speed scale of the tilting motion"
+    )
+    transport_speed: float = Field(
+        default=0.5, gt=0.0, le=1.0, description="speed scale of the upright transport"
+    )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
 
 
-def _yaw(angle: float) -> np.ndarray:
-    return rotation_about(UP, angle)
+def upright_transport(
+    tcp: np.ndarray,
+    keypoint: np.ndarray,
+    target_keypoint: np.ndarray,
+    yaw: float,
+    step: float = 0.03,
+) -> list[np.ndarray]:
+    """TCP poses carrying the pourer's keypoint in a straight line to ``target_keypoint``
+    while turning it by ``yaw`` about the vertical only: its container axis stays upright."""
+    n = max(2, int(np.ceil(np.linalg.norm(target_keypoint - keypoint) / step)))
+    poses = []
+    for t in np.linspace(0.0, 1.0, n + 1)[1:]:
+        r = rotation_about(UP, t * yaw)
+        kp = keypoint + t * (target_keypoint - keypoint)
+        pose = np.eye(4)
+        pose[:3, :3] = r @ tcp[:3, :3]
+        pose[:3, 3] = kp + r @ (tcp[:3, 3] - keypoint)
+        poses.append(pose)
+    return poses
 
 
 @register_skill("pour")
@@ -42,10 +85,14 @@ class Pour(ScriptedSkill):
     summary = "pour the held container into `into`: upright transport, keypoint H above / R beside, tilt, hold, return"
     Params = PourParams
 
-    def _tilt_poses(self, tcp_upright: np.ndarray, keypoint: np.ndarray, toward: np.ndarray, angles) -> list[np.ndarray]:
+    def _tilt_poses(
+        self, tcp_upright: np.ndarray, keypoint: np.ndarray, toward: np.ndarray, angles
+    ) -> list[np.ndarray]:
         axis = np.cross(toward, UP)  # tilting about it turns the top toward ``toward``
         axis /= np.linalg.norm(axis)
-        return [rotate_pose_about_point(tcp_upright, rotation_about(axis, -a), keypoint) for a in angles]
+        return [
+            rotate_pose_about_point(tcp_upright, rotation_about(axis, -a), keypoint) for a in angles
+        ]
 
     def script(self):
         robot, p = self.robot, self.params
@@ -56,7 +103,9 @@ class Pour(ScriptedSkill):
             raise SkillFailure(f"{receiver.object_id} has no container part to pour into")
         source = robot.held_acfs_world()
         if not source.has("container"):
-            raise SkillFailure(f"the held {source.category.value} has no container part to pour from")
+            raise SkillFailure(
+                f"the held {source.category.value} has no container part to pour from"
+            )
         src = source.part("container")
         dst = receiver.part("container")
         tcp = robot.tcp_pose()
@@ -66,6 +115,13 @@ class Pour(ScriptedSkill):
             upright = rotation_about(lean, np.arcsin(min(1.0, np.linalg.norm(lean))))
             tcp = rotate_pose_about_point(tcp, upright, src.keypoint)
         angles = np.radians(np.linspace(0.0, p.tilt_deg, p.waypoints))
+        radius = p.radius
+        if radius is None:
+            # the container keypoint is its geometric centre, so the mouth is about as far
+            # above it as it was above the table when grasped
+            grasp_kp = robot.held.object_at_grasp.part("container").keypoint
+            mouth = max(0.02, float(grasp_kp[2]))
+            radius = mouth * np.sin(np.radians(p.tilt_deg)) + p.mouth_lead
         # where beside the receiver: first on the line toward the pourer, then around it
         home_dir = src.keypoint[:2] - dst.keypoint[:2]
         base = np.arctan2(home_dir[1], home_dir[0]) if np.linalg.norm(home_dir) > 1e-6 else np.pi
@@ -74,48 +130,54 @@ class Pour(ScriptedSkill):
         for side in (0, 1, -1, 2, -2, 3, -3, 4):
             phi = base + side * np.pi / 4
             beside = np.array([np.cos(phi), np.sin(phi), 0.0])
-            target_kp = dst.keypoint + p.height * UP + p.radius * beside
+            target_kp = dst.keypoint + p.height * UP + radius * beside
             for yaw in (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2):
-                r = _yaw(yaw)
-                upright_tcp = np.eye(4)
-                upright_tcp[:3, :3] = r @ tcp[:3, :3]
-                upright_tcp[:3, 3] = target_kp + r @ (tcp[:3, 3] - src.keypoint)
-                poses = self._tilt_poses(upright_tcp, target_kp, -beside, angles)
-                seeds = robot.planner.ik(poses[0], robot.q())
-                if not seeds:
-                    reasons.append("pre-pour pose unreachable")
+                transport = upright_transport(tcp, src.keypoint, target_kp, yaw)
+                carry, why = ik_chain(robot.planner, transport, robot.q())
+                if carry is None:
+                    reasons.append(f"transport: {why}")
                     continue
-                path, why = ik_chain(robot.planner, poses[1:], seeds[0])
-                if path is None:
-                    reasons.append(why)
+                tilt, why = ik_chain(
+                    robot.planner,
+                    self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:],
+                    carry[-1],
+                )
+                if tilt is None:
+                    reasons.append(f"tilt: {why}")
                     continue
-                self._plan = (upright_tcp, poses, path)
+                self._plan = (carry, tilt)
                 break
             if self._plan is not None:
                 break
         if self._plan is None:
-            raise SkillFailure(f"no reachable pouring pose beside the receiver ({reasons[-1] if reasons else 'no candidates'})")
-        upright_tcp, poses, _ = self._plan
+            raise SkillFailure(
+                f"no reachable pouring pose beside the receiver ({reasons[-1] if reasons else 'no candidates'})"
+            )
+        carry, tilt = self._plan
         self._receiver = receiver.object_id
+        planner = robot.planner
 
-        def tilt():
-            path, why = ik_chain(robot.planner, poses[1:], robot.q())
-            if path is None:
-                raise SkillFailure(f"tilt became unreachable: {why}")
-            self._tilt_path = path
-            traj = time_parameterize(path, robot.planner.vel_limits, robot.planner.acc_limits, robot.planner.dt, p.tilt_speed)
-            return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=2)
-
-        def back_upright():
-            path = self._tilt_path[::-1]
-            traj = time_parameterize(path, robot.planner.vel_limits, robot.planner.acc_limits, robot.planner.dt, p.tilt_speed)
+        def timed(path, speed):
+            path = np.vstack([robot.q(), path[1:]])
+            traj = time_parameterize(
+                path, planner.vel_limits, planner.acc_limits, planner.dt, speed
+            )
             return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=2)
 
         return [
-            Phase("transport upright to the pre-pour pose", planned(robot, upright_tcp, "pre-pour pose", straight=True)),
-            Phase(f"tilt {p.tilt_deg:.0f} deg to pour", tilt),
-            Phase(f"hold the pour {p.hold_s:.1f} s", lambda: HoldStream(robot.hold_q, robot.gripper, int(round(p.hold_s / robot.u.control_timestep)))),
-            Phase("return upright", back_upright),
+            Phase(
+                "transport upright to the pre-pour pose", lambda: timed(carry, p.transport_speed)
+            ),
+            Phase(f"tilt {p.tilt_deg:.0f} deg to pour", lambda: timed(tilt, p.tilt_speed)),
+            Phase(
+                f"hold the pour {p.hold_s:.1f} s",
+                lambda: HoldStream(
+                    robot.hold_q, robot.gripper, int(round(p.hold_s / robot.u.control_timestep))
+                ),
+            ),
+            Phase(
+                "return upright", lambda: timed(np.vstack([robot.q(), tilt[::-1]]), p.tilt_speed)
+            ),
         ]
 
     def done_message(self) -> str:

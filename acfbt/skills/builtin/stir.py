@@ -15,16 +15,20 @@ from acfbt.skills.motion.cartesian import ik_chain, rotation_about
 from acfbt.skills.motion.stream import TrajectoryStream
 from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, planned
+from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure
 
 UP = np.array([0.0, 0.0, 1.0])
 
 
 class StirParams(SkillParams):
     in_: Ref = Field(alias="in", description="blackboard reference to the container to stir in")
-    strokes: int = Field(default=3, ge=1, le=20, description="back-and-forth strokes along the scoop axis")
+    strokes: int = Field(
+        default=3, ge=1, le=20, description="back-and-forth strokes along the scoop axis"
+    )
     amplitude: float = Field(default=0.015, gt=0.0, le=0.05, description="stroke half-length (m)")
-    clearance: float = Field(default=0.006, ge=0.0, le=0.03, description="stop this far above the container keypoint (m)")
+    clearance: float = Field(
+        default=0.006, ge=0.0, le=0.03, description="stop this far above the container keypoint (m)"
+    )
     speed: float = Field(default=0.4, gt=0.0, le=1.0, description="speed scale of the strokes")
 
 
@@ -66,7 +70,7 @@ class Stir(ScriptedSkill):
             desired = _frame(-container.axis, heading)  # stir axis head-down, scoop axis horizontal
             rotation = desired @ current.T
 
-            def tcp_for(scoop_point):
+            def tcp_for(scoop_point, rotation=rotation):
                 out = np.eye(4)
                 out[:3, :3] = rotation @ tcp[:3, :3]
                 out[:3, 3] = scoop_point + rotation @ (tcp[:3, 3] - scoop.keypoint)
@@ -90,26 +94,36 @@ class Stir(ScriptedSkill):
                 continue
             break
         else:
-            raise SkillFailure(f"no reachable stirring pose ({reasons[-1] if reasons else 'no candidates'})")
-        above_tcp, bottom_tcp, stroke_tcps = poses[0], poses[1], poses[2:]
-        radius = depth_to_rim * 2.5
+            raise SkillFailure(
+                f"no reachable stirring pose ({reasons[-1] if reasons else 'no candidates'})"
+            )
+        q_above = seeds[0]
+        descend, strokes_path = path[:2], path[1:]
+        planner = robot.planner
+        exclude = [(container.keypoint, depth_to_rim * 2.5)]
 
-        def enter_without_container_points():
-            robot.set_obstacles(exclude=[(container.keypoint, radius)])
-            return planned(robot, bottom_tcp, "descend into the container", straight=True, fallback=False)()
+        def to_above():
+            result = robot.plan_qpos(q_above, "above the container")
+            if not result.success:
+                raise SkillFailure(f"planner found no path above the container: {result.status}")
+            return robot.stream(result)
 
-        def do_strokes():
-            path, why = ik_chain(robot.planner, stroke_tcps, robot.q(), check_collision=False)
-            if path is None:
-                raise SkillFailure(f"stirring strokes unreachable: {why}")
-            traj = time_parameterize(path, robot.planner.vel_limits, robot.planner.acc_limits, robot.planner.dt, p.speed)
-            return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=1)
+        def timed(joint_path, speed):
+            joint_path = np.vstack([robot.q(), joint_path[1:]])
+            traj = time_parameterize(
+                joint_path, planner.vel_limits, planner.acc_limits, planner.dt, speed
+            )
+            return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=2)
+
+        def descend_checked():
+            robot.set_obstacles(exclude=exclude)  # the head goes into the container
+            return timed(descend, 0.3)
 
         return [
-            Phase("bring the spoon head-down above the container", planned(robot, above_tcp, "above the container")),
-            Phase("descend to the container keypoint", enter_without_container_points),
-            Phase(f"stir {p.strokes} strokes", do_strokes),
-            Phase("lift the spoon out", planned(robot, above_tcp, "lift out", straight=True)),
+            Phase("bring the spoon head-down above the container", to_above),
+            Phase("descend to the container keypoint", descend_checked),
+            Phase(f"stir {p.strokes} strokes", lambda: timed(strokes_path, p.speed)),
+            Phase("lift the spoon out", lambda: timed(np.vstack([robot.q(), [q_above]]), 0.3)),
         ]
 
     def done_message(self) -> str:

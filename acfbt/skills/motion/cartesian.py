@@ -9,16 +9,29 @@ MAX_JOINT_JUMP = 0.5
 """Largest joint change (rad, any joint) allowed between consecutive poses of a path."""
 
 
-def ik_chain(planner, poses: list[np.ndarray], q_seed: np.ndarray, *, check_collision: bool = True, max_jump: float = MAX_JOINT_JUMP) -> tuple[np.ndarray | None, str]:
+def ik_chain(
+    planner,
+    poses: list[np.ndarray],
+    q_seed: np.ndarray,
+    *,
+    check_collision: bool = True,
+    max_jump: float = MAX_JOINT_JUMP,
+) -> tuple[np.ndarray | None, str]:
     """Joint path (N+1, 7) from ``q_seed`` through ``poses``, or (None, reason)."""
     path = [np.asarray(q_seed, dtype=np.float64)[:7]]
     for i, pose in enumerate(poses):
         solutions = planner.ik(pose, path[-1], check_collision=check_collision, n_seeds=6)
         if not solutions:
-            return None, f"no {'collision-free ' if check_collision else ''}IK at waypoint {i + 1} of {len(poses)}"
+            return (
+                None,
+                f"no {'collision-free ' if check_collision else ''}IK at waypoint {i + 1} of {len(poses)}",
+            )
         q = solutions[0]
         if np.max(np.abs(q - path[-1])) > max_jump:
-            return None, f"IK jumps {np.max(np.abs(q - path[-1])):.2f} rad at waypoint {i + 1} of {len(poses)}"
+            return (
+                None,
+                f"IK jumps {np.max(np.abs(q - path[-1])):.2f} rad at waypoint {i + 1} of {len(poses)}",
+            )
         path.append(q)
     return np.asarray(path), "ok"
 
@@ -31,7 +44,9 @@ def rotation_about(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
 
 
-def rotate_pose_about_point(pose: np.ndarray, rotation: np.ndarray, point: np.ndarray) -> np.ndarray:
+def rotate_pose_about_point(
+    pose: np.ndarray, rotation: np.ndarray, point: np.ndarray
+) -> np.ndarray:
     """``pose`` moved rigidly by ``rotation`` about ``point`` (world frame)."""
     out = np.eye(4)
     out[:3, :3] = rotation @ pose[:3, :3]

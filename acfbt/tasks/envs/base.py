@@ -21,12 +21,21 @@ from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.perception.observation import CameraFrame, PartLabel
 from acfbt.tasks.cameras import GL_TO_CV, HUMAN_CAMERA, RGBD_CAMERAS, CameraRig
 from acfbt.tasks.geometry import pose_matrix, yaw_quat
-from acfbt.tasks.layout import Footprint, Workspace, clutter_spec, place_footprints
-from acfbt.tasks.liquid import LiquidSpec, build_particles, fill_positions, inside_mask, spilled_mask
+from acfbt.tasks.layout import Footprint, PlacementError, Workspace, clutter_spec, place_footprints
+from acfbt.tasks.liquid import (
+    LiquidSpec,
+    build_particles,
+    fill_positions,
+    inside_mask,
+    spilled_mask,
+)
 from acfbt.tasks.objects import FAMILIES, ObjectModel, get_family
 
 ROBOT_BASE = (-0.615, 0.0, 0.0)
 OBJECT_FRICTION = 1.0
+WALL_FRICTION = 0.05
+"""Container walls: PhysX averages frictions, so low-friction particles flow only off
+low-friction walls (the Panda's fingers, at 2.0, still grip them)."""
 REACH = Workspace(x=(-0.14, 0.10), y=(-0.22, 0.22))
 """Where task objects (not distractors) are placed: comfortably inside the Panda's reach."""
 
@@ -107,7 +116,9 @@ class ACFTableEnv(BaseEnv):
         self.clutter = clutter
         self.split = split
         self.num_distractors = num_distractors
-        self.num_particles = self.particles_per_pourer if num_particles is None else int(num_particles)
+        self.num_particles = (
+            self.particles_per_pourer if num_particles is None else int(num_particles)
+        )
         self.rig = CameraRig(width=camera_width, height=camera_height)
         self.plan: ScenePlan | None = None
         self.particles: dict[str, list] = {}
@@ -153,17 +164,37 @@ class ACFTableEnv(BaseEnv):
             objects.append(PlacedObject(role.name, role.name, model, np.zeros(2), 0.0, _color(rng)))
             yaw_ranges.append(role.yaw)
         lo, hi = self.default_distractors[self.clutter]
-        n = self.num_distractors if self.num_distractors is not None else int(rng.integers(lo, hi + 1))
+        explicit = self.num_distractors is not None
+        n = self.num_distractors if explicit else int(rng.integers(lo, hi + 1))
         used = {o.category for o in objects}
-        pool = [c for c in self.distractor_categories if c not in used] or list(self.distractor_categories)
+        pool = [c for c in self.distractor_categories if c not in used] or list(
+            self.distractor_categories
+        )
         for i in range(n):
             category = pool[int(rng.integers(len(pool)))]
             model = get_family(category).build(get_family(category).sample(rng, self.split))
-            objects.append(PlacedObject(f"distractor_{i}", None, model, np.zeros(2), 0.0, _color(rng)))
+            objects.append(
+                PlacedObject(f"distractor_{i}", None, model, np.zeros(2), 0.0, _color(rng))
+            )
             yaw_ranges.append((-np.pi, np.pi))
         for obj, yaw_range in zip(objects, yaw_ranges):
             obj.yaw = float(rng.uniform(*yaw_range))
-        centres = place_footprints([footprint(o.model) for o in objects], [o.yaw for o in objects], rng, self.clutter, regions=regions)
+        while True:
+            try:
+                centres = place_footprints(
+                    [footprint(o.model) for o in objects],
+                    [o.yaw for o in objects],
+                    rng,
+                    self.clutter,
+                    regions=regions,
+                )
+                break
+            except PlacementError:
+                # a randomly sized clutter that does not fit loses a distractor; an
+                # explicitly requested scene that does not fit is the user's error
+                if explicit or len(objects) == len(self.roles):
+                    raise
+                objects.pop()
         for obj, xy in zip(objects, centres):
             obj.xy = xy
         liquids = []
@@ -179,18 +210,27 @@ class ACFTableEnv(BaseEnv):
         self.plan = self.plan_scene(rng)
         self._appearance_rng = rng
         material = sapien.physx.PhysxMaterial(OBJECT_FRICTION, OBJECT_FRICTION, 0.0)
+        walls = sapien.physx.PhysxMaterial(WALL_FRICTION, WALL_FRICTION, 0.0)
         for obj in self.plan.objects:
             builder = self.scene.create_actor_builder()
             kit = obj.model.kit
             kit.physical = material
-            kit.colors = {"container": obj.color, "handle": tuple(np.clip(np.array(obj.color) * 0.8, 0, 1)),
-                          "stir": obj.color, "scoop": tuple(np.clip(np.array(obj.color) * 0.85 + 0.1, 0, 1)), "body": obj.color}
+            kit.slippery = walls
+            kit.colors = {
+                "container": obj.color,
+                "handle": tuple(np.clip(np.array(obj.color) * 0.8, 0, 1)),
+                "stir": obj.color,
+                "scoop": tuple(np.clip(np.array(obj.color) * 0.85 + 0.1, 0, 1)),
+                "body": obj.color,
+            }
             kit.apply(builder)
             builder.set_initial_pose(self._object_pose(obj))
             obj.actor = builder.build(name=obj.name)
         self.particles = {}
         for spec in self.plan.liquids:
-            self.particles[spec.container] = build_particles(self.scene, spec, f"liquid_{spec.container}")
+            self.particles[spec.container] = build_particles(
+                self.scene, spec, f"liquid_{spec.container}"
+            )
         self._map_segmentation()
 
     def _object_pose(self, obj: PlacedObject) -> sapien.Pose:
@@ -200,7 +240,9 @@ class ACFTableEnv(BaseEnv):
         """Per render-shape segmentation id -> (object, part); per actor id -> object."""
         self.part_ids: dict[int, PartLabel] = {}
         self.object_ids: dict[int, str] = {}
-        self.robot_ids = np.array([link._objs[0].entity.per_scene_id for link in self.agent.robot.links], dtype=np.int64)
+        self.robot_ids = np.array(
+            [link._objs[0].entity.per_scene_id for link in self.agent.robot.links], dtype=np.int64
+        )
         for obj in self.plan.objects:
             entity = obj.actor._objs[0]
             self.object_ids[entity.per_scene_id] = obj.name
@@ -219,7 +261,10 @@ class ACFTableEnv(BaseEnv):
         for spec in self.plan.liquids:
             container = self.object(spec.container)
             local = fill_positions(container.model.cavity, spec.count, spec.radius, rng)
-            world = local @ pose_matrix(self._object_pose(container))[:3, :3].T + pose_matrix(self._object_pose(container))[:3, 3]
+            world = (
+                local @ pose_matrix(self._object_pose(container))[:3, :3].T
+                + pose_matrix(self._object_pose(container))[:3, 3]
+            )
             for actor, p in zip(self.particles[spec.container], world):
                 actor.set_pose(sapien.Pose(p=p.astype(np.float32)))
                 actor.set_linear_velocity(torch.zeros(3))
@@ -235,7 +280,9 @@ class ACFTableEnv(BaseEnv):
         for obj in self.plan.objects:
             if obj.name == name:
                 return obj
-        raise KeyError(f"no object named {name!r} in the scene; have: {', '.join(o.name for o in self.plan.objects)}")
+        raise KeyError(
+            f"no object named {name!r} in the scene; have: {', '.join(o.name for o in self.plan.objects)}"
+        )
 
     def role_object(self, role: str) -> PlacedObject:
         return self.object(role)
@@ -247,7 +294,9 @@ class ACFTableEnv(BaseEnv):
     def object_acfs(self, obj: PlacedObject) -> ObjectACFs:
         world = pose_matrix(obj.actor.pose.sp)
         parts = {
-            name: ACF(name, world[:3, :3] @ frame.keypoint + world[:3, 3], world[:3, :3] @ frame.axis)
+            name: ACF(
+                name, world[:3, :3] @ frame.keypoint + world[:3, 3], world[:3, :3] @ frame.axis
+            )
             for name, frame in obj.model.parts.items()
         }
         return ObjectACFs(obj.name, obj.category, parts)
@@ -261,13 +310,22 @@ class ACFTableEnv(BaseEnv):
         rows = []
         for obj in self.plan.objects:
             world = pose_matrix(obj.actor.pose.sp)
+
+            def to_w(v, world=world):
+                return (world[:3, :3] @ v + world[:3, 3]).tolist()
+
             for name, frame in obj.model.parts.items():
-                to_w = lambda v: (world[:3, :3] @ v + world[:3, 3]).tolist()  # noqa: E731
-                rows.append({
-                    "object_id": obj.name, "category": obj.category, "part": name,
-                    "keypoint": to_w(frame.keypoint), "endpoints": [to_w(frame.endpoints[0]), to_w(frame.endpoints[1])],
-                    "axis": (world[:3, :3] @ frame.axis).tolist(), "linked_object_part": obj.model.linked.get(name),
-                })
+                rows.append(
+                    {
+                        "object_id": obj.name,
+                        "category": obj.category,
+                        "part": name,
+                        "keypoint": to_w(frame.keypoint),
+                        "endpoints": [to_w(frame.endpoints[0]), to_w(frame.endpoints[1])],
+                        "axis": (world[:3, :3] @ frame.axis).tolist(),
+                        "linked_object_part": obj.model.linked.get(name),
+                    }
+                )
         return rows
 
     def particle_positions(self, container: str) -> np.ndarray:
@@ -328,8 +386,13 @@ class ACFTableEnv(BaseEnv):
             params = sensor.get_params()
             cam2world = params["cam2world_gl"][0].numpy().astype(np.float64) @ GL_TO_CV
             frames[name] = CameraFrame(
-                name, rgb, depth, part_seg, object_seg,
-                params["intrinsic_cv"][0].numpy().astype(np.float64), cam2world,
+                name,
+                rgb,
+                depth,
+                part_seg,
+                object_seg,
+                params["intrinsic_cv"][0].numpy().astype(np.float64),
+                cam2world,
                 part_labels={k: v for k, v in self.part_ids.items() if (part_seg == k).any()},
                 object_labels=dict(self.object_ids),
                 robot_mask=robot_mask,
@@ -362,5 +425,9 @@ class ACFTableEnv(BaseEnv):
         return False, "this scene has no task", {}
 
     def evaluate(self) -> dict:
-        success, _, _ = self.task_result() if self.plan is not None and hasattr(self, "initial_inside") else (False, "", {})
+        success, _, _ = (
+            self.task_result()
+            if self.plan is not None and hasattr(self, "initial_inside")
+            else (False, "", {})
+        )
         return {"success": torch.tensor([success])}

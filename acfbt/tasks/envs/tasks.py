@@ -26,7 +26,9 @@ class _GraspTask(ACFTableEnv):
     def track(self) -> None:
         target = self.object("target")
         z = float(target.actor.pose.sp.p[2])
-        grasped = bool(self.agent.is_grasping(target.actor)[0]) if z - self.grasp.rest_z > 0.02 else False
+        grasped = (
+            bool(self.agent.is_grasping(target.actor)[0]) if z - self.grasp.rest_z > 0.02 else False
+        )
         self.grasp.update(self.sim_time, z, grasped)
 
     def task_result(self):
@@ -86,7 +88,10 @@ class PourEnv(ACFTableEnv):
     least 30 % of the liquid poured.
     """
 
-    roles = (Role("pourer", ("mug", "bottle"), yaw=HANDLE_TOWARD_ROBOT), Role("receiver", ("bowl",)))
+    roles = (
+        Role("pourer", ("mug", "bottle"), yaw=HANDLE_TOWARD_ROBOT),
+        Role("receiver", ("bowl",)),
+    )
     distractor_categories = ("spoon", "spatula", "hammer")
     liquid_colors = {"pourer": CYAN}
     particles_per_pourer = 48
@@ -95,8 +100,11 @@ class PourEnv(ACFTableEnv):
         spec = self.plan.liquids[0]
         points = self.particle_positions("pourer")
         return pour_result(
-            f"the {self.object('pourer').category}", "the bowl", spec.count,
-            self.count_inside("pourer", points), self.count_inside("receiver", points),
+            f"the {self.object('pourer').category}",
+            "the bowl",
+            spec.count,
+            self.count_inside("pourer", points),
+            self.count_inside("receiver", points),
         )
 
 
@@ -111,8 +119,11 @@ class _StirMixin:
         receiver = self.object("receiver")
         scoop = spoon.part("scoop").keypoint
         keypoint = self.object_acfs(receiver).part("container").keypoint
-        inside = bool(receiver.model.cavity.contains(
-            (np.linalg.inv(self.object_pose("receiver")) @ np.append(scoop, 1.0))[:3][None])[0])
+        inside = bool(
+            receiver.model.cavity.contains(
+                (np.linalg.inv(self.object_pose("receiver")) @ np.append(scoop, 1.0))[:3][None]
+            )[0]
+        )
         self.stir.update(scoop, keypoint, inside)
 
 
@@ -166,7 +177,11 @@ class DrinkServeEnv(_StirMixin, ACFTableEnv):
         for source in ("mug", "bottle"):
             points = self.particle_positions(source)
             success, reason, m = pour_result(
-                f"the {source}", "the bowl", self.num_particles, self.count_inside(source, points), self.count_inside("receiver", points)
+                f"the {source}",
+                "the bowl",
+                self.num_particles,
+                self.count_inside(source, points),
+                self.count_inside("receiver", points),
             )
             ok &= success
             metrics[f"pour_{source}"] = m
@@ -192,8 +207,12 @@ class SceneEnv(ACFTableEnv):
 
     default_distractors = {"uncluttered": (3, 4), "cluttered": (5, 7)}
 
-    def __init__(self, *args, num_objects: int | None = None, categories: list[str] | None = None, **kwargs):
-        self.roles = tuple(Role(f"object_{i}", (c,), region=WIDE_REACH) for i, c in enumerate(categories or ()))
+    def __init__(
+        self, *args, num_objects: int | None = None, categories: list[str] | None = None, **kwargs
+    ):
+        self.roles = tuple(
+            Role(f"object_{i}", (c,), region=WIDE_REACH) for i, c in enumerate(categories or ())
+        )
         if categories is not None and num_objects is None:
             num_objects = 0
         super().__init__(*args, num_distractors=num_objects, **kwargs)

@@ -75,7 +75,11 @@ class Cavity:
         points = np.asarray(points).reshape(-1, 3)
         r = np.hypot(points[:, 0], points[:, 1])
         z = points[:, 2]
-        return (z >= self.floor_z - 0.01) & (z <= self.rim_z + margin) & (r <= self.radius_at(z) + 0.002)
+        return (
+            (z >= self.floor_z - 0.01)
+            & (z <= self.rim_z + margin)
+            & (r <= self.radius_at(z) + 0.002)
+        )
 
 
 @dataclass
@@ -105,7 +109,15 @@ class Family:
         raise NotImplementedError
 
 
-def _container_kit(kit: ShapeKit, r_in0: float, r_in1: float, height: float, wall: float, bottom: float, segments: int) -> None:
+def _container_kit(
+    kit: ShapeKit,
+    r_in0: float,
+    r_in1: float,
+    height: float,
+    wall: float,
+    bottom: float,
+    segments: int,
+) -> None:
     kit.cylinder_z("container", [0, 0, bottom / 2], r_in0 + wall, bottom / 2)
     kit.ring("container", bottom, height, r_in0, r_in1, wall, segments)
 
@@ -119,7 +131,12 @@ class BowlFamily(Family):
 
     category = "bowl"
     space = ParamSpace(
-        train={"r_bottom": (0.038, 0.048), "flare": (0.010, 0.022), "height": (0.060, 0.075), "wall": (0.005, 0.007)},
+        train={
+            "r_bottom": (0.038, 0.048),
+            "flare": (0.010, 0.022),
+            "height": (0.060, 0.075),
+            "wall": (0.005, 0.007),
+        },
         novel={"r_bottom": (0.048, 0.054), "flare": (0.022, 0.028)},
     )
 
@@ -130,8 +147,12 @@ class BowlFamily(Family):
         bottom = 0.008
         _container_kit(kit, r0, r1, p["height"], p["wall"], bottom, 20)
         return ObjectModel(
-            self.category, p, kit, {"container": _container_frame(p["height"])},
-            footprint_radius=r1 + p["wall"], cavity=Cavity(bottom, p["height"], r0, r1),
+            self.category,
+            p,
+            kit,
+            {"container": _container_frame(p["height"])},
+            footprint_radius=r1 + p["wall"],
+            cavity=Cavity(bottom, p["height"], r0, r1),
         )
 
 
@@ -141,8 +162,12 @@ class MugFamily(Family):
     category = "mug"
     space = ParamSpace(
         train={
-            "radius": (0.030, 0.036), "height": (0.080, 0.095), "wall": (0.005, 0.006),
-            "handle_gap": (0.024, 0.030), "bar_thickness": (0.010, 0.013), "bar_width": (0.014, 0.018),
+            "radius": (0.030, 0.036),
+            "height": (0.080, 0.095),
+            "wall": (0.005, 0.006),
+            "handle_gap": (0.024, 0.030),
+            "bar_thickness": (0.010, 0.013),
+            "bar_width": (0.014, 0.018),
             "handle_span": (0.048, 0.058),
         },
         novel={"radius": (0.036, 0.039), "handle_gap": (0.030, 0.033), "height": (0.095, 0.102)},
@@ -161,15 +186,23 @@ class MugFamily(Family):
         x_bar = r_out + gap + bt / 2
         strut_len = gap + bt + 0.004
         for z in (z_mid - span / 2 + strut_t / 2, z_mid + span / 2 - strut_t / 2):
-            kit.box("handle", [r_out - 0.002 + strut_len / 2, 0, z], [strut_len / 2, bw / 2, strut_t / 2])
+            kit.box(
+                "handle",
+                [r_out - 0.002 + strut_len / 2, 0, z],
+                [strut_len / 2, bw / 2, strut_t / 2],
+            )
         kit.box("handle", [x_bar, 0, z_mid], [bt / 2, bw / 2, span / 2])
         handle = PartFrame(
             np.array([x_bar, 0.0, z_mid]),
             (np.array([x_bar + bt / 2, 0.0, z_mid]), np.array([r_out, 0.0, z_mid])),
         )
         return ObjectModel(
-            self.category, p, kit, {"container": _container_frame(h), "handle": handle},
-            footprint_radius=x_bar + bt / 2, cavity=Cavity(bottom, h, r, r),
+            self.category,
+            p,
+            kit,
+            {"container": _container_frame(h), "handle": handle},
+            footprint_radius=x_bar + bt / 2,
+            cavity=Cavity(bottom, h, r, r),
             linked={"handle": "container", "container": "handle"},
         )
 
@@ -180,8 +213,12 @@ class BottleFamily(Family):
     category = "bottle"
     space = ParamSpace(
         train={
-            "radius": (0.024, 0.029), "body_height": (0.120, 0.150), "neck_radius": (0.014, 0.016),
-            "neck_height": (0.020, 0.030), "wall": (0.005, 0.006),
+            "radius": (0.024, 0.029),
+            "body_height": (0.120, 0.150),
+            "neck_radius": (0.014, 0.016),
+            "neck_height": (0.018, 0.026),
+            "shoulder_height": (0.018, 0.028),
+            "wall": (0.005, 0.006),
         },
         novel={"radius": (0.029, 0.031), "body_height": (0.150, 0.165)},
     )
@@ -190,14 +227,25 @@ class BottleFamily(Family):
         p = params
         kit = ShapeKit(density=900.0)
         bottom = 0.008
-        r, hb, rn, hn, wall = p["radius"], p["body_height"], p["neck_radius"], p["neck_height"], p["wall"]
+        r, hb, rn, hn, wall = (
+            p["radius"],
+            p["body_height"],
+            p["neck_radius"],
+            p["neck_height"],
+            p["wall"],
+        )
+        hs = p["shoulder_height"]
         _container_kit(kit, r, r, hb, wall, bottom, 18)
-        kit.annulus("container", hb - wall / 2, rn, r + wall, wall, 18)
-        kit.ring("container", hb, hb + hn, rn, rn, wall * 0.8, 12)
-        height = hb + hn
+        kit.ring("container", hb, hb + hs, r, rn, wall, 18)  # a conical shoulder
+        kit.ring("container", hb + hs, hb + hs + hn, rn, rn, wall * 0.8, 12)
+        height = hb + hs + hn
         return ObjectModel(
-            self.category, p, kit, {"container": _container_frame(height)},
-            footprint_radius=r + wall, cavity=Cavity(bottom, hb + hn, r, r),
+            self.category,
+            p,
+            kit,
+            {"container": _container_frame(height)},
+            footprint_radius=r + wall,
+            cavity=Cavity(bottom, height, r, r),
         )
 
 
@@ -215,7 +263,12 @@ class _UtensilFamily(Family):
         L, w, t = p["handle_length"], p["handle_width"], p["handle_thickness"]
         # handle from x = -L (tail) to x = 0 (neck), resting on the table
         kit.box("stir", [-L / 2, 0, t / 2], [L / 2, w / 2, t / 2])
-        parts = {"stir": PartFrame(np.array([-L / 2, 0.0, t / 2]), (np.array([-L, 0.0, t / 2]), np.array([0.0, 0.0, t / 2])))}
+        parts = {
+            "stir": PartFrame(
+                np.array([-L / 2, 0.0, t / 2]),
+                (np.array([-L, 0.0, t / 2]), np.array([0.0, 0.0, t / 2])),
+            )
+        }
         linked = {}
         reach = L
         if self.head_kind in ("spoon", "spatula"):
@@ -225,16 +278,25 @@ class _UtensilFamily(Family):
             kit.box("scoop", [cx, 0, plate / 2], [hl / 2, hw / 2, plate / 2])
             if self.head_kind == "spoon":  # a low rim makes the head concave
                 rim = p["rim_height"]
-                for sx, sy, hx, hy in ((cx, hw / 2 - 0.002, hl / 2, 0.002), (cx, -hw / 2 + 0.002, hl / 2, 0.002), (cx + hl / 2 - 0.002, 0, 0.002, hw / 2)):
+                for sx, sy, hx, hy in (
+                    (cx, hw / 2 - 0.002, hl / 2, 0.002),
+                    (cx, -hw / 2 + 0.002, hl / 2, 0.002),
+                    (cx + hl / 2 - 0.002, 0, 0.002, hw / 2),
+                ):
                     kit.box("scoop", [sx, sy, plate + rim / 2], [hx, hy, rim / 2])
-            parts["scoop"] = PartFrame(np.array([cx, 0.0, plate]), (np.array([cx, 0.0, plate]), np.array([cx, 0.0, plate + 0.05])))
+            parts["scoop"] = PartFrame(
+                np.array([cx, 0.0, plate]),
+                (np.array([cx, 0.0, plate]), np.array([cx, 0.0, plate + 0.05])),
+            )
             linked = {"stir": "scoop", "scoop": "stir"}
             reach = L + hl
         else:  # hammer head across the handle end
             hl, hw = p["head_length"], p["head_width"]
             kit.box(None, [hw / 2, 0, hw / 2], [hw / 2, hl / 2, hw / 2])
             reach = L + hw
-        return ObjectModel(self.category, p, kit, parts, footprint_radius=reach / 2 + 0.01, linked=linked)
+        return ObjectModel(
+            self.category, p, kit, parts, footprint_radius=reach / 2 + 0.01, linked=linked
+        )
 
 
 class SpoonFamily(_UtensilFamily):
@@ -242,8 +304,12 @@ class SpoonFamily(_UtensilFamily):
     head_kind = "spoon"
     space = ParamSpace(
         train={
-            "handle_length": (0.120, 0.150), "handle_width": (0.016, 0.020), "handle_thickness": (0.018, 0.022),
-            "head_length": (0.036, 0.044), "head_width": (0.030, 0.036), "rim_height": (0.006, 0.008),
+            "handle_length": (0.120, 0.150),
+            "handle_width": (0.016, 0.020),
+            "handle_thickness": (0.018, 0.022),
+            "head_length": (0.036, 0.044),
+            "head_width": (0.030, 0.036),
+            "rim_height": (0.006, 0.008),
         },
         novel={"handle_length": (0.150, 0.165), "head_length": (0.044, 0.048)},
     )
@@ -254,8 +320,11 @@ class SpatulaFamily(_UtensilFamily):
     head_kind = "spatula"
     space = ParamSpace(
         train={
-            "handle_length": (0.120, 0.150), "handle_width": (0.016, 0.020), "handle_thickness": (0.018, 0.022),
-            "head_length": (0.045, 0.060), "head_width": (0.040, 0.050),
+            "handle_length": (0.120, 0.150),
+            "handle_width": (0.016, 0.020),
+            "handle_thickness": (0.018, 0.022),
+            "head_length": (0.045, 0.060),
+            "head_width": (0.040, 0.050),
         },
         novel={"handle_length": (0.150, 0.165), "head_width": (0.050, 0.056)},
     )
@@ -266,19 +335,32 @@ class HammerFamily(_UtensilFamily):
     head_kind = "hammer"
     space = ParamSpace(
         train={
-            "handle_length": (0.130, 0.160), "handle_width": (0.018, 0.022), "handle_thickness": (0.018, 0.022),
-            "head_length": (0.070, 0.090), "head_width": (0.024, 0.030),
+            "handle_length": (0.130, 0.160),
+            "handle_width": (0.018, 0.022),
+            "handle_thickness": (0.018, 0.022),
+            "head_length": (0.070, 0.090),
+            "head_width": (0.024, 0.030),
         },
         novel={"handle_length": (0.160, 0.175), "head_length": (0.090, 0.100)},
     )
 
 
 FAMILIES: dict[str, Family] = {
-    f.category: f for f in (BottleFamily(), BowlFamily(), MugFamily(), SpoonFamily(), SpatulaFamily(), HammerFamily())
+    f.category: f
+    for f in (
+        BottleFamily(),
+        BowlFamily(),
+        MugFamily(),
+        SpoonFamily(),
+        SpatulaFamily(),
+        HammerFamily(),
+    )
 }
 
 
 def get_family(category: str) -> Family:
     if category not in FAMILIES:
-        raise ValueError(f"unknown object category {category!r}; expected one of: {', '.join(FAMILIES)}")
+        raise ValueError(
+            f"unknown object category {category!r}; expected one of: {', '.join(FAMILIES)}"
+        )
     return FAMILIES[category]

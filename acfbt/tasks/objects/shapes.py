@@ -23,12 +23,16 @@ class Primitive:
     center: np.ndarray
     rotation: np.ndarray
     half_size: np.ndarray  # box half extents, or (half_length, radius, radius) for a cylinder
+    slippery: bool = False  # a liquid-holding wall: low friction so particles flow off it
 
     def contains(self, point: np.ndarray, tol: float = 1e-4) -> bool:
         local = self.rotation.T @ (np.asarray(point) - self.center)
         if self.kind == "box":
             return bool(np.all(np.abs(local) <= self.half_size + tol))
-        return bool(abs(local[0]) <= self.half_size[0] + tol and np.hypot(local[1], local[2]) <= self.half_size[1] + tol)
+        return bool(
+            abs(local[0]) <= self.half_size[0] + tol
+            and np.hypot(local[1], local[2]) <= self.half_size[1] + tol
+        )
 
 
 @dataclass
@@ -36,20 +40,53 @@ class ShapeKit:
     """Collects primitives of one object; ``apply`` writes them into an ActorBuilder."""
 
     physical: sapien.physx.PhysxMaterial | None = None
+    slippery: sapien.physx.PhysxMaterial | None = None
     density: float = 800.0
     colors: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     primitives: list[Primitive] = field(default_factory=list)
 
-    def box(self, part: str | None, center, half_size, yaw: float = 0.0, rotation=None) -> None:
+    def box(
+        self,
+        part: str | None,
+        center,
+        half_size,
+        yaw: float = 0.0,
+        rotation=None,
+        slippery: bool = False,
+    ) -> None:
         rotation = rot_z(yaw) if rotation is None else np.asarray(rotation)
-        self.primitives.append(Primitive("box", part, np.asarray(center, float), rotation, np.asarray(half_size, float)))
+        self.primitives.append(
+            Primitive(
+                "box",
+                part,
+                np.asarray(center, float),
+                rotation,
+                np.asarray(half_size, float),
+                slippery,
+            )
+        )
 
     def cylinder_z(self, part: str | None, center, radius: float, half_height: float) -> None:
         self.primitives.append(
-            Primitive("cylinder", part, np.asarray(center, float), X_TO_Z, np.array([half_height, radius, radius]))
+            Primitive(
+                "cylinder",
+                part,
+                np.asarray(center, float),
+                X_TO_Z,
+                np.array([half_height, radius, radius]),
+            )
         )
 
-    def ring(self, part: str, z0: float, z1: float, r_in0: float, r_in1: float, thickness: float, segments: int) -> None:
+    def ring(
+        self,
+        part: str,
+        z0: float,
+        z1: float,
+        r_in0: float,
+        r_in1: float,
+        thickness: float,
+        segments: int,
+    ) -> None:
         """A wall of ``segments`` boxes from height z0 to z1 whose inner radius goes r_in0 -> r_in1."""
         height = z1 - z0
         tilt = np.arctan2(r_in1 - r_in0, height)
@@ -61,15 +98,29 @@ class ShapeKit:
             # tilt the wall outward about the tangential axis (local y before yaw)
             rotation = rot_z(yaw) @ _rot_y(tilt)
             center = [r_mid * np.cos(yaw), r_mid * np.sin(yaw), z0 + height / 2]
-            self.box(part, center, [thickness / 2, half_tangent, slant / 2], rotation=rotation)
+            self.box(
+                part,
+                center,
+                [thickness / 2, half_tangent, slant / 2],
+                rotation=rotation,
+                slippery=True,
+            )
 
-    def annulus(self, part: str, z: float, r_in: float, r_out: float, thickness: float, segments: int) -> None:
+    def annulus(
+        self, part: str, z: float, r_in: float, r_out: float, thickness: float, segments: int
+    ) -> None:
         """A flat ring (a bottle's shoulder) of ``segments`` boxes at height z (its centre)."""
         half_tangent = r_out * np.tan(np.pi / segments) * 1.08
         for i in range(segments):
             yaw = 2 * np.pi * i / segments
             rm = 0.5 * (r_in + r_out)
-            self.box(part, [rm * np.cos(yaw), rm * np.sin(yaw), z], [(r_out - r_in) / 2, half_tangent, thickness / 2], yaw=yaw)
+            self.box(
+                part,
+                [rm * np.cos(yaw), rm * np.sin(yaw), z],
+                [(r_out - r_in) / 2, half_tangent, thickness / 2],
+                yaw=yaw,
+                slippery=True,
+            )
 
     def apply(self, builder) -> list[str]:
         """Add every primitive to ``builder``; returns the visual names in order."""
@@ -80,13 +131,24 @@ class ShapeKit:
             material = sapien.render.RenderMaterial(base_color=[*color, 1.0], roughness=0.6)
             name = f"{part}#{i}"
             p = pose(prim.center, prim.rotation)
+            physical = (
+                self.slippery if prim.slippery and self.slippery is not None else self.physical
+            )
             if prim.kind == "box":
-                builder.add_box_collision(pose=p, half_size=prim.half_size, material=self.physical, density=self.density)
-                builder.add_box_visual(pose=p, half_size=prim.half_size, material=material, name=name)
+                builder.add_box_collision(
+                    pose=p, half_size=prim.half_size, material=physical, density=self.density
+                )
+                builder.add_box_visual(
+                    pose=p, half_size=prim.half_size, material=material, name=name
+                )
             else:
                 hl, r = float(prim.half_size[0]), float(prim.half_size[1])
-                builder.add_cylinder_collision(pose=p, radius=r, half_length=hl, material=self.physical, density=self.density)
-                builder.add_cylinder_visual(pose=p, radius=r, half_length=hl, material=material, name=name)
+                builder.add_cylinder_collision(
+                    pose=p, radius=r, half_length=hl, material=physical, density=self.density
+                )
+                builder.add_cylinder_visual(
+                    pose=p, radius=r, half_length=hl, material=material, name=name
+                )
             names.append(name)
         return names
 
@@ -97,7 +159,11 @@ class ShapeKit:
         """Object-frame bounding box (conservative, from primitive corner extents)."""
         lows, highs = [], []
         for prim in self.primitives:
-            ext = np.abs(prim.rotation) @ (prim.half_size if prim.kind == "box" else np.array([prim.half_size[0], prim.half_size[1], prim.half_size[1]]))
+            ext = np.abs(prim.rotation) @ (
+                prim.half_size
+                if prim.kind == "box"
+                else np.array([prim.half_size[0], prim.half_size[1], prim.half_size[1]])
+            )
             lows.append(prim.center - ext)
             highs.append(prim.center + ext)
         return np.min(lows, axis=0), np.max(highs, axis=0)
