@@ -67,7 +67,6 @@ def run_benchmark(name: str) -> dict:
     return result
 
 
-@bench_app.callback()
 def bench(
     names: list[str] = typer.Argument(
         None, help=f"benchmarks to run (default all): {', '.join(BENCHMARKS)}"

@@ -36,9 +36,11 @@ def tasks_command(as_json: bool = typer.Option(False, "--json", help="print a JS
 
 def _register_subcommands() -> None:
     """Attach the commands of other packages (kept in their own modules)."""
-    from acfbt.bench import bench_app
+    from acfbt.bench import bench
 
-    app.add_typer(bench_app, name="bench")
+    app.command(
+        "bench", help="Run benchmarks (all, or the named ones) and print measured figures."
+    )(bench)
     for module in (
         "acfbt.trees.cli",
         "acfbt.trees.evaluation.cli",

@@ -73,7 +73,8 @@ class SceneWriter:
 
     def env(self, clutter: str):
         if clutter not in self.envs:
-            kw = {"clutter": clutter, "split": self.split}
+            # val and test scenes use the training shape ranges (new seeds); novel the held-out ones
+            kw = {"clutter": clutter, "split": "novel" if self.split == "novel" else "train"}
             if self.num_objects is not None:
                 kw["num_objects"] = self.num_objects
             self.envs[clutter] = self.factory(**kw)

@@ -12,12 +12,19 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from acfbt.perception.acf import ObjectACFs
-from acfbt.skills.motion.collision import build_obstacle_cloud, remove_held_object_points
+from acfbt.skills.motion.collision import (
+    build_obstacle_cloud,
+    remove_held_object_points,
+    remove_near,
+)
 from acfbt.skills.motion.planner import MotionPlanner, PlanResult
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
 
 GRASP_MIN_FINGER = 0.0025
 """A closed gripper whose fingers stay wider apart than this (m per finger) holds something."""
+
+GRIPPER_CLEAR_RADIUS = 0.06
+"""Camera points this close to the TCP at grasp time belong to the grasped part."""
 
 HELD_FILTER_MARGIN = 0.015
 """Camera points this close to the held object's box are taken as the object itself."""

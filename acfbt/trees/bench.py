@@ -145,8 +145,13 @@ def bench_tree_overhead(ticks: int = 2000, repeats: int = 5) -> dict[str, float]
     }
 
 
-def bench_validate_library(paths: list[str | Path]) -> dict[str, Any]:
-    """Time the validation of each tree file (ms) and count the invalid ones."""
+LIBRARY = Path(__file__).parent / "library"
+
+
+def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, Any]:
+    """Time the validation of each tree file (ms; default: the whole library) and count
+    the invalid ones. Includes the one-time import of the task and estimator registries."""
+    paths = sorted(LIBRARY.glob("*.yaml")) if paths is None else paths
     per_file: dict[str, float] = {}
     invalid = 0
     start_all = time.perf_counter()
@@ -163,3 +168,38 @@ def bench_validate_library(paths: list[str | Path]) -> dict[str, Any]:
         "mean_ms": round(total / len(per_file), 3) if per_file else 0.0,
         "per_file_ms": per_file,
     }
+
+
+PAPER_TREES = ("grasp_mug", "grasp_bottle", "grasp_spoon", "pour", "stir", "drink_serve")
+
+
+def bench_episodes(
+    seeds: tuple[int, ...] = (0, 1), trees: tuple[str, ...] = PAPER_TREES
+) -> dict[str, Any]:
+    """Simulated and wall seconds per episode of each paper task (oracle perception, env
+    reused across seeds as in batch evaluation; the first render's shader compile excluded)."""
+    from acfbt.trees.episode_factory import EpisodePool
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import load_tree
+
+    pool = EpisodePool()
+    out: dict[str, Any] = {}
+    try:
+        for name in trees:
+            spec = load_tree(LIBRARY / f"{name}.yaml")
+            sims, walls, wins = [], [], 0
+            for seed in seeds:
+                episode = pool.get(spec.task, spec.perception, seed)
+                episode.u.observe()  # warm the renderer outside the timing
+                start = time.perf_counter()
+                result = run_tree(spec, episode, max_sim_time=150.0, seed=seed)
+                walls.append(time.perf_counter() - start)
+                sims.append(result.sim_time)
+                wins += bool(result.task_success)
+            out[f"{name}_sim_s"] = round(sum(sims) / len(sims), 2)
+            out[f"{name}_wall_s"] = round(sum(walls) / len(walls), 2)
+            out[f"{name}_real_time_factor"] = round(sum(sims) / sum(walls), 2)
+            out[f"{name}_successes"] = f"{wins}/{len(seeds)}"
+    finally:
+        pool.close()
+    return out
