@@ -221,10 +221,15 @@ class RobotSession:
         )
         pose, half = self._held_box_in_tcp()
         self.planner.attach_box(2 * half, pose)
-        # the object's points seen where it stood are gone with it
+        # the object's points seen where it stood are gone with it (its box, and whatever
+        # lay between the fingers: a handle sticking out of the box)
         self.camera_points = [
-            remove_held_object_points(
-                p, tcp_pose=tcp, box_in_tcp=pose, half_extents=half + HELD_FILTER_MARGIN
+            remove_near(
+                remove_held_object_points(
+                    p, tcp_pose=tcp, box_in_tcp=pose, half_extents=half + HELD_FILTER_MARGIN
+                ),
+                tcp[:3, 3],
+                GRIPPER_CLEAR_RADIUS,
             )
             for p in self.camera_points
         ]
