@@ -64,6 +64,10 @@ def train_command(
         False, "--resume", help="continue from the last-epoch state beside --out"
     ),
     seed: int = typer.Option(0, "--seed"),
+    width: int = typer.Option(160, "--width", help="network input width (frames are resized)"),
+    height: int = typer.Option(120, "--height", help="network input height"),
+    base_channels: int = typer.Option(16, "--base-channels", help="channels of the first layer"),
+    steps_per_epoch: int = typer.Option(None, "--steps-per-epoch", help="cap the steps of an epoch (validate more often)"),
 ) -> None:
     """Train ACFNet (Adam, seeded, validation each epoch, best checkpoint kept)."""
     from acfbt.perception.dense import VARIANTS
@@ -71,13 +75,17 @@ def train_command(
 
     if variant not in VARIANTS:
         raise UserError(f"unknown --variant {variant!r}; expected one of: {', '.join(VARIANTS)}")
+    from acfbt.perception.network import NetworkConfig
+
     result = train(
         data,
         out,
         variant=variant,
         resume=resume,
+        network=NetworkConfig(variant=variant, base_channels=base_channels, input_width=width, input_height=height),
         config=TrainConfig(
-            epochs=epochs, batch_size=batch_size, lr=lr, weight_decay=weight_decay, seed=seed
+            epochs=epochs, batch_size=batch_size, lr=lr, weight_decay=weight_decay, seed=seed,
+            max_steps_per_epoch=steps_per_epoch,
         ),
     )
     console.print(

@@ -91,10 +91,15 @@ def _load() -> None:
         _add(EstimatorEntry(name=ep.name, factory=factory, source=source))
 
 
+BUILTIN_NAMES = ("oracle", "acfnet")
+"""The names ``BUILTIN_MODULES`` register (so listing names imports neither torch nor a plugin)."""
+
+
 def estimator_names() -> list[str]:
-    """Every registered estimator name, built-in and plugin, sorted."""
-    _load()
-    return sorted(_REGISTRY)
+    """Every estimator name, built-in and plugin, sorted, without loading any of them."""
+    names = set(BUILTIN_NAMES) | set(_REGISTRY)
+    names |= {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)}
+    return sorted(names)
 
 
 def make_estimator(name: str, **options) -> Estimator:

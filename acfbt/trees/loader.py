@@ -62,7 +62,7 @@ def validate_file(path: str | os.PathLike[str]) -> list[TreeError]:
 
 def known_task_ids() -> set[str] | None:
     """Registered task ids, or None when the task registry is not importable."""
-    return _lazy_names("acfbt.tasks.registry", "task_ids")
+    return _lazy_names("acfbt.tasks.catalog", "task_ids")
 
 
 def known_estimators() -> set[str] | None:

@@ -78,3 +78,11 @@ def test_oracle_noise_is_deterministic_and_has_the_requested_magnitude(env):
 def test_acfnet_missing_checkpoint_says_how_to_train(tmp_path):
     with pytest.raises(CheckpointError, match="acfbt perception train"):
         make_estimator("acfnet", checkpoint=tmp_path / "missing.pt")
+
+
+def test_listed_names_are_the_loaded_ones():
+    from acfbt.perception import estimators
+
+    listed = estimators.estimator_names()
+    estimators._load()
+    assert set(listed) == set(estimators._REGISTRY)

@@ -226,3 +226,9 @@ def test_overfull_table_fails_clearly():
     for i in range(8):
         for j in range(i):
             assert not footprints_overlap(fps[i], centres[i], yaws[i], fps[j], centres[j], yaws[j])
+
+
+def test_catalog_matches_the_registered_envs():
+    from acfbt.tasks.catalog import TASKS
+
+    assert TASKS == task_summaries()

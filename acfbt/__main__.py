@@ -1,0 +1,5 @@
+"""``python -m acfbt`` is the ``acfbt`` command."""
+
+from acfbt.cli import main
+
+main()

@@ -1,0 +1,257 @@
+"""Behaviour of the affordance skills on the real simulated episodes (ManiSkill, CPU).
+
+Skills are driven directly (``tick_once`` in a loop, the way the executor ticks them) with a
+tiny dict-backed ``Ports``; one ``EpisodePool`` (one env per task) serves the whole module.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import py_trees
+import pytest
+from py_trees.common import Status
+from pydantic import ValidationError
+
+from acfbt.skills.registry import get_skill
+from acfbt.trees.spec import PerceptionSpec, TaskSpec
+
+BOTTLE = "ACF-GraspBottle-v1"
+MUG = "ACF-GraspMug-v1"
+ORACLE = PerceptionSpec("oracle")
+
+
+class DictPorts:
+    """The ``Ports`` protocol over a plain dict (no subtree scoping)."""
+
+    def __init__(self, **values: Any) -> None:
+        self.values = dict(values)
+
+    def read(self, key: str) -> Any:
+        try:
+            return self.values[key]
+        except KeyError:
+            raise KeyError(f"blackboard entry {key!r} was read before anything wrote it") from None
+
+    def write(self, key: str, value: Any) -> None:
+        self.values[key] = value
+
+
+@pytest.fixture(scope="module")
+def pool():
+    from acfbt.trees.episode_factory import EpisodePool
+
+    p = EpisodePool()
+    yield p
+    p.close()
+
+
+def make(name: str, episode, ports: DictPorts | None = None, **params):
+    return get_skill(name).cls(
+        name=name, params=params, context=episode.context, ports=ports or DictPorts()
+    )
+
+
+def tick(skill, episode) -> Status:
+    """One executor-style tick: a tick that sent no control step is followed by an idle step."""
+    before = episode.sim_time()
+    skill.tick_once()
+    if skill.status == Status.RUNNING:
+        assert isinstance(skill.feedback_message, str) and skill.feedback_message.strip(), (
+            f"{skill.name} RUNNING without feedback"
+        )
+        if episode.sim_time() == before:
+            episode.idle_step()
+    return skill.status
+
+
+def run(skill, episode, max_ticks: int = 2000) -> Status:
+    for _ in range(max_ticks):
+        status = tick(skill, episode)
+        if status != Status.RUNNING:
+            assert skill.feedback_message.strip()
+            return status
+    raise AssertionError(f"{skill.name} still running after {max_ticks} ticks")
+
+
+def perceive(episode, category: str) -> DictPorts:
+    """detect + select ``category`` into a fresh ``DictPorts`` under the key ``obj``."""
+    ports = DictPorts()
+    assert run(make("detect", episode, ports), episode) == Status.SUCCESS
+    select = make("select", episode, ports, category=category, **{"as": "obj"})
+    assert run(select, episode) == Status.SUCCESS, select.feedback_message
+    return ports
+
+
+def qvel(episode) -> np.ndarray:
+    return episode.u.agent.robot.get_qvel()[0].numpy()[:7].astype(np.float64)
+
+
+def assert_halts_still(skill, episode, min_speed: float = 0.05, max_ticks: int = 60) -> None:
+    """Tick ``skill`` until the arm moves, halt it like py_trees does, and check the arm stops."""
+    robot = episode.context.robot
+    for _ in range(max_ticks):
+        assert tick(skill, episode) == Status.RUNNING, skill.feedback_message
+        if np.linalg.norm(qvel(episode)) > min_speed:
+            break
+    else:
+        raise AssertionError(f"{skill.name}: the arm never moved ({skill.feedback_message})")
+    moving = np.linalg.norm(qvel(episode))
+    q_halt = robot.q()
+    skill.stop(Status.INVALID)  # py_trees' halt: terminate(INVALID)
+    assert skill.status == Status.INVALID
+    np.testing.assert_allclose(robot.hold_q, q_halt, atol=1e-9)  # holds where it was halted
+    positions = []
+    for _ in range(20):
+        episode.idle_step()
+        positions.append(robot.q())
+    assert np.abs(qvel(episode)).max() < 0.02, (moving, qvel(episode))
+    drift = np.abs(positions[19] - positions[9]).max()
+    assert drift < 0.01, f"arm still moving {drift:.4f} rad after the halt (was {moving:.2f})"
+    settled = np.abs(positions[-1] - q_halt).max()
+    assert settled < 0.05, f"arm settled {settled:.3f} rad away from where it was halted"
+
+
+# --- parameters ------------------------------------------------------------------------------
+def test_mistyped_parameter_is_a_validation_error(tmp_path):
+    lift = get_skill("lift").cls
+    with pytest.raises(ValidationError) as info:
+        lift.Params.model_validate({"heigth": 0.1})
+    errors = info.value.errors()
+    assert [e["type"] for e in errors] == ["extra_forbidden"]
+    assert errors[0]["loc"] == ("heigth",)
+    # constructing the skill validates too (no env needed)
+    from acfbt.skills.context import SkillContext
+
+    context = SkillContext(env=None)
+    with pytest.raises(ValidationError, match="heigth"):
+        lift(name="lift", params={"heigth": 0.1}, context=context, ports=DictPorts())
+    with pytest.raises(ValidationError, match="height"):
+        lift(name="lift", params={"height": 2.0}, context=context, ports=DictPorts())
+    with pytest.raises(ValidationError) as info:  # `as` mistyped: unknown `ass`, missing `as`
+        get_skill("select").cls.Params.model_validate({"category": "mug", "ass": "x"})
+    assert {(e["type"], e["loc"]) for e in info.value.errors()} == {
+        ("extra_forbidden", ("ass",)),
+        ("missing", ("as",)),
+    }
+    # in a tree file the error names the valid parameters
+    from acfbt.trees.errors import TreeValidationError
+    from acfbt.trees.loader import load_tree
+
+    path = tmp_path / "bad.yaml"
+    path.write_text("name: bad\ntree:\n  sequence:\n    - lift: {heigth: 0.1}\n")
+    with pytest.raises(TreeValidationError) as tree_info:
+        load_tree(path)
+    message = str(tree_info.value)
+    assert "unknown parameter 'heigth'" in message
+    assert "did you mean 'height'?" in message
+    assert "(parameters: height)" in message
+
+
+# --- preconditions -----------------------------------------------------------------------------
+def test_grasp_without_a_detected_object_says_what_is_missing(pool):
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 0)
+    from acfbt.skills.world_model import ObjectRef
+
+    start = episode.sim_time()
+    # nothing wrote the reference
+    grasp = make("grasp", episode, object="{bottle}")
+    assert run(grasp, episode) == Status.FAILURE
+    assert "'bottle'" in grasp.feedback_message and "wrote" in grasp.feedback_message
+    # a reference to an object that was never detected
+    grasp = make(
+        "grasp", episode, DictPorts(bottle=ObjectRef("bottle_0", "bottle")), object="{bottle}"
+    )
+    assert run(grasp, episode) == Status.FAILURE
+    assert "bottle_0 is not in the world model" in grasp.feedback_message
+    assert episode.sim_time() == start  # failing preconditions move nothing
+
+
+def test_pour_and_place_with_nothing_held_fail(pool):
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 0)
+    ports = perceive(episode, "bottle")
+    start = episode.sim_time()
+    pour = make("pour", episode, ports, into="{obj}")
+    assert run(pour, episode) == Status.FAILURE
+    assert "pour needs a held pourer" in pour.feedback_message
+    place = make("place", episode, ports)
+    assert run(place, episode) == Status.FAILURE
+    assert "place needs a held object" in place.feedback_message
+    stir = make("stir", episode, ports, **{"in": "{obj}"})
+    assert run(stir, episode) == Status.FAILURE
+    assert "stir needs a held spoon" in stir.feedback_message
+    assert episode.sim_time() == start
+
+
+# --- halting -------------------------------------------------------------------------------------
+def test_halting_grasp_mid_motion_leaves_the_arm_still(pool):
+    # seed 1: the bottle stands clear of the gripper's rest pose (seed 0 puts it right
+    # under the fingers, so the planner refuses to start: "Start state in collision")
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
+    ports = perceive(episode, "bottle")
+    grasp = make("grasp", episode, ports, object="{obj}")
+    assert_halts_still(grasp, episode)
+    assert episode.context.robot.held is None
+
+
+def test_timeout_around_a_long_skill_fails_after_one_simulated_second(pool, tmp_path):
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import load_tree
+
+    path = tmp_path / "timeout.yaml"
+    path.write_text(
+        f"name: timeout_wait\ntask: {BOTTLE}\nperception: oracle\n"
+        "tree:\n  timeout: {seconds: 1, child: {wait: {seconds: 10}}}\n"
+    )
+    spec = load_tree(path)
+    episode = pool.get(spec.task, spec.perception, 0)
+    result = run_tree(spec, episode, max_sim_time=20.0)
+    assert result.status == "FAILURE"
+    assert 1.0 <= result.sim_time <= 1.0 + 3 * episode.u.control_timestep * 5, result.sim_time
+
+
+# --- grasp + lift with the oracle ------------------------------------------------------------------
+def angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.degrees(np.arccos(np.clip(np.dot(a, b), -1.0, 1.0))))
+
+
+def test_grasp_and_lift_mug_succeeds_and_held_acfs_follow_the_gripper(pool):
+    episode = pool.get(TaskSpec(MUG), ORACLE, 0)
+    robot = episode.context.robot
+    ports = perceive(episode, "mug")
+    grasp = make("grasp", episode, ports, object="{obj}", part="handle")
+    assert run(grasp, episode) == Status.SUCCESS, grasp.feedback_message
+    assert robot.held is not None and robot.held.object_id == ports.values["obj"].object_id
+    lift = make("lift", episode, ports, height=0.15)
+    assert run(lift, episode) == Status.SUCCESS, lift.feedback_message
+    wait = make("wait", episode, ports, seconds=1.5)
+    assert run(wait, episode) == Status.SUCCESS, wait.feedback_message
+    success, reason = episode.evaluate()
+    assert success, reason
+
+    def assert_held_acfs_match_ground_truth():
+        held = robot.held_acfs_world()
+        truth = episode.u.object_acfs(episode.u.object("target"))
+        assert set(held.parts) == set(truth.parts)
+        for part, acf in truth.parts.items():
+            error_m = float(np.linalg.norm(held.part(part).keypoint - acf.keypoint))
+            error_deg = angle_deg(held.part(part).axis, acf.axis)
+            assert error_m < 0.01, f"{part.value} keypoint off by {error_m * 100:.1f} cm"
+            assert error_deg < 5.0, f"{part.value} axis off by {error_deg:.1f} deg"
+
+    assert_held_acfs_match_ground_truth()
+    # a fresh detect keeps following the held mug from the gripper
+    assert run(make("detect", episode, ports), episode) == Status.SUCCESS
+    in_world = episode.context.world.get(ports.values["obj"])
+    for part, acf in robot.held_acfs_world().parts.items():
+        np.testing.assert_allclose(in_world.part(part).keypoint, acf.keypoint, atol=1e-6)
+    # halting `home` mid-motion while holding the mug leaves the arm still, mug still held
+    assert_halts_still(make("home", episode, ports), episode)
+    assert robot.holds_something()
+    assert_held_acfs_match_ground_truth()
+
+
+def test_skills_are_py_trees_behaviours():
+    for name in ("detect", "select", "grasp", "lift", "place", "release", "pour", "stir"):
+        assert issubclass(get_skill(name).cls, py_trees.behaviour.Behaviour)
