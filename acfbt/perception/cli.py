@@ -67,7 +67,9 @@ def train_command(
     width: int = typer.Option(160, "--width", help="network input width (frames are resized)"),
     height: int = typer.Option(120, "--height", help="network input height"),
     base_channels: int = typer.Option(16, "--base-channels", help="channels of the first layer"),
-    steps_per_epoch: int = typer.Option(None, "--steps-per-epoch", help="cap the steps of an epoch (validate more often)"),
+    steps_per_epoch: int = typer.Option(
+        None, "--steps-per-epoch", help="cap the steps of an epoch (validate more often)"
+    ),
 ) -> None:
     """Train ACFNet (Adam, seeded, validation each epoch, best checkpoint kept)."""
     from acfbt.perception.dense import VARIANTS
@@ -82,9 +84,15 @@ def train_command(
         out,
         variant=variant,
         resume=resume,
-        network=NetworkConfig(variant=variant, base_channels=base_channels, input_width=width, input_height=height),
+        network=NetworkConfig(
+            variant=variant, base_channels=base_channels, input_width=width, input_height=height
+        ),
         config=TrainConfig(
-            epochs=epochs, batch_size=batch_size, lr=lr, weight_decay=weight_decay, seed=seed,
+            epochs=epochs,
+            batch_size=batch_size,
+            lr=lr,
+            weight_decay=weight_decay,
+            seed=seed,
             max_steps_per_epoch=steps_per_epoch,
         ),
     )

@@ -23,6 +23,9 @@ from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryS
 GRASP_MIN_FINGER = 0.0025
 """A closed gripper whose fingers stay wider apart than this (m per finger) holds something."""
 
+STUCK_CLEAR_RADIUS = 0.06
+"""Camera points this close to a link the arm is touching them with are cleared."""
+
 GRIPPER_CLEAR_RADIUS = 0.06
 """Camera points this close to the TCP at grasp time belong to the grasped part."""
 
@@ -38,6 +41,14 @@ CATEGORY_SIZE = {
     "hammer": (0.19, 0.10, 0.03),
 }
 """Category size priors (m) for the box that stands in for a held object while planning."""
+
+
+def camera_points(frame) -> np.ndarray:
+    """World points of a depth picture, without the robot's own pixels (self-filter)."""
+    valid = frame.depth > 0
+    if frame.robot_mask is not None:
+        valid &= ~frame.robot_mask
+    return frame.points_world()[valid]
 
 
 @dataclass
@@ -74,6 +85,7 @@ class RobotSession:
     hold_q: np.ndarray | None = None
     motions: list[MotionRecord] = field(default_factory=list)
     camera_points: list[np.ndarray] = field(default_factory=list)
+    _last_exclude: list = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.u = self.env.unwrapped
@@ -139,19 +151,59 @@ class RobotSession:
     def plan_pose(
         self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True
     ) -> PlanResult:
-        fingers = 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)
-        result = self.planner.plan_to_pose(
-            target, self.qpos(), straight=straight, fallback=fallback, fingers=fingers
-        )
-        return self._record(label, result)
+        def plan() -> PlanResult:
+            return self.planner.plan_to_pose(
+                target, self.qpos(), straight=straight, fallback=fallback, fingers=self._fingers()
+            )
+
+        return self._record(label, self._unstuck(plan))
 
     def plan_qpos(self, q_goal: np.ndarray, label: str) -> PlanResult:
-        fingers = 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)
-        return self._record(label, self.planner.plan_to_qpos(q_goal, self.qpos(), fingers=fingers))
+        def plan() -> PlanResult:
+            return self.planner.plan_to_qpos(q_goal, self.qpos(), fingers=self._fingers())
+
+        return self._record(label, self._unstuck(plan))
+
+    def _fingers(self) -> float:
+        return 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)
+
+    def _unstuck(self, plan) -> PlanResult:
+        """Plan; if the arm already touches obstacle points where it stands, those points
+        cannot be obstacles to avoid (the arm is there): drop the camera points within
+        ``STUCK_CLEAR_RADIUS`` of the touching links and plan once more."""
+        result = plan()
+        if not result.status.startswith("Start state in collision"):
+            return result
+        links = {
+            a
+            for a, b in self.planner.collisions(self.qpos(), self._fingers())
+            if "point_cloud" in b
+        }
+        links |= {
+            b
+            for a, b in self.planner.collisions(self.qpos(), self._fingers())
+            if "point_cloud" in a
+        }
+        links.discard("attached_tool")
+        if not links and self.held is None:
+            return result
+        centres = [
+            self.planner.link_pose(self.q(), name)[:3, 3]
+            for name in links
+            if name in self.planner.link_names
+        ]
+        centres.append(self.tcp_pose()[:3, 3])
+        for centre in centres:
+            self.camera_points = [
+                remove_near(p, centre, STUCK_CLEAR_RADIUS) for p in self.camera_points
+            ]
+        self.set_obstacles(exclude=self._last_exclude)
+        return plan()
 
     def set_obstacles(self, exclude: list[tuple[np.ndarray, float]] = ()) -> int:
         """Rebuild the planner's obstacle cloud from the last camera points (world),
         removing the robot, the held object's box, the table, and ``exclude`` spheres."""
+        self._last_exclude = list(exclude)
         if not self.camera_points:
             self.planner.clear_obstacle_points()
             return 0
@@ -201,6 +253,32 @@ class RobotSession:
             )
             pose[:3, 3] = head - 0.5 * self.held.size[0] * x
         return pose, self.held.size / 2
+
+    def refresh_cloud(self) -> None:
+        """Take new depth pictures for the collision world (not for the ACFs, which come
+        from the world model): the scene may have changed since the last ``detect``."""
+        frames = self.u.observe()
+        self.camera_points = [camera_points(f) for f in frames.values()]
+        if self.held is not None:
+            pose, half = self._held_box_in_tcp()
+            tcp = self.tcp_pose()
+            self.camera_points = [
+                remove_held_object_points(
+                    p, tcp_pose=tcp, box_in_tcp=pose, half_extents=half + HELD_FILTER_MARGIN
+                )
+                for p in self.camera_points
+            ]
+
+    def object_exclusion(self, obj: ObjectACFs) -> list[tuple[np.ndarray, float]]:
+        """Spheres covering an object (from its ACFs and its category's size prior), to take
+        its points out of the collision world while the gripper closes on it."""
+        size = np.asarray(CATEGORY_SIZE.get(obj.category.value, (0.1, 0.1, 0.1)))
+        centre = np.mean([a.keypoint for a in obj.parts.values()], axis=0)
+        if obj.has("stir"):  # a long utensil: spheres along its stir axis
+            axis = obj.part("stir").axis
+            radius = float(max(size[1], size[2])) / 2 + 0.03
+            return [(centre + t * axis, radius) for t in np.linspace(-size[0] / 2, size[0] / 2, 7)]
+        return [(centre, float(np.linalg.norm(size / 2)) + 0.01)]
 
     # --- held object ---------------------------------------------------------------------------
     def take_hold(self, object_id: str, acfs_world: ObjectACFs, table_z: float = 0.0) -> None:

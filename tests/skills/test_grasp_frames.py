@@ -124,9 +124,12 @@ def test_spoon_candidates(keypoint, pitch, yaw):
     axis = np.array([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw), np.sin(pitch)])
     stir = ACF("stir", keypoint, axis)
     cands = spoon_candidates(stir)
-    assert len(cands) == 8 * 3
+    assert len(cands) == 8 * 3 * 2
     top = cands[0]
-    assert top.params == {"rotation_deg": 0.0, "offset": 0.0}
+    assert top.params == {"rotation_deg": 0.0, "offset": 0.0, "flipped": False}
+    twin = cands[1]  # the same pinch with the fingers swapped
+    assert twin.params["flipped"] and np.allclose(twin.approach, top.approach)
+    np.testing.assert_allclose(twin.closing, -top.closing, atol=1e-9)
     assert top.approach[2] < -0.5  # pointing down
     # z is world-down projected ⊥ the stir axis: the most downward direction ⊥ the axis
     down = np.array([0, 0, -1.0]) - np.dot([0, 0, -1.0], axis) * axis
@@ -158,7 +161,7 @@ def test_dispatch_and_errors():
     assert len(grasp_candidates(m)) == 30
     assert len(grasp_candidates(m, "container")) == 8
     spoon = ObjectACFs("spoon_0", "spoon", {"stir": ACF("stir", [0.1, 0, 0.02], [1, 0, 0])})
-    assert len(grasp_candidates(spoon)) == 24
+    assert len(grasp_candidates(spoon)) == 48
     with pytest.raises(GraspGeometryError, match="parallel"):
         mug_handle_frame(ACF("handle", [0, 0, 0], UP), container)
     with pytest.raises(GraspGeometryError, match="handle ACF"):

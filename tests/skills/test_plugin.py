@@ -6,6 +6,7 @@ fresh subprocess that sees the newly installed distribution."""
 
 from __future__ import annotations
 
+import importlib
 import json
 import re
 import subprocess
@@ -51,6 +52,12 @@ def installed_plugin() -> None:
         timeout=300,
     )
     assert done.returncode == 0, done.stdout + done.stderr
+    # The new distribution's entry point is visible to this process at once, but its
+    # editable path hook is read only at interpreter start: make it importable here too,
+    # so later tests in this process that load the skill registry can import the plugin.
+    if str(PLUGIN) not in sys.path:
+        sys.path.append(str(PLUGIN))
+    importlib.invalidate_caches()
 
 
 def test_plugin_registers_scoop_and_its_tree_validates(installed_plugin) -> None:

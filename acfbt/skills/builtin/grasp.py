@@ -10,17 +10,15 @@ straight approach along the approach axis, close, check that the fingers hold so
 
 from __future__ import annotations
 
-import numpy as np
 from pydantic import Field
 
 from acfbt.perception.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.grasping import grasp_candidates, rank_candidates
+from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
-from acfbt.skills.robot import CATEGORY_SIZE
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, gripping, planned
-from acfbt.skills.world_model import anchor
 
 
 class GraspParams(SkillParams):
@@ -49,10 +47,16 @@ class Grasp(ScriptedSkill):
         obj = world.get(ref)
         self._object = obj
         candidates = grasp_candidates(obj, self.params.part, pre_distance=self.params.pre_distance)
-        size = np.asarray(CATEGORY_SIZE.get(obj.category.value, (0.1, 0.1, 0.1)))
-        self._without_target = [(anchor(obj), float(np.linalg.norm(size / 2)) + 0.01)]
+        robot.refresh_cloud()
+        self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
-        ranked = rank_candidates(candidates, robot.planner, robot.q(), limit=self.params.attempts)
+        ranked = rank_candidates(
+            candidates,
+            robot.planner,
+            robot.q(),
+            limit=self.params.attempts,
+            rest_seed=PANDA_REST_QPOS,
+        )
         self._queue = [r for r in ranked if r.feasible]
         self._total = len(candidates)
         self._tried: list[str] = []

@@ -12,6 +12,7 @@ from pydantic import Field, model_validator
 from acfbt.perception.vocabulary import PART_ACTIONS, Action, Category, PartClass
 from acfbt.skills.api import Skill, SkillParams
 from acfbt.skills.registry import register_skill
+from acfbt.skills.robot import camera_points
 from acfbt.skills.world_model import anchor
 
 AFFORDANCES = sorted({p.value for p in PartClass} | {a.value for a in Action})
@@ -37,12 +38,7 @@ class Detect(Skill):
         robot = ctx.robot
         keep = set()
         if robot is not None:
-            robot.camera_points = [
-                f.points_world()[
-                    (f.depth > 0) & ~(f.robot_mask if f.robot_mask is not None else False)
-                ]
-                for f in frames.values()
-            ]
+            robot.camera_points = [camera_points(f) for f in frames.values()]
             if robot.held is not None:
                 keep = {robot.held.object_id}
                 ctx.world.set(robot.held_acfs_world())

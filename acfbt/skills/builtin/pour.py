@@ -62,11 +62,16 @@ def upright_transport(
     keypoint: np.ndarray,
     target_keypoint: np.ndarray,
     yaw: float,
-    step: float = 0.03,
+    step: float = 0.02,
+    turn: float = np.radians(5),
 ) -> list[np.ndarray]:
     """TCP poses carrying the pourer's keypoint in a straight line to ``target_keypoint``
     while turning it by ``yaw`` about the vertical only: its container axis stays upright."""
-    n = max(2, int(np.ceil(np.linalg.norm(target_keypoint - keypoint) / step)))
+    n = max(
+        2,
+        int(np.ceil(np.linalg.norm(target_keypoint - keypoint) / step)),
+        int(np.ceil(abs(yaw) / turn)),
+    )
     poses = []
     for t in np.linspace(0.0, 1.0, n + 1)[1:]:
         r = rotation_about(UP, t * yaw)

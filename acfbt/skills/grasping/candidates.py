@@ -145,9 +145,12 @@ def spoon_candidates(
     offsets: Sequence[float] = SPOON_OFFSETS,
     depth: float = 0.0,
     pre_distance: float = PRE_GRASP_DISTANCE,
+    flip: bool = True,
 ) -> list[GraspCandidate]:
     """``rotations`` rotations about the stir axis (the first top-down) x ``offsets`` (m)
-    along it (24 by default)."""
+    along it (24 by default), each also ``flip``ped (180 deg about the approach axis: the
+    same pinch for a parallel gripper, but another wrist angle, often inside the joint
+    limits when the first is not; 48 then)."""
     base = spoon_frame(stir, depth=depth)
     out = []
     for off in offsets:
@@ -157,16 +160,18 @@ def spoon_candidates(
             angle = 2 * np.pi * step / rotations
             pose = rotate_pose(base, stir.axis, angle, point=stir.keypoint)
             pose = offset_along(pose, stir.axis, off)
-            out.append(
-                _candidate(
-                    pose,
-                    PartClass.STIR,
-                    f"spoon rotation {np.rad2deg(angle):+.0f} offset {off * 100:+.0f} cm",
-                    pre_distance,
-                    rotation_deg=float(np.rad2deg(angle)),
-                    offset=off,
+            for flipped in (False, True) if flip else (False,):
+                out.append(
+                    _candidate(
+                        flip_fingers(pose) if flipped else pose,
+                        PartClass.STIR,
+                        f"spoon rotation {np.rad2deg(angle):+.0f} offset {off * 100:+.0f} cm{' flipped' if flipped else ''}",
+                        pre_distance,
+                        rotation_deg=float(np.rad2deg(angle)),
+                        offset=off,
+                        flipped=flipped,
+                    )
                 )
-            )
     return out
 
 
@@ -237,6 +242,7 @@ def rank_candidates(
     joint_weight: float = 1.0,
     base_position=None,
     limit: int | None = None,
+    rest_seed=None,
 ) -> list[RankedCandidate]:
     """Order ``candidates`` for ``planner`` (a ``MotionPlanner``) from ``q_current``.
 
@@ -258,6 +264,8 @@ def rank_candidates(
             ranked.append(RankedCandidate(cand, False, np.inf, "not evaluated", tier=3))
             continue
         pre = planner.ik(cand.pre_grasp, q_current)
+        if not pre and rest_seed is not None:  # an odd start configuration: seed from rest
+            pre = planner.ik(cand.pre_grasp, rest_seed)
         grasp = planner.ik(cand.pose, pre[0] if pre else q_current)
         if pre and grasp:
             cost = (

@@ -179,6 +179,7 @@ class ACFTableEnv(BaseEnv):
             yaw_ranges.append((-np.pi, np.pi))
         for obj, yaw_range in zip(objects, yaw_ranges):
             obj.yaw = float(rng.uniform(*yaw_range))
+        attempts = 0
         while True:
             try:
                 centres = place_footprints(
@@ -190,11 +191,16 @@ class ACFTableEnv(BaseEnv):
                 )
                 break
             except PlacementError:
-                # a randomly sized clutter that does not fit loses a distractor; an
-                # explicitly requested scene that does not fit is the user's error
-                if explicit or len(objects) == len(self.roles):
+                # a randomly sized clutter that does not fit loses a distractor; the task's own
+                # objects get new yaws (a few times); an explicit request that does not fit fails
+                attempts += 1
+                if not explicit and len(objects) > len(self.roles):
+                    objects.pop()
+                elif attempts < 10 and not explicit:
+                    for obj, yaw_range in zip(objects, yaw_ranges):
+                        obj.yaw = float(rng.uniform(*yaw_range))
+                else:
                     raise
-                objects.pop()
         for obj, xy in zip(objects, centres):
             obj.xy = xy
         liquids = []

@@ -12,7 +12,9 @@ from acfbt.tasks.layout import Workspace
 HANDLE_TOWARD_ROBOT = (np.pi - np.deg2rad(110), np.pi + np.deg2rad(110))
 """Mug yaws whose handle (object +x) points within 110 degrees of the robot (world -x)."""
 
-WIDE_REACH = Workspace(x=(-0.16, 0.12), y=(-0.26, 0.26))
+WIDE_REACH = Workspace(x=(-0.16, 0.10), y=(-0.23, 0.23))
+NEAR_REACH = Workspace(x=(-0.13, 0.05), y=(-0.2, 0.2))
+"""A spoon lying flat is grasped from above: it must lie nearer the robot than the cups."""
 CYAN, YELLOW, AMBER = (0.1, 0.75, 0.95), (0.95, 0.85, 0.1), (0.85, 0.5, 0.15)
 
 
@@ -165,7 +167,7 @@ class DrinkServeEnv(_StirMixin, ACFTableEnv):
         Role("mug", ("mug",), yaw=HANDLE_TOWARD_ROBOT, region=WIDE_REACH),
         Role("bottle", ("bottle",), region=WIDE_REACH),
         Role("receiver", ("bowl",), region=WIDE_REACH),
-        Role("spoon", ("spoon",), region=WIDE_REACH),
+        Role("spoon", ("spoon",), region=NEAR_REACH),
     )
     distractor_categories = ("spatula", "hammer")
     default_distractors = {"uncluttered": (0, 1), "cluttered": (2, 3)}
