@@ -29,9 +29,13 @@ test: setup
 test-all: setup
 	$(PY) -m pytest -q -m "slow or not slow"
 
+# exit 0 whether or not the task succeeded (the outcome is printed); invalid input fails
 demo: setup
 	@mkdir -p $(OUT)
-	$(VENV)/bin/acfbt run acfbt/trees/library/drink_serve.yaml --seed 0 --video $(OUT)/drink_serve.mp4 --trace $(OUT)/drink_serve.trace.jsonl
+	@$(VENV)/bin/acfbt run acfbt/trees/library/drink_serve.yaml --seed 0 --video $(OUT)/drink_serve.mp4 \
+		--trace $(OUT)/drink_serve.trace.jsonl --json > $(OUT)/drink_serve.json; rc=$$?; \
+	cat $(OUT)/drink_serve.json; echo "video: $(OUT)/drink_serve.mp4  trace: $(OUT)/drink_serve.trace.jsonl"; \
+	test $$rc -le 1
 
 bench: setup
 	$(VENV)/bin/acfbt bench
