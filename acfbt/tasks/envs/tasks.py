@@ -7,7 +7,7 @@ from mani_skill.utils.registration import register_env
 
 from acfbt.tasks.envs.base import ACFTableEnv, Role
 from acfbt.tasks.evaluators import GraspTracker, StirTracker, pour_result
-from acfbt.tasks.layout import Workspace
+from acfbt.tasks.layout import Workspace, clutter_spec
 
 HANDLE_TOWARD_ROBOT = (np.pi - np.deg2rad(110), np.pi + np.deg2rad(110))
 """Mug yaws whose handle (object +x) points within 110 degrees of the robot (world -x)."""
