@@ -212,8 +212,9 @@ class SceneEnv(ACFTableEnv):
     def __init__(
         self, *args, num_objects: int | None = None, categories: list[str] | None = None, **kwargs
     ):
+        anywhere = clutter_spec(kwargs.get("clutter", "uncluttered")).workspace
         self.roles = tuple(
-            Role(f"object_{i}", (c,), region=WIDE_REACH) for i, c in enumerate(categories or ())
+            Role(f"object_{i}", (c,), region=anywhere) for i, c in enumerate(categories or ())
         )
         if categories is not None and num_objects is None:
             num_objects = 0
