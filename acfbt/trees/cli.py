@@ -56,6 +56,9 @@ def run_command(
         None, "--perception", help="estimator name (overrides the file)"
     ),
     video: Path | None = typer.Option(None, "--video", help="write an mp4 of the episode"),
+    draw_acfs: bool = typer.Option(
+        False, "--draw-acfs", help="draw the perceived ACFs as axes in the video"
+    ),
     trace: Path | None = typer.Option(None, "--trace", help="write the JSON Lines trace"),
     max_sim_time: float = typer.Option(
         120.0, "--max-sim-time", help="simulated seconds before giving up"
@@ -88,7 +91,7 @@ def run_command(
         if video is not None:
             from acfbt.trees.video import VideoRecorder
 
-            writer = VideoRecorder(video, episode, every=VIDEO_EVERY)
+            writer = VideoRecorder(video, episode, every=VIDEO_EVERY, acfs=draw_acfs)
             callbacks.append(writer.on_tick)
         live = _live_display() if (sys.stdout.isatty() and not as_json) else None
         if live is not None:

@@ -58,6 +58,10 @@ class SimEpisode:
     def frame(self) -> np.ndarray | None:
         return self.u.render_human()
 
+    def frame_camera(self) -> tuple[np.ndarray, np.ndarray]:
+        """Intrinsics and OpenCV camera-to-world pose of the ``frame()`` camera."""
+        return self.u.human_camera_model()
+
     def close(self) -> None:
         if self._owns_env:
             self.env.close()

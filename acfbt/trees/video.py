@@ -27,10 +27,51 @@ def overlay(frame: np.ndarray, lines: list[str]) -> np.ndarray:
     return out
 
 
+PART_COLOURS = {
+    "container": (60, 120, 255),
+    "handle": (60, 220, 60),
+    "stir": (255, 70, 70),
+    "scoop": (200, 80, 220),
+}
+AXIS_LENGTH_M = 0.06
+
+
+def draw_acfs(
+    frame: np.ndarray, objects, intrinsics: np.ndarray, cam2world: np.ndarray
+) -> np.ndarray:
+    """A copy of ``frame`` with each ACF drawn: a dot at its keypoint and an arrow along its
+    axis (``AXIS_LENGTH_M`` long), projected with the camera's K and OpenCV pose."""
+    import cv2
+
+    out = np.ascontiguousarray(frame[..., :3], dtype=np.uint8).copy()
+    world2cam = np.linalg.inv(cam2world)
+    h, w = out.shape[:2]
+
+    def project(p):
+        c = world2cam[:3, :3] @ p + world2cam[:3, 3]
+        if c[2] <= 1e-3:
+            return None
+        uv = intrinsics @ (c / c[2])
+        return int(round(uv[0])), int(round(uv[1]))
+
+    for obj in objects:
+        for part, acf in obj.parts.items():
+            a, b = project(acf.keypoint), project(acf.keypoint + AXIS_LENGTH_M * acf.axis)
+            if a is None or b is None or not (0 <= a[0] < w and 0 <= a[1] < h):
+                continue
+            colour = PART_COLOURS.get(getattr(part, "value", str(part)), (255, 255, 255))
+            cv2.arrowedLine(out, a, b, colour, 2, cv2.LINE_AA, tipLength=0.25)
+            cv2.circle(out, a, 3, colour, -1, cv2.LINE_AA)
+    return out
+
+
 class VideoRecorder:
     """Collects overlaid frames during a run; ``close()`` writes them (nothing without frames)."""
 
-    def __init__(self, path: str | Path, episode: Episode, every: int = 5, fps: int = FPS) -> None:
+    def __init__(
+        self, path: str | Path, episode: Episode, every: int = 5, fps: int = FPS, acfs: bool = False
+    ) -> None:
+        self.acfs = acfs
         self.path = Path(path)
         self.episode = episode
         self.every = max(1, every)
@@ -44,6 +85,9 @@ class VideoRecorder:
         frame = self.episode.frame()
         if frame is None:
             return
+        camera = getattr(self.episode, "frame_camera", None)
+        if self.acfs and camera is not None:
+            frame = draw_acfs(frame, self.episode.context.world.objects(), *camera())
         image = _even(overlay(frame, [f"t={info.sim_time:.2f}s", f"{info.active}: {info.status}"]))
         if self._writer is None:
             import imageio.v2 as imageio

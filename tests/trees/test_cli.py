@@ -214,3 +214,19 @@ def test_main_exit_codes(monkeypatch, episodes, fixtures, tmp_path, capsys):
     assert main("run", "--no-such-option") == 2
     err = capsys.readouterr().err
     assert f"{bad}:1:8: unknown node 'grap'" in err and "Traceback" not in err
+
+
+def test_acfs_are_drawn_where_they_project():
+    import numpy as np
+
+    from acfbt.perception.acf import ACF, ObjectACFs
+    from acfbt.trees.video import draw_acfs
+
+    frame = np.zeros((120, 160, 3), np.uint8)
+    k = np.array([[100.0, 0, 80], [0, 100.0, 60], [0, 0, 1]])
+    cam2world = np.eye(4)  # camera at the origin looking along +z
+    mug = ObjectACFs("m", "mug", {"container": ACF("container", [0.0, 0.0, 1.0], [1, 0, 0])})
+    out = draw_acfs(frame, [mug], k, cam2world)
+    assert out[60, 80].any()  # the keypoint projects to the principal point
+    assert out[60, 84].any()  # the axis goes toward +u (6 cm at 1 m = 6 px)
+    assert not out[10, 10].any() and not frame.any()

@@ -415,6 +415,13 @@ class ACFTableEnv(BaseEnv):
             return color.numpy().copy()
         return (color.clamp(0, 1) * 255).to(torch.uint8).numpy()
 
+    def human_camera_model(self) -> tuple[np.ndarray, np.ndarray]:
+        """Intrinsics (3x3) and OpenCV cam-to-world pose (4x4) of the human-view camera."""
+        camera = self.scene.human_render_cameras[HUMAN_CAMERA].camera
+        intrinsics = camera.get_intrinsic_matrix()[0].numpy().astype(np.float64)
+        cam2world = camera.get_model_matrix()[0].numpy().astype(np.float64) @ GL_TO_CV
+        return intrinsics, cam2world
+
     # --- evaluation ----------------------------------------------------------------------
     def reset_trackers(self) -> None:
         """Per-episode state of the success evaluator (overridden by tasks)."""
