@@ -16,6 +16,7 @@ from acfbt.skills.motion.stream import TrajectoryStream
 from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure
+from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -32,14 +33,6 @@ class StirParams(SkillParams):
     speed: float = Field(default=0.4, gt=0.0, le=1.0, description="speed scale of the strokes")
 
 
-def _frame(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Orthonormal frame with first axis ``a`` and second ``b`` (b made orthogonal to a)."""
-    a = a / np.linalg.norm(a)
-    b = b - np.dot(b, a) * a
-    b /= np.linalg.norm(b)
-    return np.stack([a, b, np.cross(a, b)], axis=1)
-
-
 @register_skill("stir")
 class Stir(ScriptedSkill):
     """Stir in a container with the held spoon, by the paper's alignment rule."""
@@ -49,25 +42,20 @@ class Stir(ScriptedSkill):
 
     def script(self):
         robot, p = self.robot, self.params
-        if robot.held is None:
-            raise SkillFailure("stir needs a held spoon; grasp one first")
-        spoon = robot.held_acfs_world()
-        if not (spoon.has("stir") and spoon.has("scoop")):
-            raise SkillFailure(f"the held {spoon.category.value} has no stir and scoop parts")
-        receiver = self.context.world.get(self.arg("in_"))
-        if not receiver.has("container"):
-            raise SkillFailure(f"{receiver.object_id} has no container part to stir in")
-        container = receiver.part("container")
+        spoon = held_spoon(robot, "stir")
+        receiver, container = container_part(self.context.world, self.arg("in_"), "stir in")
         stir, scoop = spoon.part("stir"), spoon.part("scoop")
         tcp = robot.tcp_pose()
-        current = _frame(stir.axis, scoop.axis)
+        current = frame_from_axes(stir.axis, scoop.axis)
         # the container's keypoint is at its geometric centre: its top is about as far above
         depth_to_rim = max(0.02, float(np.dot(container.keypoint, UP)))
         self._receiver = receiver.object_id
         reasons = []
         for k in range(8):
             heading = rotation_about(UP, k * np.pi / 4) @ np.array([1.0, 0.0, 0.0])
-            desired = _frame(-container.axis, heading)  # stir axis head-down, scoop axis horizontal
+            desired = frame_from_axes(
+                -container.axis, heading
+            )  # stir axis head-down, scoop axis horizontal
             rotation = desired @ current.T
 
             def tcp_for(scoop_point, rotation=rotation):

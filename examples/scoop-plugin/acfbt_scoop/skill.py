@@ -20,6 +20,7 @@ from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rot
 from acfbt.skills.motion.stream import TrajectoryStream
 from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure
+from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -58,20 +59,12 @@ class ScoopParams(SkillParams):
     )
 
 
-def _frame(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Rotation with first column ``a`` and second ``b`` (made orthogonal to ``a``)."""
-    a = a / np.linalg.norm(a)
-    b = b - np.dot(b, a) * a
-    b = b / np.linalg.norm(b)
-    return np.stack([a, b, np.cross(a, b)], axis=1)
-
-
 def _spoon_frame(tilt: float, heading: np.ndarray) -> np.ndarray:
     """Desired (stir axis, scoop axis) frame: the stir axis ``tilt`` rad from straight down
     toward ``heading``, the scoop axis perpendicular to it in the same vertical plane, up."""
     stir = -np.cos(tilt) * UP + np.sin(tilt) * heading
     scoop = np.sin(tilt) * UP + np.cos(tilt) * heading
-    return _frame(stir, scoop)
+    return frame_from_axes(stir, scoop)
 
 
 def _line(a: np.ndarray, b: np.ndarray, n: int) -> list[np.ndarray]:
@@ -90,19 +83,12 @@ class Scoop(ScriptedSkill):
 
     def script(self):
         robot, p = self.robot, self.params
-        if robot.held is None:
-            raise SkillFailure("scoop needs a held spoon; grasp one first")
-        spoon = robot.held_acfs_world()
-        if not (spoon.has("stir") and spoon.has("scoop")):
-            raise SkillFailure(f"the held {spoon.category.value} has no stir and scoop parts")
-        receiver = self.context.world.get(self.arg("from_"))
-        if not receiver.has("container"):
-            raise SkillFailure(f"{receiver.object_id} has no container part to scoop from")
+        spoon = held_spoon(robot, "scoop")
+        receiver, container = container_part(self.context.world, self.arg("from_"), "scoop from")
         self._receiver = receiver.object_id
-        container = receiver.part("container")
         stir, scoop = spoon.part("stir"), spoon.part("scoop")
         tcp = robot.tcp_pose()
-        current = _frame(stir.axis, scoop.axis)
+        current = frame_from_axes(stir.axis, scoop.axis)
         # the container keypoint is at its geometric centre: the rim is about as far above it
         # as the keypoint is above the table
         half_height = max(0.02, float(np.dot(container.keypoint, UP)))
