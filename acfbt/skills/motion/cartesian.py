@@ -20,18 +20,21 @@ def ik_chain(
     """Joint path (N+1, 7) from ``q_seed`` through ``poses``, or (None, reason)."""
     path = [np.asarray(q_seed, dtype=np.float64)[:7]]
     for i, pose in enumerate(poses):
-        solutions = planner.ik(pose, path[-1], check_collision=check_collision, n_seeds=6)
-        if not solutions:
+        q, jump = None, np.inf
+        for seeds in (6, 30):  # a wider random restart when the nearest branch jumps
+            solutions = planner.ik(pose, path[-1], check_collision=check_collision, n_seeds=seeds)
+            if solutions:
+                q = min(solutions, key=lambda s: float(np.max(np.abs(s - path[-1]))))
+                jump = float(np.max(np.abs(q - path[-1])))
+                if jump <= max_jump:
+                    break
+        if q is None:
             return (
                 None,
                 f"no {'collision-free ' if check_collision else ''}IK at waypoint {i + 1} of {len(poses)}",
             )
-        q = solutions[0]
-        if np.max(np.abs(q - path[-1])) > max_jump:
-            return (
-                None,
-                f"IK jumps {np.max(np.abs(q - path[-1])):.2f} rad at waypoint {i + 1} of {len(poses)}",
-            )
+        if jump > max_jump:
+            return None, f"IK jumps {jump:.2f} rad at waypoint {i + 1} of {len(poses)}"
         path.append(q)
     return np.asarray(path), "ok"
 
