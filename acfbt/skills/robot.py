@@ -19,6 +19,7 @@ from acfbt.skills.motion.collision import (
 )
 from acfbt.skills.motion.planner import MotionPlanner, PlanResult
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
+from acfbt.skills.motion.timing import time_parameterize
 
 GRASP_MIN_FINGER = 0.0025
 """A closed gripper whose fingers stay wider apart than this (m per finger) holds something."""
@@ -137,6 +138,14 @@ class RobotSession:
     def stream(self, result: PlanResult, gripper: float | None = None) -> TrajectoryStream:
         g = self.gripper if gripper is None else gripper
         return TrajectoryStream(result.trajectory, gripper=g, settle_steps=2)
+
+    def stream_path(self, joint_path: np.ndarray, speed_scale: float) -> TrajectoryStream:
+        """Time a joint path (its first row replaced by where the arm is now) under the
+        planner's limits scaled by ``speed_scale``, and stream it with the current gripper."""
+        path = np.vstack([self.q(), np.asarray(joint_path)[1:]])
+        p = self.planner
+        traj = time_parameterize(path, p.vel_limits, p.acc_limits, p.dt, speed_scale)
+        return TrajectoryStream(traj, gripper=self.gripper, settle_steps=2)
 
     # --- planning ----------------------------------------------------------------------------
     def _record(self, label: str, result: PlanResult) -> PlanResult:

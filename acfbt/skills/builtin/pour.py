@@ -13,8 +13,6 @@ from pydantic import Field
 
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
-from acfbt.skills.motion.stream import TrajectoryStream
-from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure
 
@@ -160,14 +158,8 @@ class Pour(ScriptedSkill):
             )
         carry, tilt = self._plan
         self._receiver = receiver.object_id
-        planner = robot.planner
 
-        def timed(path, speed):
-            path = np.vstack([robot.q(), path[1:]])
-            traj = time_parameterize(
-                path, planner.vel_limits, planner.acc_limits, planner.dt, speed
-            )
-            return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=2)
+        timed = robot.stream_path
 
         return [
             Phase(

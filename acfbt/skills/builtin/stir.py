@@ -12,8 +12,6 @@ from pydantic import Field
 
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotation_about
-from acfbt.skills.motion.stream import TrajectoryStream
-from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure
 from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
@@ -87,7 +85,6 @@ class Stir(ScriptedSkill):
             )
         q_above = seeds[0]
         descend, strokes_path = path[:2], path[1:]
-        planner = robot.planner
         exclude = [(container.keypoint, depth_to_rim * 2.5)]
 
         def to_above():
@@ -96,12 +93,7 @@ class Stir(ScriptedSkill):
                 raise SkillFailure(f"planner found no path above the container: {result.status}")
             return robot.stream(result)
 
-        def timed(joint_path, speed):
-            joint_path = np.vstack([robot.q(), joint_path[1:]])
-            traj = time_parameterize(
-                joint_path, planner.vel_limits, planner.acc_limits, planner.dt, speed
-            )
-            return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=2)
+        timed = robot.stream_path
 
         def descend_checked():
             robot.set_obstacles(exclude=exclude)  # the head goes into the container

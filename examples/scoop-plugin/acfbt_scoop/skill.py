@@ -17,8 +17,6 @@ from pydantic import Field
 
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
-from acfbt.skills.motion.stream import TrajectoryStream
-from acfbt.skills.motion.timing import time_parameterize
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure
 from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
 
@@ -143,7 +141,6 @@ class Scoop(ScriptedSkill):
             "turn": path[n_d + n_s : n_d + n_s + n_t + 1],
             "lift": path[n_d + n_s + n_t :],
         }
-        planner = robot.planner
         exclude = [(container.keypoint, half_height * 2.5)]
 
         def to_above():
@@ -154,11 +151,7 @@ class Scoop(ScriptedSkill):
 
         def timed(name: str, speed: float):
             def start():
-                joint_path = np.vstack([robot.q(), paths[name][1:]])
-                traj = time_parameterize(
-                    joint_path, planner.vel_limits, planner.acc_limits, planner.dt, speed
-                )
-                return TrajectoryStream(traj, gripper=robot.gripper, settle_steps=2)
+                return robot.stream_path(paths[name], speed)
 
             return start
 
