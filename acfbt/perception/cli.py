@@ -70,11 +70,18 @@ def train_command(
     steps_per_epoch: int = typer.Option(
         None, "--steps-per-epoch", help="cap the steps of an epoch (validate more often)"
     ),
+    lr_schedule: str = typer.Option(
+        "cosine", "--lr-schedule", help="cosine (annealed to 5 % of --lr) | constant"
+    ),
 ) -> None:
     """Train ACFNet (Adam, seeded, validation each epoch, best checkpoint kept)."""
     from acfbt.perception.dense import VARIANTS
-    from acfbt.perception.train import TrainConfig, train
+    from acfbt.perception.train import LR_SCHEDULES, TrainConfig, train
 
+    if lr_schedule not in LR_SCHEDULES:
+        raise UserError(
+            f"unknown --lr-schedule {lr_schedule!r}; expected one of: {', '.join(LR_SCHEDULES)}"
+        )
     if variant not in VARIANTS:
         raise UserError(f"unknown --variant {variant!r}; expected one of: {', '.join(VARIANTS)}")
     from acfbt.perception.network import NetworkConfig
@@ -94,6 +101,7 @@ def train_command(
             weight_decay=weight_decay,
             seed=seed,
             max_steps_per_epoch=steps_per_epoch,
+            lr_schedule=lr_schedule,
         ),
     )
     console.print(

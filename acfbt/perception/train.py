@@ -32,6 +32,21 @@ class TrainConfig:
     seed: int = 0
     val_fraction: float = 0.1
     max_steps_per_epoch: int | None = None
+    lr_schedule: str = "cosine"
+    min_lr_fraction: float = 0.05
+
+
+LR_SCHEDULES = ("cosine", "constant")
+
+
+def learning_rate(cfg: TrainConfig, step: int, total_steps: int) -> float:
+    """Adam's rate at global ``step``: constant, or cosine-annealed from ``lr`` to
+    ``min_lr_fraction * lr`` over the run (a function of the step, so resuming continues it)."""
+    if cfg.lr_schedule == "constant" or total_steps <= 1:
+        return cfg.lr
+    t = min(step / (total_steps - 1), 1.0)
+    low = cfg.min_lr_fraction * cfg.lr
+    return low + 0.5 * (cfg.lr - low) * (1.0 + math.cos(math.pi * t))
 
 
 def last_state_path(out: Path) -> Path:
@@ -148,6 +163,8 @@ def train(
             for step, batch in enumerate(loader):
                 if step >= steps:
                     break
+                for group in opt.param_groups:
+                    group["lr"] = learning_rate(cfg, epoch * steps + step, cfg.epochs * steps)
                 loss = acf_loss(model(batch["image"]), batch, weights)
                 opt.zero_grad()
                 loss.total.backward()

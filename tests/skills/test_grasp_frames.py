@@ -159,7 +159,7 @@ def test_dispatch_and_errors():
     container = ACF("container", [0.1, 0.0, 0.06], UP)
     m = ObjectACFs("mug_0", "mug", {"handle": handle, "container": container})
     assert len(grasp_candidates(m)) == 30
-    assert len(grasp_candidates(m, "container")) == 8
+    assert len(grasp_candidates(m, "container")) == 16  # 8 directions x 2 heights
     spoon = ObjectACFs("spoon_0", "spoon", {"stir": ACF("stir", [0.1, 0, 0.02], [1, 0, 0])})
     assert len(grasp_candidates(spoon)) == 48
     with pytest.raises(GraspGeometryError, match="parallel"):

@@ -6,7 +6,9 @@ straight move failed:
 - mug handle: the handle frame rotated by ±10°, ±20° about the container axis and flipped
   (180° about the approach: fingers swapped); here also tilted down by 30° and 60° from the
   horizontal toward a top-down grasp of the handle;
-- bottle: 8 approaches around the body axis, 45° apart (optionally at several heights);
+- bottle: 8 approaches around the body axis, 45° apart, at the keypoint and 3 cm above it
+  (a higher hand clears a spoon or a mug standing close; every family's body reaches
+  more than 4 cm above its keypoint);
 - spoon (stir part): 8 rotations about the stir axis, and offsets of ±3 cm along it.
 
 Each candidate carries the TCP grasp pose and its pre-grasp pose (backed off along -z).
@@ -41,6 +43,7 @@ PRE_GRASP_DISTANCE = 0.08
 MUG_YAW_DEG = (0.0, 10.0, -10.0, 20.0, -20.0)
 MUG_TILT_DEG = (0.0, 30.0, 60.0)
 BOTTLE_DIRECTIONS = 8
+BOTTLE_HEIGHTS = (0.0, 0.03)
 SPOON_ROTATIONS = 8
 SPOON_OFFSETS = (0.0, 0.03, -0.03)
 
@@ -111,7 +114,7 @@ def bottle_candidates(
     container: ACF,
     *,
     directions: int = BOTTLE_DIRECTIONS,
-    heights: Sequence[float] = (0.0,),
+    heights: Sequence[float] = BOTTLE_HEIGHTS,
     depth: float = 0.0,
     base_position=PANDA_BASE_POSITION,
     pre_distance: float = PRE_GRASP_DISTANCE,
@@ -280,12 +283,14 @@ def rank_candidates(
             cand.pre_grasp if not pre else cand.pose, q_current, check_collision=False
         )
         if free:
+            pairs = planner.collisions(free[0]) if hasattr(planner, "collisions") else []
+            hit = f" ({pairs[0][0]}-{pairs[0][1]})" if pairs else ""
             ranked.append(
                 RankedCandidate(
                     cand,
                     False,
                     float(side),
-                    f"{what} in collision",
+                    f"{what} in collision{hit}",
                     pre[0] if pre else None,
                     None,
                     tier=1,

@@ -1,5 +1,6 @@
 # Serve a drink (paper: Drink serve): pour from a mug and from a bottle into a bowl, then
-# stir. The pour_into subtree is called twice with different parameters.
+# stir. The pour_into subtree is called twice with different parameters; each pour ends
+# with the arm back home, so the next grasp starts as in the single-action trees.
 name: drink_serve
 task: ACF-DrinkServe-v1
 perception: oracle
@@ -12,7 +13,13 @@ tree:
     - call: pour_into
       with: {category: bottle, receiver: "{receiver}"}
     - select: {category: spoon, as: spoon}
-    - grasp: {object: "{spoon}"}
+    - retry:
+        times: 3
+        child:
+          sequence:
+            - detect: {}
+            - grasp: {object: "{spoon}", part: stir}
+    - lift: {height: 0.15}
     - stir: {in: "{receiver}", strokes: 3}
     - place: {}
     - release: {}
@@ -32,3 +39,4 @@ subtrees:
         - pour: {into: "{receiver}"}
         - place: {}
         - release: {}
+        - home: {}
