@@ -24,6 +24,20 @@ class LossWeights:
     direction: float = 1.0
     vector: float = 1.0
     paf: float = 1.0
+    seg_class_weights: tuple[float, ...] | None = None  # background first; None: unweighted
+
+
+def class_balance_weights(pixel_counts, max_weight: float = 50.0) -> tuple[float, ...]:
+    """Cross-entropy weights sqrt(f_background / f_class), clipped to [1, ``max_weight``].
+
+    Part pixels are about 1.4 % of a view of the table (a spoon's stir part 0.06 %); plain
+    cross-entropy first learns to call everything background. The paper's Mask R-CNN
+    scores parts inside proposals and never meets this imbalance; a dense network must
+    re-weight."""
+    counts = torch.as_tensor(pixel_counts, dtype=torch.float64).clamp_min(1.0)
+    freq = counts / counts.sum()
+    w = (freq[0] / freq).sqrt().clamp(1.0, max_weight)
+    return tuple(float(x) for x in w)
 
 
 def f_vote(loss: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
@@ -73,9 +87,14 @@ def paf_loss(pred, target, mask) -> torch.Tensor:
     return f_vote((pred - target).norm(dim=1), mask)
 
 
-def segmentation_loss(logits: torch.Tensor, cls: torch.Tensor) -> torch.Tensor:
-    """Pixel-wise cross-entropy of the part segmentation (all pixels)."""
-    return F.cross_entropy(logits, cls.long())
+def segmentation_loss(
+    logits: torch.Tensor, cls: torch.Tensor, class_weights: tuple[float, ...] | None = None
+) -> torch.Tensor:
+    """Pixel-wise cross-entropy of the part segmentation (all pixels; optionally class-weighted)."""
+    weight = None
+    if class_weights is not None:
+        weight = torch.as_tensor(class_weights, dtype=logits.dtype, device=logits.device)
+    return F.cross_entropy(logits, cls.long(), weight=weight)
 
 
 @dataclass
@@ -98,7 +117,7 @@ def acf_loss(
     cls, mask = batch["cls"], batch["mask"]
     n = batch["axis"]
     terms: dict[str, torch.Tensor] = {
-        "seg": segmentation_loss(out["seg"], cls),
+        "seg": segmentation_loss(out["seg"], cls, w.seg_class_weights),
         "keypoint": keypoint_loss(select_class(out["keypoint"], cls), batch["keypoint"], mask),
     }
     if "axis" in out:

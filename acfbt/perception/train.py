@@ -9,7 +9,7 @@ history) is kept beside it at ``<out stem>.last.pt`` for ``--resume``.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +18,8 @@ from torch.utils.data import DataLoader, Subset
 
 from acfbt.errors import UserError
 from acfbt.perception.dataset import ACFDataset
-from acfbt.perception.losses import LossWeights, acf_loss
+from acfbt.perception.dense import NUM_CLASSES
+from acfbt.perception.losses import LossWeights, acf_loss, class_balance_weights
 from acfbt.perception.network import ACFNet, NetworkConfig, count_parameters
 from acfbt.perception.storage import MANIFEST
 
@@ -33,10 +34,20 @@ class TrainConfig:
     val_fraction: float = 0.1
     max_steps_per_epoch: int | None = None
     lr_schedule: str = "cosine"
+    balance_classes: bool = True
     min_lr_fraction: float = 0.05
 
 
 LR_SCHEDULES = ("cosine", "constant")
+
+
+def pixel_class_counts(dataset, max_items: int = 200) -> np.ndarray:
+    """Pixels per class (background first) over up to ``max_items`` evenly spaced items."""
+    n = len(dataset)
+    counts = np.zeros(NUM_CLASSES, dtype=np.int64)
+    for i in np.linspace(0, n - 1, min(n, max_items)).round().astype(int):
+        counts += np.bincount(dataset[int(i)]["cls"].numpy().ravel(), minlength=NUM_CLASSES)
+    return counts
 
 
 def learning_rate(cfg: TrainConfig, step: int, total_steps: int) -> float:
@@ -131,6 +142,10 @@ def train(
         )
         torch.set_rng_state(state["torch_rng"])
     train_set, val_set = _datasets(data, net_cfg, cfg)
+    if cfg.balance_classes and weights.seg_class_weights is None:
+        weights = replace(
+            weights, seg_class_weights=class_balance_weights(pixel_class_counts(train_set))
+        )
     gen = torch.Generator().manual_seed(cfg.seed + start)
     loader = DataLoader(
         train_set,
@@ -191,6 +206,7 @@ def train(
                         "epoch": epoch,
                         "val_loss": best,
                         "train_config": asdict(cfg),
+                        "loss_weights": asdict(weights),
                         "parameters": count_parameters(model),
                     },
                     out,

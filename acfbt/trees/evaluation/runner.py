@@ -194,8 +194,8 @@ def record_of(trial: Trial, result: RunResult, trace_text: str = "") -> TrialRec
 def failure_reason(result: RunResult, trace_text: str = "") -> str:
     """Why a run counts as failed.
 
-    Tree FAILURE: ``"<path>: <feedback>"`` of the deepest failed node (the last FAILURE
-    entry of the trace); tree SUCCESS with the evaluator saying no: ``"evaluator: <reason>"``;
+    Tree FAILURE: ``"<path>: <feedback>"`` of the last leaf (a skill, not a retry or a
+    sequence, whose "final failure" says nothing) that failed, from the trace; tree SUCCESS with the evaluator saying no: ``"evaluator: <reason>"``;
     TIMEOUT: ``"timeout: <deepest running node>"``; an executor error: ``"error: <error>"``.
     """
     if result.error:
@@ -204,12 +204,15 @@ def failure_reason(result: RunResult, trace_text: str = "") -> str:
         return f"evaluator: {result.reason}"
     records = [json.loads(line) for line in trace_text.splitlines() if line.strip()]
     if result.status == "FAILURE":
-        for rec in reversed(records):
-            failed = [n for n in rec.get("nodes", ()) if n.get("status") == "FAILURE"]
-            if failed:
-                node = failed[-1]
-                feedback = node.get("feedback") or ""
-                return f"{node['path']}: {feedback}" if feedback else node["path"]
+        paths = {n["path"] for rec in records for n in rec.get("nodes", ())}
+        parents = {p.rsplit("/", 1)[0] for p in paths if "/" in p}
+        failed = [
+            n for rec in records for n in rec.get("nodes", ()) if n.get("status") == "FAILURE"
+        ]
+        leaves = [n for n in failed if n["path"] not in parents]
+        for node in reversed(leaves or failed):
+            feedback = node.get("feedback") or ""
+            return f"{node['path']}: {feedback}" if feedback else node["path"]
         return f"tree failed: {result.reason}" if result.reason else "tree failed"
     if result.status == "TIMEOUT":
         status: dict[str, str] = {}

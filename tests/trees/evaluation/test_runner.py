@@ -84,3 +84,24 @@ def test_failure_reasons(tmp_path, calls, fixtures):
     assert got["failing"].failure_reason == "failing/fail: failed run 1"
     assert got["timeout_demo"].status == "TIMEOUT"
     assert got["timeout_demo"].failure_reason.startswith("timeout: timeout_demo/")
+
+
+def test_failure_reason_names_the_failed_skill_inside_a_retry():
+    import json
+
+    from acfbt.trees.evaluation.runner import failure_reason
+    from acfbt.trees.executor import RunResult
+
+    def rec(*nodes):
+        return json.dumps({"nodes": [{"path": p, "status": s, "feedback": f} for p, s, f in nodes]})
+
+    trace = "\n".join(
+        [
+            rec(("t/retry/seq/grasp", "FAILURE", "no reachable grasp among 16 candidates")),
+            rec(("t/retry/seq", "FAILURE", ""), ("t/retry", "RUNNING", "1 failure from 3")),
+            rec(("t/retry/seq/grasp", "FAILURE", "gripper closed on nothing")),
+            rec(("t", "FAILURE", ""), ("t/retry", "FAILURE", "final failure [3 from 3]")),
+        ]
+    )
+    result = RunResult("t", None, 0, "FAILURE", False, "", 1.0, 1.0, 3)
+    assert failure_reason(result, trace) == "t/retry/seq/grasp: gripper closed on nothing"
