@@ -168,3 +168,21 @@ def test_dispatch_and_errors():
         mug_handle_frame(container, container)
     with pytest.raises(KeyError):
         grasp_candidates(spoon, "handle")
+
+
+def test_candidates_below_fingertip_clearance_are_raised_straight_up():
+    from acfbt.skills.grasping import above_table
+    from acfbt.skills.grasping.candidates import FINGERTIP_CLEARANCE
+
+    stir = ACF("stir", [0.0, 0.1, 0.009], [1, 0, 0])  # a handle lying flat on the table
+    spoon = ObjectACFs("spoon_0", "spoon", {"stir": stir})
+    before = grasp_candidates(spoon)
+    after = above_table(before, table_z=0.0)
+    assert len(after) == len(before)
+    for b, a in zip(before, after, strict=True):
+        assert a.pose[2, 3] >= FINGERTIP_CLEARANCE - 1e-12
+        np.testing.assert_allclose(a.pose[:3, :3], b.pose[:3, :3])  # same orientation
+        np.testing.assert_allclose(a.pose[:2, 3], b.pose[:2, 3])  # straight up only
+        np.testing.assert_allclose(a.pre_grasp - a.pose, b.pre_grasp - b.pose, atol=1e-12)
+    high = grasp_candidates(ObjectACFs("s", "spoon", {"stir": ACF("stir", [0, 0, 0.05], [1, 0, 0])}))
+    assert all(a is b for a, b in zip(high, above_table(high, 0.0), strict=True))

@@ -14,7 +14,7 @@ from pydantic import Field
 
 from acfbt.perception.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
-from acfbt.skills.grasping import grasp_candidates, rank_candidates
+from acfbt.skills.grasping import above_table, grasp_candidates, rank_candidates
 from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
@@ -47,6 +47,8 @@ class Grasp(ScriptedSkill):
         obj = world.get(ref)
         self._object = obj
         candidates = grasp_candidates(obj, self.params.part, pre_distance=self.params.pre_distance)
+        if robot.planner.table_top_z is not None:
+            candidates = above_table(candidates, robot.planner.table_top_z)
         robot.refresh_cloud()
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target

@@ -3,6 +3,7 @@
 from acfbt.skills.grasping.candidates import (
     GraspCandidate,
     RankedCandidate,
+    above_table,
     bottle_candidates,
     grasp_candidates,
     mug_candidates,
@@ -21,6 +22,7 @@ __all__ = [
     "GraspCandidate",
     "GraspGeometryError",
     "RankedCandidate",
+    "above_table",
     "bottle_candidates",
     "bottle_frame",
     "grasp_candidates",

@@ -46,6 +46,9 @@ BOTTLE_DIRECTIONS = 8
 BOTTLE_HEIGHTS = (0.0, 0.03)
 SPOON_ROTATIONS = 8
 SPOON_OFFSETS = (0.0, 0.03, -0.03)
+FINGERTIP_CLEARANCE = 0.013
+"""Lowest TCP height above the table: the Panda's fingertips reach about 1.2 cm below the
+TCP, so a top-down pinch of a handle lying flat (keypoint 9 mm up) must stop higher."""
 
 
 @dataclass(frozen=True)
@@ -202,6 +205,24 @@ def grasp_candidates(
     if part == PartClass.STIR:
         return spoon_candidates(obj.part(PartClass.STIR), **kwargs)
     raise GraspGeometryError(f"no grasp rule for the {part.value} part")
+
+
+def above_table(
+    candidates: Sequence[GraspCandidate], table_z: float, clearance: float = FINGERTIP_CLEARANCE
+) -> list[GraspCandidate]:
+    """Candidates whose TCP would sit lower than ``clearance`` above the table, raised
+    straight up to it (grasp and pre-grasp together; the pinch stays around the part)."""
+    out = []
+    for c in candidates:
+        lift = table_z + clearance - float(c.pose[2, 3])
+        if lift <= 0:
+            out.append(c)
+            continue
+        pose, pre = np.array(c.pose), np.array(c.pre_grasp)
+        pose[2, 3] += lift
+        pre[2, 3] += lift
+        out.append(GraspCandidate(pose, pre, c.part, c.label, {**c.params, "raised": lift}))
+    return out
 
 
 # --------------------------------------------------------------------------------------
