@@ -174,6 +174,12 @@ class PlaceParams(SkillParams):
     clearance: float = Field(
         default=0.01, ge=0.0, le=0.05, description="metres above the resting height to stop at"
     )
+    lift: float = Field(
+        default=0.08,
+        ge=0.0,
+        le=0.3,
+        description="metres to lift straight up first (a spoon still over the bowl it stirred)",
+    )
 
 
 @register_skill("place")
@@ -196,8 +202,29 @@ class Place(ScriptedSkill):
             offset[:2] = np.asarray(self.params.at) - anchor[:2]
         down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
         above = _translated(down, [0, 0, 0.08])
-        return [
-            Phase("carry above the place", planned(robot, above, "above place")),
+
+        def carry():
+            # fresh pictures: a start in collision (the spoon's box reaching into the bowl)
+            # made the planner drop the points around the hand, the bowl's rim among them
+            robot.refresh_cloud()
+            robot.set_obstacles()
+            return planned(robot, above, "above place")()
+
+        phases = []
+        if self.params.lift > 0:
+            phases.append(
+                Phase(
+                    "lift clear",
+                    planned(
+                        robot,
+                        lambda: _translated(robot.tcp_pose(), [0, 0, self.params.lift]),
+                        "lift clear",
+                        straight=True,
+                    ),
+                )
+            )
+        return phases + [
+            Phase("carry above the place", carry),
             Phase("lower to the table", planned(robot, down, "place", straight=True)),
         ]
 
