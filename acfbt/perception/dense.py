@@ -88,7 +88,7 @@ class DenseTargets:
 
 
 def build_targets(frame: CameraFrame, parts: list[GTPart], grid: SeedGrid) -> DenseTargets:
-    """Dense targets from camera-frame GT parts (``parts[i].seg_id`` joins them to ``part_seg``)."""
+    """Dense targets from camera-frame GT parts (``parts[i].seg_ids`` join them to ``part_seg``)."""
     h, w = grid.shape
     seg = grid.sample(frame.part_seg).astype(np.int32)
     t = DenseTargets(
@@ -106,7 +106,7 @@ def build_targets(frame: CameraFrame, parts: list[GTPart], grid: SeedGrid) -> De
     for p in parts:
         if p.seg_id is None:
             continue
-        on = seg == p.seg_id
+        on = p.mask(seg)
         if not on.any():
             continue
         t.cls[on] = class_index(p.part)

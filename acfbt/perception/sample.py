@@ -19,7 +19,8 @@ from acfbt.perception.vocabulary import PartClass, parse_part
 class GTPart:
     """A ground-truth part ACF: keypoint, endpoints (tail, head) and unit axis (tail -> head).
 
-    ``seg_id`` is the part's id in ``CameraFrame.part_seg`` of the view (None: not visible).
+    ``seg_ids`` are the part's ids in ``CameraFrame.part_seg`` of the view (one per render
+    shape: a container's wall is dozens of shapes), ``seg_id`` the first (None: not visible).
     """
 
     object_id: str
@@ -30,9 +31,15 @@ class GTPart:
     axis: np.ndarray
     linked_object_part: str | None = None
     seg_id: int | None = None
+    seg_ids: tuple[int, ...] = ()
+
+    def mask(self, part_seg: np.ndarray) -> np.ndarray:
+        """Boolean image of this part's pixels in ``part_seg`` (all of its shapes)."""
+        ids = self.seg_ids or (() if self.seg_id is None else (self.seg_id,))
+        return np.isin(part_seg, np.asarray(ids, dtype=np.int64))
 
     @classmethod
-    def from_dict(cls, d: dict, seg_id: int | None = None) -> GTPart:
+    def from_dict(cls, d: dict, seg_id: int | None = None, seg_ids: tuple[int, ...] = ()) -> GTPart:
         """From a ``ground_truth_parts()`` dict; endpoints are ordered so e2 - e1 follows the axis."""
         axis = np.asarray(d["axis"], dtype=np.float64).reshape(3)
         axis = axis / max(np.linalg.norm(axis), 1e-12)
@@ -48,6 +55,7 @@ class GTPart:
             axis=axis,
             linked_object_part=d.get("linked_object_part"),
             seg_id=seg_id if seg_id is not None else d.get("seg_id"),
+            seg_ids=tuple(int(i) for i in (seg_ids or d.get("seg_ids") or ())),
         )
 
     def to_dict(self) -> dict:
@@ -60,6 +68,7 @@ class GTPart:
             "axis": self.axis.tolist(),
             "linked_object_part": self.linked_object_part,
             "seg_id": self.seg_id,
+            "seg_ids": list(self.seg_ids),
         }
 
     def transformed(self, transform: np.ndarray) -> GTPart:
@@ -87,23 +96,20 @@ class Sample:
         out = []
         seg, valid = self.frame.part_seg, self.frame.depth > 0
         for p in self.parts:
-            if (
-                p.seg_id is not None
-                and int(np.count_nonzero((seg == p.seg_id) & valid)) >= min_pixels
-            ):
+            if p.seg_id is not None and int(np.count_nonzero(p.mask(seg) & valid)) >= min_pixels:
                 out.append(p)
         return out
 
 
 def attach_seg_ids(parts: list[dict], frame: CameraFrame) -> list[GTPart]:
     """Join world-frame GT part dicts with the frame's ``part_labels`` and move them to the camera frame."""
-    by_key = {
-        (str(lab.object_id), parse_part(lab.part).value): int(sid)
-        for sid, lab in frame.part_labels.items()
-    }
+    by_key: dict[tuple[str, str], list[int]] = {}
+    for sid, lab in sorted(frame.part_labels.items()):
+        by_key.setdefault((str(lab.object_id), parse_part(lab.part).value), []).append(int(sid))
     world2cam = np.linalg.inv(check_transform("cam2world", frame.cam2world))
     out = []
     for d in parts:
-        seg_id = by_key.get((str(d["object_id"]), parse_part(d["part"]).value))
-        out.append(GTPart.from_dict(d, seg_id=seg_id).transformed(world2cam))
+        ids = tuple(by_key.get((str(d["object_id"]), parse_part(d["part"]).value), ()))
+        part = GTPart.from_dict(d, seg_id=ids[0] if ids else None, seg_ids=ids)
+        out.append(part.transformed(world2cam))
     return out

@@ -110,3 +110,50 @@ def test_generate_with_worker_processes(tmp_path):
     )
     assert sorted(r["scene"] for r in read_manifest(split)) == [0, 0, 1, 1, 2, 2]
     assert len(ACFDataset(tmp_path, "test")) == 6
+
+
+def test_a_part_made_of_several_shapes_is_labelled_whole():
+    """A container's wall is dozens of render shapes, each with its own segmentation id: the
+    part's mask, its visibility and its dense targets take all of them."""
+    from acfbt.perception.dense import build_targets, class_index, seed_grid
+    from acfbt.perception.observation import CameraFrame, PartLabel
+    from acfbt.perception.sample import Sample, attach_seg_ids
+
+    h, w = 24, 32
+    part_seg = np.zeros((h, w), np.int32)
+    part_seg[4:12, 4:10], part_seg[12:20, 4:10], part_seg[4:8, 20:24] = 7, 8, 9
+    labels = {
+        7: PartLabel("mug_0", "mug", "container"),
+        8: PartLabel("mug_0", "mug", "container"),
+        9: PartLabel("mug_0", "mug", "handle"),
+    }
+    k = np.array([[30.0, 0, w / 2], [0, 30.0, h / 2], [0, 0, 1]])
+    frame = CameraFrame(
+        "left",
+        np.zeros((h, w, 3), np.uint8),
+        np.full((h, w), 0.5, np.float32),
+        part_seg,
+        np.zeros((h, w), np.int32),
+        k,
+        np.eye(4),
+        part_labels=labels,
+    )
+    gt = [
+        {
+            "object_id": "mug_0",
+            "category": "mug",
+            "part": part,
+            "keypoint": [0, 0, 0.5],
+            "endpoints": [[0, 0, 0.45], [0, 0, 0.55]],
+            "axis": [0, 0, 1],
+        }
+        for part in ("container", "handle")
+    ]
+    container, handle = attach_seg_ids(gt, frame)
+    assert container.seg_ids == (7, 8) and handle.seg_ids == (9,)
+    assert container.mask(part_seg).sum() == 96
+    assert [p.part.value for p in Sample(frame, [container, handle]).visible_parts(60)] == [
+        "container"
+    ]
+    t = build_targets(frame, [container, handle], seed_grid(frame, (w, h)))
+    assert (t.cls == class_index(container.part)).sum() == 96

@@ -184,5 +184,7 @@ def test_candidates_below_fingertip_clearance_are_raised_straight_up():
         np.testing.assert_allclose(a.pose[:3, :3], b.pose[:3, :3])  # same orientation
         np.testing.assert_allclose(a.pose[:2, 3], b.pose[:2, 3])  # straight up only
         np.testing.assert_allclose(a.pre_grasp - a.pose, b.pre_grasp - b.pose, atol=1e-12)
-    high = grasp_candidates(ObjectACFs("s", "spoon", {"stir": ACF("stir", [0, 0, 0.05], [1, 0, 0])}))
+    high = grasp_candidates(
+        ObjectACFs("s", "spoon", {"stir": ACF("stir", [0, 0, 0.05], [1, 0, 0])})
+    )
     assert all(a is b for a, b in zip(high, above_table(high, 0.0), strict=True))
