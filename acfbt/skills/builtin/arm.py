@@ -205,10 +205,19 @@ class Place(ScriptedSkill):
 
         def carry():
             # fresh pictures: a start in collision (the spoon's box reaching into the bowl)
-            # made the planner drop the points around the hand, the bowl's rim among them
+            # made the planner drop the points around the hand, the bowl's rim among them.
+            # If the fresh cloud leaves no way to the place, plan with the one from before.
+            before = robot.camera_points
             robot.refresh_cloud()
             robot.set_obstacles()
-            return planned(robot, above, "above place")()
+            result = robot.plan_pose(above, "above place")
+            if not result.success:
+                robot.camera_points = before
+                robot.set_obstacles()
+                result = robot.plan_pose(above, "above place")
+            if not result.success:
+                raise SkillFailure(f"planner found no path to above place: {result.status}")
+            return robot.stream(result)
 
         phases = []
         if self.params.lift > 0:
