@@ -1,4 +1,4 @@
-# acfbt: `make demo` runs the drink-serving tree and writes a video; `make test` runs the tests.
+# acfbt: `make demo` runs the drink-serving tree with the shipped ACFNet perception and writes a video; `make test` runs the tests.
 # Every target installs what it needs first (`make setup`, idempotent).
 SHELL := /bin/bash
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
@@ -32,7 +32,8 @@ test-all: setup
 # exit 0 whether or not the task succeeded (the outcome is printed); invalid input fails
 demo: setup
 	@mkdir -p $(OUT)
-	@$(VENV)/bin/acfbt run acfbt/trees/library/drink_serve.yaml --seed 0 --video $(OUT)/drink_serve.mp4 \
+	@$(VENV)/bin/acfbt run acfbt/trees/library/drink_serve.yaml --perception acfnet --seed 0 \
+		--video $(OUT)/drink_serve.mp4 \
 		--trace $(OUT)/drink_serve.trace.jsonl --json > $(OUT)/drink_serve.json; rc=$$?; \
 	cat $(OUT)/drink_serve.json; echo "video: $(OUT)/drink_serve.mp4  trace: $(OUT)/drink_serve.trace.jsonl"; \
 	test $$rc -le 1

@@ -42,6 +42,12 @@ class DecodeConfig:
     )
     bowl_max_aspect: float = 0.8
     spatula_max_rms_m: float = 0.002
+    class_logit_bias: dict = field(
+        default_factory=lambda: {PartClass.HANDLE: 1.0, PartClass.SCOOP: 1.0}
+    )
+    """Added to a part class's log-probability before the per-pixel argmax (logit
+    adjustment for the rare thin parts, which a dense net calls container or stir when
+    unsure; chosen on the val split, see README)."""
 
 
 @dataclass
@@ -72,12 +78,23 @@ def _normalise(v: np.ndarray, fallback=(0.0, 0.0, 1.0)) -> np.ndarray:
     return v / n if n > 1e-9 else np.asarray(fallback, dtype=np.float64)
 
 
+def segmentation_labels(seg_prob: np.ndarray, class_logit_bias: dict) -> np.ndarray:
+    """Per-pixel class (0: background) from (K+1, h, w) probabilities, each part class's
+    log-probability raised by its ``class_logit_bias``."""
+    if not class_logit_bias:
+        return seg_prob.argmax(0)
+    scores = np.log(np.maximum(seg_prob, 1e-12))
+    for part, bias in class_logit_bias.items():
+        scores[PART_CLASSES.index(PartClass(part)) + 1] += float(bias)
+    return scores.argmax(0)
+
+
 def detect_parts(
     pred: DensePrediction, grid: SeedGrid, cfg: DecodeConfig | None = None
 ) -> list[PartDetection]:
     """Part instances by Hough voting + mean shift, per class (camera frame)."""
     cfg = cfg or DecodeConfig()
-    labels = pred.seg_prob.argmax(0)
+    labels = segmentation_labels(pred.seg_prob, cfg.class_logit_bias)
     out: list[PartDetection] = []
     for ci, part in enumerate(PART_CLASSES):
         m = (labels == ci + 1) & grid.valid

@@ -98,3 +98,12 @@ def test_evaluation_of_perfect_predictions_scores_one():
     for k, v in report["map"]["mean"].items():
         assert v == pytest.approx(1.0), k
     assert report["detection_ap"]["mug_cluttered"] is None
+
+
+def test_class_logit_bias_turns_unsure_pixels_to_the_rare_class():
+    from acfbt.perception.inference import segmentation_labels
+
+    # background, container, handle, stir, scoop at one pixel; a second pixel clearly container
+    prob = np.array([[0.1, 0.05], [0.5, 0.9], [0.3, 0.02], [0.05, 0.02], [0.05, 0.01]])[:, None, :]
+    assert segmentation_labels(prob, {}).tolist() == [[1, 1]]
+    assert segmentation_labels(prob, {"handle": 1.0}).tolist() == [[2, 1]]
