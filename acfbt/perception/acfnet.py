@@ -13,7 +13,12 @@ from acfbt.perception.acf import ObjectACFs, camera_to_world
 from acfbt.perception.dense import seed_grid
 from acfbt.perception.estimators import register_estimator
 from acfbt.perception.fusion import fuse_objects
-from acfbt.perception.inference import DecodeConfig, PartDetection, decode_frame
+from acfbt.perception.inference import (
+    ROBOT_MIN_CONFIDENCE,
+    DecodeConfig,
+    PartDetection,
+    decode_frame,
+)
 from acfbt.perception.network import ACFNet, NetworkConfig, network_input, to_prediction
 from acfbt.perception.observation import CameraFrame
 
@@ -71,11 +76,14 @@ class ACFNetEstimator:
         device: str = "cpu",
         merge_radius_m: float = 0.03,
         num_threads: int | None = 2,
+        min_keypoint_z: float | None = -0.02,
     ) -> None:
         if num_threads:
             torch.set_num_threads(num_threads)
-        self.predictor = FramePredictor(load_model(checkpoint, device), device)
+        decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE))
+        self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)
         self.merge_radius_m = merge_radius_m
+        self.min_keypoint_z = min_keypoint_z
         self.last_latency_ms: float = 0.0
 
     def estimate(self, observation: dict[str, CameraFrame], env: Any = None) -> list[ObjectACFs]:
@@ -85,5 +93,11 @@ class ACFNetEstimator:
             _, objects = self.predictor.predict(frame)
             world += camera_to_world(objects, frame.cam2world)
         fused = fuse_objects(world, self.merge_radius_m)
+        if self.min_keypoint_z is not None:  # nothing stands below the table top (z = 0)
+            fused = [
+                o
+                for o in fused
+                if min(a.keypoint[2] for a in o.parts.values()) >= self.min_keypoint_z
+            ]
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused

@@ -48,6 +48,20 @@ class DecodeConfig:
     """Added to a part class's log-probability before the per-pixel argmax (logit
     adjustment for the rare thin parts, which a dense net calls container or stir when
     unsure; chosen on the val split, see README)."""
+    min_confidence: dict = field(default_factory=dict)
+    """Per part class: detections less confident are dropped before parts are joined into
+    objects (empty for the AP metrics, which rank every detection; see ``ROBOT_MIN_CONFIDENCE``)."""
+
+
+ROBOT_MIN_CONFIDENCE = {
+    PartClass.CONTAINER: 0.3,
+    PartClass.HANDLE: 0.15,
+    PartClass.STIR: 0.2,
+    PartClass.SCOOP: 0.2,
+}
+"""What the robot's estimator keeps, chosen on the val split (every 3rd view): it keeps all
+true containers and stirs, 87 % of true handles and 90 % of true scoops, and drops 44 %,
+68 %, 0 % and 47 % of the false ones. A false handle beside a bottle made it a mug."""
 
 
 @dataclass
@@ -114,6 +128,8 @@ def detect_parts(
             if inliers < cfg.min_pixels // 2:
                 continue
             conf = float(prob[members].mean()) * inliers / (inliers + cfg.support_n0)
+            if conf < cfg.min_confidence.get(part, 0.0):
+                continue
             ends = None
             if pred.endpoint1 is not None:
                 e = []

@@ -107,3 +107,25 @@ def test_class_logit_bias_turns_unsure_pixels_to_the_rare_class():
     prob = np.array([[0.1, 0.05], [0.5, 0.9], [0.3, 0.02], [0.05, 0.02], [0.05, 0.01]])[:, None, :]
     assert segmentation_labels(prob, {}).tolist() == [[1, 1]]
     assert segmentation_labels(prob, {"handle": 1.0}).tolist() == [[2, 1]]
+
+
+def test_min_confidence_drops_weak_parts_before_they_join_objects():
+    """A mug whose handle is detected too weakly is a container alone (a bottle or a bowl
+    by its shape), not a mug: the estimator's thresholds act before association."""
+    from acfbt.perception.inference import DecodeConfig
+
+    env = _scene(seed=5, categories=("mug",), n=1)
+    grid = None
+    for frame in env.observe().values():  # a view that shows the handle
+        parts = attach_seg_ids(env.ground_truth_parts(), frame)
+        grid = seed_grid(frame, (160, 120))
+        pred = prediction_from_targets(build_targets(frame, parts, grid), "endpoints")
+        _, kept = decode_frame(pred, grid, frame.intrinsics, frame.name)
+        if [o.category.value for o in kept] == ["mug"]:
+            break
+    assert [o.category.value for o in kept] == ["mug"]
+    strict = DecodeConfig(min_confidence={"handle": 1.01})
+    dets, objects = decode_frame(pred, grid, frame.intrinsics, frame.name, strict)
+    assert all(d.part.value != "handle" for d in dets)
+    assert len(objects) == 1 and objects[0].category.value != "mug"
+    assert "handle" not in {p.value for p in objects[0].parts}
