@@ -219,19 +219,15 @@ class Place(ScriptedSkill):
                 raise SkillFailure(f"planner found no path to above place: {result.status}")
             return robot.stream(result)
 
-        phases = []
-        if self.params.lift > 0:
-            phases.append(
-                Phase(
-                    "lift clear",
-                    planned(
-                        robot,
-                        lambda: _translated(robot.tcp_pose(), [0, 0, self.params.lift]),
-                        "lift clear",
-                        straight=True,
-                    ),
-                )
-            )
+        def lift_clear():
+            # best effort: where no straight lift is free, the carry plans from here
+            up = _translated(robot.tcp_pose(), [0, 0, self.params.lift])
+            result = robot.plan_pose(up, "lift clear", straight=True)
+            if not result.success:
+                return HoldStream(robot.q(), robot.gripper, 1)
+            return robot.stream(result)
+
+        phases = [Phase("lift clear", lift_clear)] if self.params.lift > 0 else []
         return phases + [
             Phase("carry above the place", carry),
             Phase("lower to the table", planned(robot, down, "place", straight=True)),
