@@ -20,7 +20,7 @@ class GTPart:
     """A ground-truth part ACF: keypoint, endpoints (tail, head) and unit axis (tail -> head).
 
     ``seg_ids`` are the part's ids in ``CameraFrame.part_seg`` of the view (one per render
-    shape: a container's wall is dozens of shapes), ``seg_id`` the first (None: not visible).
+    shape: a container's wall is dozens of shapes; empty: not visible).
     """
 
     object_id: str
@@ -30,16 +30,19 @@ class GTPart:
     endpoints: np.ndarray
     axis: np.ndarray
     linked_object_part: str | None = None
-    seg_id: int | None = None
     seg_ids: tuple[int, ...] = ()
+
+    @property
+    def seg_id(self) -> int | None:
+        """The part's first segmentation id (None: not visible in the view)."""
+        return self.seg_ids[0] if self.seg_ids else None
 
     def mask(self, part_seg: np.ndarray) -> np.ndarray:
         """Boolean image of this part's pixels in ``part_seg`` (all of its shapes)."""
-        ids = self.seg_ids or (() if self.seg_id is None else (self.seg_id,))
-        return np.isin(part_seg, np.asarray(ids, dtype=np.int64))
+        return np.isin(part_seg, np.asarray(self.seg_ids, dtype=np.int64))
 
     @classmethod
-    def from_dict(cls, d: dict, seg_id: int | None = None, seg_ids: tuple[int, ...] = ()) -> GTPart:
+    def from_dict(cls, d: dict, seg_ids: tuple[int, ...] = ()) -> GTPart:
         """From a ``ground_truth_parts()`` dict; endpoints are ordered so e2 - e1 follows the axis."""
         axis = np.asarray(d["axis"], dtype=np.float64).reshape(3)
         axis = axis / max(np.linalg.norm(axis), 1e-12)
@@ -54,7 +57,6 @@ class GTPart:
             endpoints=ends,
             axis=axis,
             linked_object_part=d.get("linked_object_part"),
-            seg_id=seg_id if seg_id is not None else d.get("seg_id"),
             seg_ids=tuple(int(i) for i in (seg_ids or d.get("seg_ids") or ())),
         )
 
@@ -110,6 +112,5 @@ def attach_seg_ids(parts: list[dict], frame: CameraFrame) -> list[GTPart]:
     out = []
     for d in parts:
         ids = tuple(by_key.get((str(d["object_id"]), parse_part(d["part"]).value), ()))
-        part = GTPart.from_dict(d, seg_id=ids[0] if ids else None, seg_ids=ids)
-        out.append(part.transformed(world2cam))
+        out.append(GTPart.from_dict(d, seg_ids=ids).transformed(world2cam))
     return out

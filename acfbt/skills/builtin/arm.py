@@ -203,6 +203,8 @@ class Place(ScriptedSkill):
         down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
         above = _translated(down, [0, 0, 0.08])
 
+        to_above = planned(robot, above, "above place")
+
         def carry():
             # fresh pictures: a start in collision (the spoon's box reaching into the bowl)
             # made the planner drop the points around the hand, the bowl's rim among them.
@@ -210,14 +212,12 @@ class Place(ScriptedSkill):
             before = robot.camera_points
             robot.refresh_cloud()
             robot.set_obstacles()
-            result = robot.plan_pose(above, "above place")
-            if not result.success:
+            try:
+                return to_above()
+            except SkillFailure:
                 robot.camera_points = before
                 robot.set_obstacles()
-                result = robot.plan_pose(above, "above place")
-            if not result.success:
-                raise SkillFailure(f"planner found no path to above place: {result.status}")
-            return robot.stream(result)
+                return to_above()
 
         def lift_clear():
             # best effort: where no straight lift is free, the carry plans from here
