@@ -73,6 +73,7 @@ def train_command(
     lr_schedule: str = typer.Option(
         "cosine", "--lr-schedule", help="cosine (annealed to 5 % of --lr) | constant"
     ),
+    threads: int = typer.Option(2, "--threads", min=1, help="torch CPU threads"),
 ) -> None:
     """Train ACFNet (Adam, seeded, validation each epoch, best checkpoint kept)."""
     from acfbt.perception.dense import VARIANTS
@@ -91,6 +92,7 @@ def train_command(
         out,
         variant=variant,
         resume=resume,
+        num_threads=threads,
         network=NetworkConfig(
             variant=variant, base_channels=base_channels, input_width=width, input_height=height
         ),

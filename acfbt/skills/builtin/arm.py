@@ -6,10 +6,10 @@ import numpy as np
 from pydantic import Field
 
 from acfbt.skills.api import SkillParams
-from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
+from acfbt.tasks.envs.base import PANDA_READY_QPOS
 
 
 def _translated(pose: np.ndarray, delta) -> np.ndarray:
@@ -77,16 +77,17 @@ class HomeParams(SkillParams):
 
 @register_skill("home")
 class Home(ScriptedSkill):
-    """Move the arm to its rest configuration."""
+    """Move the arm to the ready configuration the episode started in (hand high, clear of
+    every object)."""
 
-    summary = "move the arm to the rest configuration"
+    summary = "move the arm to the ready configuration (hand high above the table)"
     Params = HomeParams
 
     def script(self):
         robot = self.robot
 
         def start():
-            result = robot.plan_qpos(PANDA_REST_QPOS, "home")
+            result = robot.plan_qpos(PANDA_READY_QPOS, "home")
             if not result.success:
                 raise SkillFailure(f"planner found no path home: {result.status}")
             return robot.stream(result)

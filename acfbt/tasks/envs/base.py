@@ -32,6 +32,11 @@ from acfbt.tasks.liquid import (
 from acfbt.tasks.objects import FAMILIES, ObjectModel, get_family
 
 ROBOT_BASE = (-0.615, 0.0, 0.0)
+PANDA_READY_QPOS = np.array([0.0, -0.2, 0.0, -2.2, 0.0, 2.0, np.pi / 4])
+"""Where each episode starts the arm (and where ``home`` returns it): the hand top-down,
+its fingertips 0.36 m above the table and 12 cm toward the base from the table's centre.
+ManiSkill's ``rest`` pose puts the fingertips 0.17 m above the middle of the task region,
+inside a tall bottle placed there (the bottle starts the episode knocked over)."""
 OBJECT_FRICTION = 1.0
 WALL_FRICTION = 0.05
 """Container walls: PhysX averages frictions, so low-friction particles flow only off
@@ -260,6 +265,8 @@ class ACFTableEnv(BaseEnv):
 
     def _initialize_episode(self, env_idx: torch.Tensor, options: dict):
         self.table_scene.initialize(env_idx)
+        ready = np.concatenate([PANDA_READY_QPOS, [0.04, 0.04]])  # fingers open
+        self.agent.reset(torch.tensor(ready, dtype=torch.float32)[None])
         rng = np.random.default_rng(self.episode_seed + 7919)
         for obj in self.plan.objects:
             obj.actor.set_pose(self._object_pose(obj))
