@@ -232,3 +232,32 @@ def test_catalog_matches_the_registered_envs():
     from acfbt.tasks.catalog import TASKS
 
     assert TASKS == task_summaries()
+
+
+def test_the_arm_starts_clear_of_a_tall_bottle_at_the_tables_centre(env_cache):
+    """Seed 1005 puts a 0.20 m bottle 4 cm from the table's centre, under where ManiSkill's
+    rest pose holds the fingertips (0.17 m up): the episode must not start by knocking it
+    over."""
+    env = env_cache("ACF-GraspBottle-v1")
+    env.reset(seed=1005)
+    u = env.unwrapped
+    bottle = u.object("target")
+    top = bottle.model.params["body_height"] + bottle.model.params["shoulder_height"]
+    assert top + bottle.model.params["neck_height"] > 0.19
+    assert np.linalg.norm(bottle.xy) < 0.05
+    _hold_still(env, 30)
+    assert _tilt_deg(u.object_pose("target")) < 3.0
+
+
+def test_the_ready_pose_holds_the_hand_above_the_tallest_object():
+    from acfbt.skills.motion.planner import MotionPlanner
+    from acfbt.tasks.envs.base import PANDA_READY_QPOS
+
+    tallest = max(
+        hi
+        for fam in FAMILIES.values()
+        for name, (lo, hi) in {**fam.space.train, **fam.space.novel}.items()
+        if name == "body_height"
+    )
+    tcp = MotionPlanner().fk(PANDA_READY_QPOS)
+    assert tcp[2, 3] > tallest + 0.026 + 0.028 + 0.1  # neck and shoulder, 10 cm to spare
