@@ -10,7 +10,11 @@
 4. Part affinity fields: each handle (scoop) instance's mean PAF within its mask is its
    direction to the container (stir) it belongs to; the linked-class instance whose
    projected keypoint best agrees in direction, within a plausible 3D distance, is chosen.
-5. Category from the part composition, geometry deciding bottle/bowl and spoon/spatula.
+5. Category from the part composition and geometry: with the camera's pose known, the
+   container keypoint's height above the table (half the container's height) tells a bowl,
+   a mug and a bottle apart, so a mug whose handle was not seen is still a mug, and a false
+   handle does not make a bowl a mug; without it, the height/width aspect tells bowl from
+   bottle. The scoop's flatness tells spatula from spoon.
 """
 
 from __future__ import annotations
@@ -41,6 +45,14 @@ class DecodeConfig:
         default_factory=lambda: {PartClass.HANDLE: 0.15, PartClass.SCOOP: 0.25}
     )
     bowl_max_aspect: float = 0.8
+    bottle_min_height_m: float = 0.065
+    """Container keypoint heights above the table (m): a bottle's is at least this, a mug's
+    at least ``mug_min_height_m`` (``mug_with_handle_min_height_m`` when a handle is linked),
+    a bowl's lower (chosen on the val split: 348 of 362 decoded containers right, against
+    304 of 362 by part composition and aspect; the families: bowl 30-38 mm, mug 40-51 mm,
+    bottle from 78 mm)."""
+    mug_min_height_m: float = 0.041
+    mug_with_handle_min_height_m: float = 0.039
     spatula_max_rms_m: float = 0.002
     class_logit_bias: dict = field(
         default_factory=lambda: {PartClass.HANDLE: 1.0, PartClass.SCOOP: 1.0}
@@ -223,11 +235,28 @@ def scoop_flatness_rms(p: PartDetection) -> float:
     return float(np.linalg.svd(q, compute_uv=False)[-1] / np.sqrt(len(q)))
 
 
-def categorise(group: list[PartDetection], cfg: DecodeConfig | None = None) -> Category | None:
-    """The object category of a group of parts (None: no category has these parts)."""
+def categorise(
+    group: list[PartDetection],
+    cfg: DecodeConfig | None = None,
+    height_above_table=None,
+) -> Category | None:
+    """The object category of a group of parts (None: no category has these parts).
+
+    ``height_above_table`` (camera-frame point -> metres above the table), when the camera
+    pose is known, decides containers by their keypoint height; see ``DecodeConfig``."""
     cfg = cfg or DecodeConfig()
     by = {p.part: p for p in group}
     kinds = set(by)
+    if PartClass.CONTAINER in kinds and height_above_table is not None:
+        if not kinds <= {PartClass.CONTAINER, PartClass.HANDLE}:
+            return None
+        h = float(height_above_table(by[PartClass.CONTAINER].keypoint))
+        mug_min = (
+            cfg.mug_with_handle_min_height_m if PartClass.HANDLE in kinds else cfg.mug_min_height_m
+        )
+        if h >= cfg.bottle_min_height_m:
+            return Category.BOTTLE
+        return Category.MUG if h >= mug_min else Category.BOWL
     if kinds == {PartClass.CONTAINER, PartClass.HANDLE}:
         return Category.MUG
     if kinds == {PartClass.STIR, PartClass.SCOOP}:
@@ -244,15 +273,31 @@ def categorise(group: list[PartDetection], cfg: DecodeConfig | None = None) -> C
     return None
 
 
+def table_height_in_camera(cam2world: np.ndarray, table_z: float = 0.0):
+    """Height above the table plane ``z = table_z`` (world) of a camera-frame point."""
+    rot, origin = np.asarray(cam2world)[:3, :3], np.asarray(cam2world)[:3, 3]
+    return lambda p: float(rot[2] @ np.asarray(p) + origin[2] - table_z)
+
+
 def decode_objects(
-    parts: list[PartDetection], intrinsics: np.ndarray, frame: str, cfg: DecodeConfig | None = None
+    parts: list[PartDetection],
+    intrinsics: np.ndarray,
+    frame: str,
+    cfg: DecodeConfig | None = None,
+    cam2world: np.ndarray | None = None,
 ) -> list[ObjectACFs]:
-    """Objects (camera frame ``frame``) from part detections, ordered by confidence."""
+    """Objects (camera frame ``frame``) from part detections, ordered by confidence.
+
+    With ``cam2world`` the table plane (world z = 0) decides container categories; a
+    handle linked to what its height says is a bowl or a bottle is dropped."""
+    height = table_height_in_camera(cam2world) if cam2world is not None else None
     objects = []
     for g in associate(parts, intrinsics, cfg):
-        cat = categorise(g, cfg)
+        cat = categorise(g, cfg, height)
         if cat is None:
             continue
+        if cat in (Category.BOWL, Category.BOTTLE):
+            g = [p for p in g if p.part != PartClass.HANDLE]
         conf = float(np.mean([p.confidence for p in g]))
         objects.append((conf, cat, {p.part: p.acf(frame) for p in g}))
     objects.sort(key=lambda o: -o[0])
@@ -268,7 +313,9 @@ def decode_frame(
     intrinsics: np.ndarray,
     frame: str,
     cfg: DecodeConfig | None = None,
+    cam2world: np.ndarray | None = None,
 ) -> tuple[list[PartDetection], list[ObjectACFs]]:
-    """Parts and objects of one view in its camera frame."""
+    """Parts and objects of one view in its camera frame (``cam2world``: see
+    ``decode_objects``)."""
     parts = detect_parts(pred, grid, cfg)
-    return parts, decode_objects(parts, intrinsics, frame, cfg)
+    return parts, decode_objects(parts, intrinsics, frame, cfg, cam2world)

@@ -5,9 +5,10 @@ from acfbt.perception.acf import camera_to_world
 from acfbt.perception.dense import build_targets, prediction_from_targets, seed_grid
 from acfbt.perception.evaluate import evaluate_samples
 from acfbt.perception.fusion import fuse_objects
-from acfbt.perception.inference import decode_frame
+from acfbt.perception.inference import DecodeConfig, PartDetection, decode_frame, decode_objects
 from acfbt.perception.sample import Sample, attach_seg_ids
 from acfbt.perception.synthetic import SyntheticSceneEnv
+from acfbt.perception.vocabulary import PartClass
 
 
 def _scene(seed, categories=("mug", "bottle", "bowl", "spoon", "spatula", "hammer"), n=4):
@@ -16,25 +17,28 @@ def _scene(seed, categories=("mug", "bottle", "bowl", "spoon", "spatula", "hamme
     return env
 
 
-def _perfect(frame, parts, variant="endpoints"):
+def _perfect(frame, parts, variant="endpoints", table=True):
     grid = seed_grid(frame, (160, 120))
     return decode_frame(
         prediction_from_targets(build_targets(frame, parts, grid), variant),
         grid,
         frame.intrinsics,
         frame.name,
+        cam2world=frame.cam2world if table else None,
     )
 
 
-@pytest.mark.parametrize("variant", ["endpoints", "vector"])
-def test_perfect_predictions_recover_the_ground_truth_acfs(variant):
+@pytest.mark.parametrize(
+    "variant,table", [("endpoints", True), ("vector", True), ("endpoints", False)]
+)
+def test_perfect_predictions_recover_the_ground_truth_acfs(variant, table):
     env = _scene(seed=2)
     gt_world = {o.object_id: o for o in env.ground_truth_acfs()}
     fused_in = []
     for frame in env.observe().values():
         parts = attach_seg_ids(env.ground_truth_parts(), frame)
         visible = Sample(frame, parts).visible_parts(20)
-        dets, objects = _perfect(frame, parts, variant)
+        dets, objects = _perfect(frame, parts, variant, table)
         assert len(dets) == len(visible)
         for p in visible:
             d = min(
@@ -64,6 +68,32 @@ def test_perfect_predictions_recover_the_ground_truth_acfs(variant):
         assert o.category == gt.category and set(o.parts) == set(gt.parts)
         for p, a in o.parts.items():
             assert np.linalg.norm(a.keypoint - gt.parts[p].keypoint) < 1e-4 and a.frame == "world"
+
+
+def _detection(part, keypoint_world, cam2world, axis=(0.0, 0.0, 1.0)):
+    rot, origin = cam2world[:3, :3], cam2world[:3, 3]
+    kp = rot.T @ (np.asarray(keypoint_world) - origin)
+    return PartDetection(PartClass(part), kp, rot.T @ np.asarray(axis), 0.8, 50, paf=None)
+
+
+@pytest.mark.parametrize(
+    "height,category", [(0.034, "bowl"), (0.040, "mug"), (0.047, "mug"), (0.09, "bottle")]
+)
+def test_container_height_above_the_table_decides_bowl_mug_bottle(height, category):
+    """A handle linked to a bowl-high container is dropped (it was a false handle); a mug
+    whose handle nobody saw is still a mug."""
+    cam2world = np.eye(4)
+    cam2world[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]  # looking along world +x
+    cam2world[:3, 3] = [-0.6, 0.0, 0.4]
+    container = _detection("container", [0.0, 0.0, height], cam2world)
+    handle = _detection("handle", [0.0, 0.06, height], cam2world, axis=(0.0, 1.0, 0.0))
+    k = np.array([[200.0, 0, 80], [0, 200.0, 60], [0, 0, 1]])
+    (with_handle,) = decode_objects([container, handle], k, "cam", cam2world=cam2world)
+    assert with_handle.category.value == category
+    assert (PartClass.HANDLE in with_handle.parts) == (category == "mug")
+    (alone,) = decode_objects([container], k, "cam", cam2world=cam2world)
+    expected = "bowl" if height < DecodeConfig().mug_min_height_m else category
+    assert alone.category.value == expected and set(alone.parts) == {PartClass.CONTAINER}
 
 
 def test_paf_links_the_right_handle_to_each_mug():
