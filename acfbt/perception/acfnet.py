@@ -63,9 +63,7 @@ class FramePredictor:
         grid = seed_grid(frame, self.model.config.input_size)
         x = torch.from_numpy(network_input(frame, grid, self.model.config))[None].to(self.device)
         pred = to_prediction(self.model(x))
-        return decode_frame(
-            pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world
-        )
+        return decode_frame(pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world)
 
 
 @register_estimator("acfnet")

@@ -18,6 +18,7 @@ from acfbt.skills.motion.collision import (
     remove_near,
 )
 from acfbt.skills.motion.planner import MotionPlanner, PlanResult
+from acfbt.skills.motion.seeding import seed_planning
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
 from acfbt.skills.motion.timing import time_parameterize
 
@@ -94,7 +95,11 @@ class RobotSession:
             self.planner = MotionPlanner(dt=self.u.control_timestep)
 
     # --- episode ---------------------------------------------------------------------------
-    def reset(self) -> None:
+    def reset(self, seed: int | None = None) -> None:
+        """Forget the last episode (held object, obstacles, motions); with ``seed``, seed the
+        planners' random restarts and samplers so the episode plans the same every time."""
+        if seed is not None:
+            seed_planning(seed)
         self.gripper = GRIPPER_OPEN
         self.held = None
         self.motions = []

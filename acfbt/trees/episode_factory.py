@@ -37,7 +37,7 @@ class SimEpisode:
         self.seed = seed
         self._owns_env = owns_env
         env.reset(seed=seed)
-        robot.reset()
+        robot.reset(seed)
         self.context = SkillContext(
             env=self.u, robot=robot, estimator=estimator, world=WorldModel(), seed=seed
         )

@@ -157,3 +157,28 @@ def test_rank_mug_candidates_and_stream(planner):
     stream = TrajectoryStream(approach.trajectory, gripper=1.0)
     actions = [a for _ in range(1000) if not stream.done for a in stream.next_chunk(5)]
     assert len(actions) == len(approach.trajectory)
+
+
+def test_seeded_planning_repeats_ik_restarts_and_rrt(planner):
+    """The same seed gives the same IK solutions and the same RRTConnect path (a worker that
+    ran other episodes before plans like a fresh process); another seed another path."""
+    from acfbt.skills.motion.seeding import seed_planning
+
+    qa, qb = PANDA_REST_QPOS.copy(), PANDA_REST_QPOS.copy()
+    qa[0], qb[0] = -1.0, 1.0
+    centre = planner.fk(PANDA_REST_QPOS)[:3, 3]
+    blob = centre + np.mgrid[-0.08:0.08:0.02, -0.08:0.08:0.02, -0.1:0.1:0.02].reshape(3, -1).T
+    planner.set_obstacle_points(blob)
+    goal = down_pose(0.05, 0.15, 0.25)
+
+    def plan(seed):
+        seed_planning(seed)
+        sols = planner.ik(goal, np.zeros(7), check_collision=False)
+        result = planner.plan_to_qpos(qb, qa)
+        assert result.success and result.method == "rrt"
+        return np.round(sols[-1], 6), result.path
+
+    (ik1, path1), (ik2, path2), (_, path3) = plan(5), plan(5), plan(6)
+    np.testing.assert_array_equal(ik1, ik2)
+    assert path1.shape == path2.shape and np.allclose(path1, path2)
+    assert path1.shape != path3.shape or not np.allclose(path1, path3)
