@@ -48,6 +48,9 @@ class Stir(ScriptedSkill):
         # the container's keypoint is at its geometric centre: its top is about as far above
         depth_to_rim = max(0.02, float(np.dot(container.keypoint, UP)))
         self._receiver = receiver.object_id
+        # the head goes into the container: its points are no obstacle from the pose above
+        # down, but everything else is (an unchecked forearm came to rest on a neighbour)
+        exclude = [(container.keypoint, depth_to_rim * 2.5)]
         reasons = []
         for k in range(8):
             heading = rotation_about(UP, k * np.pi / 4) @ np.array([1.0, 0.0, 0.0])
@@ -70,11 +73,13 @@ class Stir(ScriptedSkill):
                 strokes += [bottom + p.amplitude * stroke_axis, bottom - p.amplitude * stroke_axis]
             strokes.append(bottom)
             poses = [tcp_for(above), tcp_for(bottom)] + [tcp_for(s) for s in strokes]
+            robot.set_obstacles()
             seeds = robot.planner.ik(poses[0], robot.q())
             if not seeds:
                 reasons.append("pose above the container unreachable")
                 continue
-            path, why = ik_chain(robot.planner, poses[1:], seeds[0], check_collision=False)
+            robot.set_obstacles(exclude=exclude)
+            path, why = ik_chain(robot.planner, poses[1:], seeds[0], check_collision=True)
             if path is None:
                 reasons.append(why)
                 continue
@@ -85,9 +90,9 @@ class Stir(ScriptedSkill):
             )
         q_above = seeds[0]
         descend, strokes_path = path[:2], path[1:]
-        exclude = [(container.keypoint, depth_to_rim * 2.5)]
 
         def to_above():
+            robot.set_obstacles()
             result = robot.plan_qpos(q_above, "above the container")
             if not result.success:
                 raise SkillFailure(f"planner found no path above the container: {result.status}")
