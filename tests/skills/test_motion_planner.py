@@ -182,3 +182,25 @@ def test_seeded_planning_repeats_ik_restarts_and_rrt(planner):
     np.testing.assert_array_equal(ik1, ik2)
     assert path1.shape == path2.shape and np.allclose(path1, path2)
     assert path1.shape != path3.shape or not np.allclose(path1, path3)
+
+
+def test_upright_joint_transport_keeps_the_pourer_upright(planner):
+    from acfbt.skills.builtin.pour import upright_joint_transport
+
+    start = planner.fk(PANDA_REST_QPOS)
+    goal = start.copy()
+    goal[:3, 3] += [0.12, 0.15, 0.05]
+    axis_in_tcp = np.linalg.inv(start)[:3, :3] @ np.array([0.0, 0.0, 1.0])
+    path, why = upright_joint_transport(planner, PANDA_REST_QPOS, goal, axis_in_tcp)
+    assert path is not None, why
+    np.testing.assert_allclose(path[0], PANDA_REST_QPOS)
+    assert pose_error(planner.fk(path[-1]), goal)[0] < POS_TOL
+    assert np.max(np.abs(np.diff(path, axis=0))) <= 0.05 + 1e-9
+    for q in path:
+        up = planner.fk(q)[:3, :3] @ axis_in_tcp
+        assert np.degrees(np.arccos(np.clip(up[2], -1, 1))) <= 15.0
+    # a limit nobody can meet between two differently leaning poses
+    tilted = goal.copy()
+    tilted[:3, :3] = goal[:3, :3] @ np.array([[1, 0, 0], [0, 0.8, -0.6], [0, 0.6, 0.8]])
+    path, why = upright_joint_transport(planner, PANDA_REST_QPOS, tilted, axis_in_tcp)
+    assert path is None and "leans" in why

@@ -81,6 +81,39 @@ def upright_transport(
     return poses
 
 
+def upright_joint_transport(
+    planner,
+    q_start: np.ndarray,
+    goal_pose: np.ndarray,
+    axis_in_tcp: np.ndarray,
+    *,
+    max_lean_deg: float = 15.0,
+    step_rad: float = 0.05,
+) -> tuple[np.ndarray | None, str]:
+    """A joint-space straight line from ``q_start`` to an IK solution of ``goal_pose``
+    along which the pourer's container axis (``axis_in_tcp``, TCP frame) leans at most
+    ``max_lean_deg`` from vertical and the arm stays collision-free: the fallback when the
+    Cartesian straight line meets an IK branch jump (a joint line has none)."""
+    solutions = planner.ik(goal_pose, q_start, n_seeds=30)
+    if not solutions:
+        return None, "no collision-free IK at the pre-pour pose"
+    why = "no candidate"
+    for q_goal in solutions[:4]:
+        n = max(2, int(np.ceil(np.max(np.abs(q_goal - q_start)) / step_rad)))
+        path = q_start + np.linspace(0.0, 1.0, n + 1)[:, None] * (q_goal - q_start)
+        for q in path[1:]:
+            lean = np.degrees(np.arccos(np.clip((planner.fk(q)[:3, :3] @ axis_in_tcp)[2], -1, 1)))
+            if lean > max_lean_deg:
+                why = f"the joint line leans the pourer {lean:.0f} deg"
+                break
+            if planner.collisions(q):
+                why = "the joint line collides"
+                break
+        else:
+            return path, "ok"
+    return None, why
+
+
 @register_skill("pour")
 class Pour(ScriptedSkill):
     """Pour from the held container into another, by the paper's H/R rule."""
@@ -138,8 +171,13 @@ class Pour(ScriptedSkill):
                 transport = upright_transport(tcp, src.keypoint, target_kp, yaw)
                 carry, why = ik_chain(robot.planner, transport, robot.q())
                 if carry is None:
-                    reasons.append(f"transport: {why}")
-                    continue
+                    axis_in_tcp = np.linalg.inv(robot.tcp_pose())[:3, :3] @ src.axis
+                    carry, why2 = upright_joint_transport(
+                        robot.planner, robot.q(), transport[-1], axis_in_tcp
+                    )
+                    if carry is None:
+                        reasons.append(f"transport: {why}; joint line: {why2}")
+                        continue
                 tilt, why = ik_chain(
                     robot.planner,
                     self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:],
