@@ -20,6 +20,9 @@ from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, gripping, planned
 
+FREE_MOVE_CLEARANCE = 0.025
+"""Buffer (m) around obstacle points for the free move to a pre-grasp pose."""
+
 
 class GraspParams(SkillParams):
     object: Ref = Field(description="blackboard reference to the object (from `select`)")
@@ -78,7 +81,7 @@ class Grasp(ScriptedSkill):
 
         def to_pre_grasp():
             robot.set_obstacles()  # the free move must avoid the target too
-            result = robot.plan_qpos(ranked.q_pre_grasp, "pre-grasp")
+            result = self._free_move(ranked.q_pre_grasp)
             if not result.success:
                 raise SkillFailure(
                     f"planner found no path to pre-grasp ({cand.label}): {result.status}"
@@ -105,6 +108,21 @@ class Grasp(ScriptedSkill):
                 gripper=GRIPPER_CLOSED,
             ),
         ]
+
+    def _free_move(self, q_goal):
+        """RRT to the pre-grasp with a wider buffer around the seen points first: with the
+        planner's 1 cm a finger brushing past a tall bottle's unseen far side knocked it
+        over. Falls back to the usual buffer when the wide one blocks the start or goal."""
+        robot, planner = self.robot, self.robot.planner
+        usual = planner.point_radius
+        try:
+            planner.set_obstacle_points(planner.obstacle_points, radius=FREE_MOVE_CLEARANCE)
+            result = robot.plan_qpos(q_goal, "pre-grasp")
+        finally:
+            planner.set_obstacle_points(planner.obstacle_points, radius=usual)
+        if not result.success:
+            result = robot.plan_qpos(q_goal, "pre-grasp")
+        return result
 
     def recover(self, phase: Phase, message: str):
         self._last_error = message
