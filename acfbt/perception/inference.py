@@ -14,7 +14,8 @@
    container keypoint's height above the table (half the container's height) tells a bowl,
    a mug and a bottle apart, so a mug whose handle was not seen is still a mug, and a false
    handle does not make a bowl a mug; without it, the height/width aspect tells bowl from
-   bottle. The scoop's flatness tells spatula from spoon.
+   bottle. A "scoop" standing high above the table is a hammer's head; the scoop's
+   flatness tells spatula from spoon.
 """
 
 from __future__ import annotations
@@ -53,6 +54,11 @@ class DecodeConfig:
     bottle from 78 mm)."""
     mug_min_height_m: float = 0.041
     mug_with_handle_min_height_m: float = 0.039
+    hammer_head_min_height_m: float = 0.015
+    """A "scoop" whose keypoint stands this high above the table is a hammer's head (a
+    spoon's or spatula's head lies flat, its keypoint 6 mm up; a hammer's head is a block
+    24-30 mm tall). Chosen on the val split: it turns 30 of 47 hammers decoded as spoons
+    back into hammers, at the cost of 3 of 71 spoons and 3 of 81 spatulas."""
     spatula_max_rms_m: float = 0.002
     class_logit_bias: dict = field(
         default_factory=lambda: {PartClass.HANDLE: 1.0, PartClass.SCOOP: 1.0}
@@ -260,6 +266,11 @@ def categorise(
     if kinds == {PartClass.CONTAINER, PartClass.HANDLE}:
         return Category.MUG
     if kinds == {PartClass.STIR, PartClass.SCOOP}:
+        if (
+            height_above_table is not None
+            and height_above_table(by[PartClass.SCOOP].keypoint) >= cfg.hammer_head_min_height_m
+        ):
+            return Category.HAMMER
         flat = scoop_flatness_rms(by[PartClass.SCOOP]) < cfg.spatula_max_rms_m
         return Category.SPATULA if flat else Category.SPOON
     if kinds == {PartClass.STIR}:
@@ -288,8 +299,9 @@ def decode_objects(
 ) -> list[ObjectACFs]:
     """Objects (camera frame ``frame``) from part detections, ordered by confidence.
 
-    With ``cam2world`` the table plane (world z = 0) decides container categories; a
-    handle linked to what its height says is a bowl or a bottle is dropped."""
+    With ``cam2world`` the table plane (world z = 0) decides container categories and
+    hammer heads; a handle linked to what its height says is a bowl or a bottle, and a
+    "scoop" that is a hammer's head, are dropped."""
     height = table_height_in_camera(cam2world) if cam2world is not None else None
     objects = []
     for g in associate(parts, intrinsics, cfg):
@@ -298,6 +310,8 @@ def decode_objects(
             continue
         if cat in (Category.BOWL, Category.BOTTLE):
             g = [p for p in g if p.part != PartClass.HANDLE]
+        if cat == Category.HAMMER:
+            g = [p for p in g if p.part != PartClass.SCOOP]
         conf = float(np.mean([p.confidence for p in g]))
         objects.append((conf, cat, {p.part: p.acf(frame) for p in g}))
     objects.sort(key=lambda o: -o[0])

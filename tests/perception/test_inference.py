@@ -96,6 +96,21 @@ def test_container_height_above_the_table_decides_bowl_mug_bottle(height, catego
     assert alone.category.value == expected and set(alone.parts) == {PartClass.CONTAINER}
 
 
+@pytest.mark.parametrize("head_height,category", [(0.006, "spoon"), (0.02, "hammer")])
+def test_a_scoop_standing_high_is_a_hammer_head(head_height, category):
+    cam2world = np.eye(4)
+    cam2world[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
+    cam2world[:3, 3] = [-0.6, 0.0, 0.4]
+    stir = _detection("stir", [0.0, 0.0, 0.01], cam2world, axis=(1.0, 0.0, 0.0))
+    scoop = _detection("scoop", [0.08, 0.0, head_height], cam2world)
+    # a concave head: its voters are not on one plane (a flat one would be a spatula)
+    scoop.points = scoop.keypoint + np.random.default_rng(0).uniform(-0.01, 0.01, (30, 3))
+    k = np.array([[200.0, 0, 80], [0, 200.0, 60], [0, 0, 1]])
+    (obj,) = decode_objects([stir, scoop], k, "cam", cam2world=cam2world)
+    assert obj.category.value == category
+    assert (PartClass.SCOOP in obj.parts) == (category != "hammer")
+
+
 def test_paf_links_the_right_handle_to_each_mug():
     env = _scene(seed=5, categories=("mug",), n=3)
     for frame in env.observe().values():
