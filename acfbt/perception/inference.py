@@ -61,11 +61,13 @@ class DecodeConfig:
     back into hammers, at the cost of 3 of 71 spoons and 3 of 81 spatulas."""
     spatula_max_rms_m: float = 0.002
     class_logit_bias: dict = field(
-        default_factory=lambda: {PartClass.HANDLE: 1.0, PartClass.SCOOP: 1.0}
+        default_factory=lambda: {PartClass.HANDLE: 0.5, PartClass.SCOOP: 0.5}
     )
     """Added to a part class's log-probability before the per-pixel argmax (logit
     adjustment for the rare thin parts, which a dense net calls container or stir when
-    unsure; chosen on the val split, see README)."""
+    unsure). Chosen on the val split for the shipped checkpoint: mean AP at 15°|5cm 0.827
+    with no bias, 0.844 with 0.5, 0.847 with 1.0; mug detection AP in clutter 0.887, 0.884,
+    0.848: 0.5 keeps the mugs."""
     min_confidence: dict = field(default_factory=dict)
     """Per part class: detections less confident are dropped before parts are joined into
     objects (empty for the AP metrics, which rank every detection; see ``ROBOT_MIN_CONFIDENCE``)."""
