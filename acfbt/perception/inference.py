@@ -14,8 +14,8 @@
    container keypoint's height above the table (half the container's height) tells a bowl,
    a mug and a bottle apart, so a mug whose handle was not seen is still a mug, and a false
    handle does not make a bowl a mug; without it, the height/width aspect tells bowl from
-   bottle. A "scoop" standing high above the table is a hammer's head; the scoop's
-   flatness tells spatula from spoon.
+   bottle. A "scoop" standing high above the table is a hammer's head, one whose top
+   stays low a spatula's flat plate (without the table: the scoop's flatness).
 """
 
 from __future__ import annotations
@@ -55,6 +55,11 @@ class DecodeConfig:
     mug_min_height_m: float = 0.041
     mug_with_handle_min_height_m: float = 0.039
     hammer_head_min_height_m: float = 0.015
+    spatula_head_max_top_m: float = 0.012
+    """A head whose top (the 90th-percentile height of its voters above the table) stays
+    below this is a spatula's flat plate (6 mm); a spoon's rim reaches 12-14 mm. On the val
+    split with the shipped checkpoint: every spatula's head top below 9.5 mm, every spoon's
+    above 15 mm."""
     """A "scoop" whose keypoint stands this high above the table is a hammer's head (a
     spoon's or spatula's head lies flat, its keypoint 6 mm up; a hammer's head is a block
     24-30 mm tall). Chosen on the val split: it turns 30 of 47 hammers decoded as spoons
@@ -273,6 +278,9 @@ def categorise(
             and height_above_table(by[PartClass.SCOOP].keypoint) >= cfg.hammer_head_min_height_m
         ):
             return Category.HAMMER
+        if height_above_table is not None and len(by[PartClass.SCOOP].points):
+            top = np.percentile([height_above_table(q) for q in by[PartClass.SCOOP].points], 90)
+            return Category.SPATULA if top < cfg.spatula_head_max_top_m else Category.SPOON
         flat = scoop_flatness_rms(by[PartClass.SCOOP]) < cfg.spatula_max_rms_m
         return Category.SPATULA if flat else Category.SPOON
     if kinds == {PartClass.STIR}:
