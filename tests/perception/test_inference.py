@@ -97,11 +97,11 @@ def test_container_height_above_the_table_decides_bowl_mug_bottle(height, catego
 
 
 @pytest.mark.parametrize(
-    "head_height,category", [(0.006, "spoon"), (0.02, "hammer"), (0.003, "spatula")]
+    "head_height,category", [(0.008, "spoon"), (0.02, "hammer"), (0.003, "spatula")]
 )
 def test_the_heads_height_tells_spoon_spatula_hammer(head_height, category):
-    """Voters within 1 cm of the keypoint: a spoon's head top (90th percentile) reaches
-    about 14 mm, a spatula's 11 mm; a head keypoint 2 cm up is a hammer's."""
+    """Voters within 1 cm of the keypoint: their 75th-percentile height is about 13 mm
+    for the spoon's head, 8 mm for the spatula's; a head keypoint 2 cm up is a hammer's."""
     cam2world = np.eye(4)
     cam2world[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
     cam2world[:3, 3] = [-0.6, 0.0, 0.4]
