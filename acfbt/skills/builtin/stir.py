@@ -51,62 +51,49 @@ class Stir(ScriptedSkill):
         # the head goes into the container: its points are no obstacle from the pose above
         # down, but everything else is (an unchecked forearm came to rest on a neighbour)
         exclude = [(container.keypoint, depth_to_rim * 2.5)]
-        reasons: list[str] = []
+        reasons = []
+        for k in range(8):
+            heading = rotation_about(UP, k * np.pi / 4) @ np.array([1.0, 0.0, 0.0])
+            desired = frame_from_axes(
+                -container.axis, heading
+            )  # stir axis head-down, scoop axis horizontal
+            rotation = desired @ current.T
 
-        def search(above_exclude):
-            """The first heading whose pose above the container (checked against the cloud
-            less ``above_exclude``) and descent and strokes have collision-free IK."""
-            for k in range(8):
-                heading = rotation_about(UP, k * np.pi / 4) @ np.array([1.0, 0.0, 0.0])
-                # stir axis head-down, scoop axis horizontal
-                rotation = frame_from_axes(-container.axis, heading) @ current.T
+            def tcp_for(scoop_point, rotation=rotation):
+                out = np.eye(4)
+                out[:3, :3] = rotation @ tcp[:3, :3]
+                out[:3, 3] = scoop_point + rotation @ (tcp[:3, 3] - scoop.keypoint)
+                return out
 
-                def tcp_for(scoop_point, rotation=rotation):
-                    out = np.eye(4)
-                    out[:3, :3] = rotation @ tcp[:3, :3]
-                    out[:3, 3] = scoop_point + rotation @ (tcp[:3, 3] - scoop.keypoint)
-                    return out
-
-                bottom = container.keypoint + p.clearance * container.axis
-                above = bottom + (depth_to_rim + 0.06) * container.axis
-                stroke_axis = rotation @ scoop.axis
-                strokes = []
-                for _ in range(p.strokes):
-                    strokes += [
-                        bottom + p.amplitude * stroke_axis,
-                        bottom - p.amplitude * stroke_axis,
-                    ]
-                strokes.append(bottom)
-                poses = [tcp_for(above), tcp_for(bottom)] + [tcp_for(s) for s in strokes]
-                robot.set_obstacles(exclude=above_exclude)
-                seeds = robot.planner.ik(poses[0], robot.q())
-                if not seeds:
-                    reasons.append("pose above the container unreachable")
-                    continue
-                robot.set_obstacles(exclude=exclude)
-                path, why = ik_chain(robot.planner, poses[1:], seeds[0], check_collision=True)
-                if path is None:
-                    reasons.append(why)
-                    continue
-                return seeds[0], path
-            return None
-
-        # the held spoon's stand-in box can reach into the rim above the container: then
-        # the container's points are left out from the pose above too
-        found = search(()) or search(exclude)
-        if found is None:
+            bottom = container.keypoint + p.clearance * container.axis
+            above = bottom + (depth_to_rim + 0.06) * container.axis
+            stroke_axis = rotation @ scoop.axis
+            strokes = []
+            for _ in range(p.strokes):
+                strokes += [bottom + p.amplitude * stroke_axis, bottom - p.amplitude * stroke_axis]
+            strokes.append(bottom)
+            poses = [tcp_for(above), tcp_for(bottom)] + [tcp_for(s) for s in strokes]
+            robot.set_obstacles()
+            seeds = robot.planner.ik(poses[0], robot.q())
+            if not seeds:
+                reasons.append("pose above the container unreachable")
+                continue
+            robot.set_obstacles(exclude=exclude)
+            path, why = ik_chain(robot.planner, poses[1:], seeds[0], check_collision=True)
+            if path is None:
+                reasons.append(why)
+                continue
+            break
+        else:
             raise SkillFailure(
                 f"no reachable stirring pose ({reasons[-1] if reasons else 'no candidates'})"
             )
-        q_above, path = found
+        q_above = seeds[0]
         descend, strokes_path = path[:2], path[1:]
 
         def to_above():
             robot.set_obstacles()
             result = robot.plan_qpos(q_above, "above the container")
-            if not result.success:  # the pose above touches the rim's points (see search)
-                robot.set_obstacles(exclude=exclude)
-                result = robot.plan_qpos(q_above, "above the container")
             if not result.success:
                 raise SkillFailure(f"planner found no path above the container: {result.status}")
             return robot.stream(result)
