@@ -55,15 +55,15 @@ class DecodeConfig:
     mug_min_height_m: float = 0.041
     mug_with_handle_min_height_m: float = 0.039
     hammer_head_min_height_m: float = 0.015
+    """A "scoop" whose keypoint stands this high above the table is a hammer's head (a
+    spoon's or spatula's head lies flat, its keypoint 6 mm up; a hammer's head is a block
+    24-30 mm tall). Chosen on the val split: it turns 30 of 47 hammers decoded as spoons
+    back into hammers, at the cost of 3 of 71 spoons and 3 of 81 spatulas."""
     spatula_head_max_top_m: float = 0.0105
     """A head whose voters' 75th-percentile height above the table stays below this is a
     spatula's flat plate (6 mm thick); a spoon's rim reaches 12-14 mm. Chosen on the val
     split with the shipped checkpoint: 124 of 126 spatula heads below, 112 of 115 spoon
     heads above (the 90th percentile mixed in handle pixels, 18-22 mm up, too often)."""
-    """A "scoop" whose keypoint stands this high above the table is a hammer's head (a
-    spoon's or spatula's head lies flat, its keypoint 6 mm up; a hammer's head is a block
-    24-30 mm tall). Chosen on the val split: it turns 30 of 47 hammers decoded as spoons
-    back into hammers, at the cost of 3 of 71 spoons and 3 of 81 spatulas."""
     spatula_max_rms_m: float = 0.002
     class_logit_bias: dict = field(
         default_factory=lambda: {PartClass.HANDLE: 0.5, PartClass.SCOOP: 0.5}
@@ -273,14 +273,13 @@ def categorise(
     if kinds == {PartClass.CONTAINER, PartClass.HANDLE}:
         return Category.MUG
     if kinds == {PartClass.STIR, PartClass.SCOOP}:
-        if (
-            height_above_table is not None
-            and height_above_table(by[PartClass.SCOOP].keypoint) >= cfg.hammer_head_min_height_m
-        ):
-            return Category.HAMMER
-        if height_above_table is not None and len(by[PartClass.SCOOP].points):
-            top = np.percentile([height_above_table(q) for q in by[PartClass.SCOOP].points], 75)
-            return Category.SPATULA if top < cfg.spatula_head_max_top_m else Category.SPOON
+        head = by[PartClass.SCOOP]
+        if height_above_table is not None:
+            if height_above_table(head.keypoint) >= cfg.hammer_head_min_height_m:
+                return Category.HAMMER
+            if len(head.points):
+                top = np.percentile([height_above_table(q) for q in head.points], 75)
+                return Category.SPATULA if top < cfg.spatula_head_max_top_m else Category.SPOON
         flat = scoop_flatness_rms(by[PartClass.SCOOP]) < cfg.spatula_max_rms_m
         return Category.SPATULA if flat else Category.SPOON
     if kinds == {PartClass.STIR}:

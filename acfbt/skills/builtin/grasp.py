@@ -113,13 +113,9 @@ class Grasp(ScriptedSkill):
         """RRT to the pre-grasp with a wider buffer around the seen points first: with the
         planner's 1 cm a finger brushing past a tall bottle's unseen far side knocked it
         over. Falls back to the usual buffer when the wide one blocks the start or goal."""
-        robot, planner = self.robot, self.robot.planner
-        usual = planner.point_radius
-        try:
-            planner.set_obstacle_points(planner.obstacle_points, radius=FREE_MOVE_CLEARANCE)
+        robot = self.robot
+        with robot.planner.point_buffer(FREE_MOVE_CLEARANCE):
             result = robot.plan_qpos(q_goal, "pre-grasp")
-        finally:
-            planner.set_obstacle_points(planner.obstacle_points, radius=usual)
         if not result.success:
             result = robot.plan_qpos(q_goal, "pre-grasp")
         return result

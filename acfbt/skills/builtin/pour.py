@@ -161,6 +161,7 @@ class Pour(ScriptedSkill):
         # where beside the receiver: first on the line toward the pourer, then around it
         home_dir = src.keypoint[:2] - dst.keypoint[:2]
         base = np.arctan2(home_dir[1], home_dir[0]) if np.linalg.norm(home_dir) > 1e-6 else np.pi
+        axis_in_tcp = np.linalg.inv(robot.tcp_pose())[:3, :3] @ src.axis  # for the fallback
         self._plan = None
         reasons = []
         for side in (0, 1, -1, 2, -2, 3, -3, 4):
@@ -171,7 +172,6 @@ class Pour(ScriptedSkill):
                 transport = upright_transport(tcp, src.keypoint, target_kp, yaw)
                 carry, why = ik_chain(robot.planner, transport, robot.q())
                 if carry is None:
-                    axis_in_tcp = np.linalg.inv(robot.tcp_pose())[:3, :3] @ src.axis
                     carry, why2 = upright_joint_transport(
                         robot.planner, robot.q(), transport[-1], axis_in_tcp
                     )

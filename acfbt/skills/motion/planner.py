@@ -20,6 +20,7 @@ everything (targets, obstacle points, the table box) already converted to the ba
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -315,6 +316,17 @@ class MotionPlanner:
             self.point_radius = float(radius)
         self.obstacle_points = pts
         self._refresh_point_cloud()
+
+    @contextmanager
+    def point_buffer(self, radius: float):
+        """Plan with ``radius`` (m) around every obstacle point inside the block, then the
+        buffer the planner had."""
+        usual = self.point_radius
+        self.set_obstacle_points(self.obstacle_points, radius=radius)
+        try:
+            yield self
+        finally:
+            self.set_obstacle_points(self.obstacle_points, radius=usual)
 
     def _table_points(self, spacing: float = 0.02, depth: float = 0.02) -> np.ndarray:
         """World points on a grid ``depth`` below the table top, in front of the base.
