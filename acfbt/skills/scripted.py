@@ -8,6 +8,7 @@ when done. A failing phase either fails the skill with a reason or, through
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -20,6 +21,19 @@ from acfbt.skills.motion.stream import make_action
 
 class SkillFailure(Exception):
     """Raised inside a skill's planning to fail it with a message."""
+
+
+def summarise_reasons(reasons: list[str], most: int = 3) -> str:
+    """Why a search over candidates failed, the commonest reasons first with their counts
+    ("5x no collision-free IK at waypoint 1 of 9; 3x pose above unreachable"): the last
+    candidate's reason alone can hide what stopped the others."""
+    if not reasons:
+        return "no candidates"
+    counts = Counter(reasons)
+    shown = [f"{n}x {why}" if n > 1 else why for why, n in counts.most_common(most)]
+    if len(counts) > most:
+        shown.append(f"{len(counts) - most} other reasons")
+    return "; ".join(shown)
 
 
 class HoldStream:

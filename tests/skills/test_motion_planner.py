@@ -7,6 +7,7 @@ import pytest
 
 from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
+from acfbt.skills.motion.cartesian import rotation_about
 from acfbt.skills.motion.collision import build_obstacle_cloud
 from acfbt.skills.motion.planner import (
     PANDA_REST_QPOS,
@@ -15,6 +16,7 @@ from acfbt.skills.motion.planner import (
     pose_error,
     to_matrix,
 )
+from acfbt.skills.motion.seeding import seed_planning
 from acfbt.skills.motion.stream import TrajectoryStream
 
 DT = 0.05
@@ -204,3 +206,35 @@ def test_upright_joint_transport_keeps_the_pourer_upright(planner):
     tilted[:3, :3] = goal[:3, :3] @ np.array([[1, 0, 0], [0, 0.8, -0.6], [0, 0.6, 0.8]])
     path, why = upright_joint_transport(planner, PANDA_REST_QPOS, tilted, axis_in_tcp)
     assert path is None and "leans" in why
+
+
+def test_plan_upright_keeps_the_axis_within_its_lean_where_the_joint_line_tips(planner):
+    start = planner.fk(PANDA_REST_QPOS)
+    axis_in_tcp = np.linalg.inv(start)[:3, :3] @ np.array([0.0, 0.0, 1.0])
+
+    def lean(q) -> float:
+        up = planner.fk(q)[:3, :3] @ axis_in_tcp
+        return float(np.degrees(np.arccos(np.clip(up[2], -1, 1))))
+
+    goal = start.copy()
+    goal[:3, :3] = rotation_about(np.array([0.0, 0, 1]), -np.pi / 2) @ start[:3, :3]
+    goal[:3, 3] += [-0.1, 0.35, 0.05]
+    seed_planning(3)
+
+    def line_lean(q_goal) -> float:
+        line = PANDA_REST_QPOS + np.linspace(0, 1, 60)[:, None] * (q_goal - PANDA_REST_QPOS)
+        return max(lean(q) for q in line)
+
+    # of the IK branches, the one whose joint line tips the pourer most
+    q_goal = max(planner.ik(goal, PANDA_REST_QPOS, n_seeds=40), key=line_lean)
+    assert line_lean(q_goal) > 10.0
+    result = planner.plan_upright(q_goal, PANDA_REST_QPOS, axis_in_tcp, max_lean_deg=5.0)
+    assert result.success, result.status
+    np.testing.assert_allclose(result.trajectory.positions[-1], q_goal, atol=1e-6)
+    assert max(lean(q) for q in result.trajectory.positions) <= 5.5
+    # a goal that itself leans cannot be reached on the manifold
+    tipped = planner.ik(
+        goal @ np.array([[1, 0, 0, 0], [0, 0.8, -0.6, 0], [0, 0.6, 0.8, 0], [0, 0, 0, 1]]), q_goal
+    )
+    refused = planner.plan_upright(tipped[0], PANDA_REST_QPOS, axis_in_tcp)
+    assert not refused.success and "goal leans" in refused.status

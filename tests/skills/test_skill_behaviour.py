@@ -255,3 +255,27 @@ def test_grasp_and_lift_mug_succeeds_and_held_acfs_follow_the_gripper(pool):
 def test_skills_are_py_trees_behaviours():
     for name in ("detect", "select", "grasp", "lift", "place", "release", "pour", "stir"):
         assert issubclass(get_skill(name).cls, py_trees.behaviour.Behaviour)
+
+
+def test_grasp_hold_end_takes_the_spoon_toward_its_handle_end(pool):
+    episode = pool.get(TaskSpec("ACF-GraspSpoon-v1"), ORACLE, 0)
+    robot = episode.context.robot
+    ports = perceive(episode, "spoon")
+    spoon = episode.context.world.get(ports.values["obj"])
+    stir = spoon.part("stir")
+    grasp = make("grasp", episode, ports, object="{obj}", part="stir", hold="end")
+    assert run(grasp, episode) == Status.SUCCESS, grasp.feedback_message
+    assert "offset -3 cm" in grasp.feedback_message
+    # the TCP sits on the handle-end side of the stir keypoint (the axis points to the head)
+    along = float(np.dot(robot.tcp_pose()[:3, 3] - stir.keypoint, stir.axis))
+    assert along < -0.02, along
+
+
+def test_grasp_hold_end_of_a_bottle_says_it_needs_a_utensil(pool):
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 0)
+    ports = perceive(episode, "bottle")
+    start = episode.sim_time()
+    grasp = make("grasp", episode, ports, object="{obj}", hold="end")
+    assert run(grasp, episode) == Status.FAILURE
+    assert "hold: end needs a utensil's stir part" in grasp.feedback_message
+    assert episode.sim_time() == start

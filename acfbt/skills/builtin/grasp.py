@@ -10,6 +10,8 @@ straight approach along the approach axis, close, check that the fingers hold so
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import Field
 
 from acfbt.perception.vocabulary import PartClass
@@ -18,7 +20,14 @@ from acfbt.skills.grasping import above_table, grasp_candidates, rank_candidates
 from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, gripping, planned
+from acfbt.skills.scripted import (
+    Phase,
+    ScriptedSkill,
+    SkillFailure,
+    gripping,
+    planned,
+    summarise_reasons,
+)
 
 FREE_MOVE_CLEARANCE = 0.025
 """Buffer (m) around obstacle points for the free move to a pre-grasp pose."""
@@ -32,6 +41,11 @@ class GraspParams(SkillParams):
     attempts: int = Field(default=4, ge=1, le=30, description="candidates to try before failing")
     pre_distance: float = Field(
         default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)"
+    )
+    hold: Literal["any", "end"] = Field(
+        default="any",
+        description="end: take a utensil toward its handle's end first (candidates offset "
+        "against the stir axis), so the hand stays high above a container the head goes into",
     )
 
 
@@ -55,22 +69,33 @@ class Grasp(ScriptedSkill):
         robot.refresh_cloud()
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
-        ranked = rank_candidates(
-            candidates,
-            robot.planner,
-            robot.q(),
-            limit=self.params.attempts,
-            rest_seed=PANDA_REST_QPOS,
-        )
+        preferred = candidates
+        if self.params.hold == "end":
+            preferred = [c for c in candidates if c.params.get("offset", 0.0) < 0.0]
+            if not preferred:
+                raise SkillFailure(
+                    f"hold: end needs a utensil's stir part; {obj.object_id} has no such candidates"
+                )
+        ranked = self._rank(preferred)
+        if preferred is not candidates and not any(r.feasible for r in ranked):
+            chosen = {id(c) for c in preferred}
+            ranked += self._rank([c for c in candidates if id(c) not in chosen])
         self._queue = [r for r in ranked if r.feasible]
         self._total = len(candidates)
         self._tried: list[str] = []
         if not self._queue:
-            reasons = sorted({r.reason for r in ranked if r.reason})
-            raise SkillFailure(
-                f"no reachable grasp among {len(candidates)} candidates ({'; '.join(reasons[:2])})"
-            )
+            reasons = summarise_reasons([r.reason for r in ranked if r.reason], most=2)
+            raise SkillFailure(f"no reachable grasp among {len(candidates)} candidates ({reasons})")
         return self._candidate_phases()
+
+    def _rank(self, candidates):
+        return rank_candidates(
+            candidates,
+            self.robot.planner,
+            self.robot.q(),
+            limit=self.params.attempts,
+            rest_seed=PANDA_REST_QPOS,
+        )
 
     def _candidate_phases(self) -> list[Phase]:
         robot = self.robot

@@ -14,7 +14,13 @@ from pydantic import Field
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure
+from acfbt.skills.scripted import (
+    HoldStream,
+    Phase,
+    ScriptedSkill,
+    SkillFailure,
+    summarise_reasons,
+)
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -53,6 +59,12 @@ class PourParams(SkillParams):
         default=0.5, gt=0.0, le=1.0, description="speed scale of the upright transport"
     )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
+    planned_candidates: int = Field(
+        default=4,
+        ge=0,
+        le=40,
+        description="pre-pour poses tried with the constrained (upright) RRT when no straight transport reaches any",
+    )
 
 
 def upright_transport(
@@ -114,6 +126,37 @@ def upright_joint_transport(
     return None, why
 
 
+def upright_planned_transport(
+    planner,
+    q_start: np.ndarray,
+    goal_pose: np.ndarray,
+    axis_in_tcp: np.ndarray,
+    then,
+    *,
+    max_lean_deg: float = 5.0,
+    branches: int = 2,
+) -> tuple[tuple[np.ndarray, object] | None, str]:
+    """The last resort when neither a Cartesian nor a joint line carries the pourer
+    upright: RRTConnect on the manifold where its container axis leans at most
+    ``max_lean_deg`` (:meth:`MotionPlanner.plan_upright`) to one of ``branches`` IK
+    solutions of ``goal_pose`` from which ``then(q_goal)`` (the tilt) is reachable.
+    Returns ((path, then's result), "ok") or (None, reason)."""
+    solutions = planner.ik(goal_pose, q_start, n_seeds=30)
+    if not solutions:
+        return None, "no collision-free IK at the pre-pour pose"
+    why = "no branch from which the tilt is reachable"
+    for q_goal in solutions[:branches]:
+        after, why_after = then(q_goal)
+        if after is None:
+            why = why_after
+            continue
+        planned = planner.plan_upright(q_goal, q_start, axis_in_tcp, max_lean_deg=max_lean_deg)
+        if planned.success:
+            return (planned.path, after), "ok"
+        why = f"upright RRT: {planned.status}"
+    return None, why
+
+
 @register_skill("pour")
 class Pour(ScriptedSkill):
     """Pour from the held container into another, by the paper's H/R rule."""
@@ -164,35 +207,54 @@ class Pour(ScriptedSkill):
         axis_in_tcp = np.linalg.inv(robot.tcp_pose())[:3, :3] @ src.axis  # for the fallback
         self._plan = None
         reasons = []
+        candidates = []  # (target keypoint, direction beside the receiver, transport poses)
         for side in (0, 1, -1, 2, -2, 3, -3, 4):
             phi = base + side * np.pi / 4
             beside = np.array([np.cos(phi), np.sin(phi), 0.0])
             target_kp = dst.keypoint + p.height * UP + radius * beside
             for yaw in (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2):
-                transport = upright_transport(tcp, src.keypoint, target_kp, yaw)
-                carry, why = ik_chain(robot.planner, transport, robot.q())
-                if carry is None:
-                    carry, why2 = upright_joint_transport(
-                        robot.planner, robot.q(), transport[-1], axis_in_tcp
-                    )
-                    if carry is None:
-                        reasons.append(f"transport: {why}; joint line: {why2}")
-                        continue
-                tilt, why = ik_chain(
-                    robot.planner,
-                    self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:],
-                    carry[-1],
+                candidates.append(
+                    (target_kp, beside, upright_transport(tcp, src.keypoint, target_kp, yaw))
                 )
-                if tilt is None:
-                    reasons.append(f"tilt: {why}")
+
+        def tilt_from(target_kp, beside, transport):
+            poses = self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:]
+            return lambda q: ik_chain(robot.planner, poses, q)
+
+        # first the lines (Cartesian, then joint space) to every candidate; only where all
+        # fail, the slower constrained search, to the first few candidates
+        for target_kp, beside, transport in candidates:
+            carry, why = ik_chain(robot.planner, transport, robot.q())
+            if carry is None:
+                carry, why2 = upright_joint_transport(
+                    robot.planner, robot.q(), transport[-1], axis_in_tcp
+                )
+                if carry is None:
+                    reasons.append(f"transport: {why}; joint line: {why2}")
                     continue
-                self._plan = (carry, tilt)
-                break
+            tilt, why = tilt_from(target_kp, beside, transport)(carry[-1])
+            if tilt is None:
+                reasons.append(f"tilt: {why}")
+                continue
+            self._plan = (carry, tilt)
+            break
+        for target_kp, beside, transport in candidates[: p.planned_candidates]:
             if self._plan is not None:
                 break
+            plan, why = upright_planned_transport(
+                robot.planner,
+                robot.q(),
+                transport[-1],
+                axis_in_tcp,
+                tilt_from(target_kp, beside, transport),
+            )
+            if plan is None:
+                reasons.append(f"planned transport: {why}")
+            else:
+                self._plan = plan
         if self._plan is None:
             raise SkillFailure(
-                f"no reachable pouring pose beside the receiver ({reasons[-1] if reasons else 'no candidates'})"
+                f"no reachable pouring pose beside the receiver ({summarise_reasons(reasons)})"
             )
         carry, tilt = self._plan
         self._receiver = receiver.object_id

@@ -13,7 +13,7 @@ from pydantic import Field
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotation_about
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure
+from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, summarise_reasons
 from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
 
 UP = np.array([0.0, 0.0, 1.0])
@@ -85,9 +85,7 @@ class Stir(ScriptedSkill):
                 continue
             break
         else:
-            raise SkillFailure(
-                f"no reachable stirring pose ({reasons[-1] if reasons else 'no candidates'})"
-            )
+            raise SkillFailure(f"no reachable stirring pose ({summarise_reasons(reasons)})")
         q_above = seeds[0]
         descend, strokes_path = path[:2], path[1:]
 

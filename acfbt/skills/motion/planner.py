@@ -533,6 +533,82 @@ class MotionPlanner:
         res.planning_ms = (time.perf_counter() - t0) * 1000
         return self._timed(res, res.path) if res.status == SUCCESS else res
 
+    def plan_upright(
+        self,
+        q_goal,
+        q_start,
+        axis_in_tcp,
+        *,
+        max_lean_deg: float = 5.0,
+        fingers: float | None = None,
+        planning_time: float = 2.0,
+    ) -> PlanResult:
+        """RRTConnect from ``q_start`` to ``q_goal`` on OMPL's constraint manifold where the
+        TCP-frame direction ``axis_in_tcp`` leans at most ``max_lean_deg`` from world up
+        (a held container carried without spilling). The constraint is the length of the
+        axis' horizontal part, sin(lean); its gradient comes from the TCP Jacobian's
+        rotational rows (d axis / d q_i = omega_i x axis), as in mplib's constrained demo."""
+        axis = np.asarray(axis_in_tcp, dtype=np.float64).reshape(3)
+        axis = axis / np.linalg.norm(axis)
+        up = self._base_inv[:3, :3] @ np.array([0.0, 0.0, 1.0])  # world up, base frame
+        q_full = self._full_qpos(q_start, fingers)
+        finger = q_full[ARM_DOF] if self.n_joints > ARM_DOF else None
+        goal = np.asarray(q_goal, dtype=np.float64).reshape(-1)[:ARM_DOF]
+        tolerance = float(np.sin(np.radians(max_lean_deg)))
+
+        def horizontal(x) -> tuple[np.ndarray, np.ndarray]:
+            full = self._full_qpos(x, finger)
+            v = self._tcp_base(full)[:3, :3] @ axis
+            return full, v - np.dot(v, up) * up
+
+        def f(x, out) -> None:
+            out[0] = np.linalg.norm(horizontal(x)[1])
+
+        def jac(x, out) -> None:
+            full, h = horizontal(x)
+            v = self._tcp_base(full)[:3, :3] @ axis
+            self.pin.compute_full_jacobian(full)
+            omega = np.asarray(self.pin.get_link_jacobian(self.tcp_index, local=False))[3:]
+            dv = np.cross(omega[:, self.arm_indices].T, v)  # (7, 3)
+            dh = dv - np.outer(dv @ up, up)
+            out[:] = dh @ h / max(np.linalg.norm(h), 1e-6)
+
+        attempts: list[str] = []
+        t0 = time.perf_counter()
+        for q, name in ((q_full, "start"), (goal, "goal")):
+            lean = np.degrees(np.arcsin(min(1.0, np.linalg.norm(horizontal(q)[1]))))
+            if lean > max_lean_deg:
+                return PlanResult(f"{name} leans {lean:.0f} deg", "constrained rrt")
+        problem = self._start_problem(q_full)
+        if problem:
+            return PlanResult(problem, "constrained rrt")
+        if self.collisions(goal, finger):
+            return PlanResult("Goal in collision", "constrained rrt")
+        self._apply_flags()
+        self.mp.robot.set_qpos(q_full, True)
+        status, path = self.mp.planner.plan(
+            q_full[self.arm_indices],
+            [goal],
+            planner_name="RRTConnect",
+            time=planning_time,
+            range=self.rrt_range,
+            constraint_function=f,
+            constraint_jacobian=jac,
+            constraint_tolerance=tolerance,
+        )
+        if status != "Exact solution":
+            attempts.append(f"constrained rrt: {status}")
+            return PlanResult(f"RRT Failed. {status}", "constrained rrt", attempts=attempts)
+        res = PlanResult(
+            SUCCESS,
+            "constrained rrt",
+            path=np.asarray(path, dtype=np.float64),
+            goal_qpos=goal,
+            attempts=attempts,
+            planning_ms=(time.perf_counter() - t0) * 1000,
+        )
+        return self._timed(res, res.path)
+
     def _rrt(self, q_full: np.ndarray, goals: list[np.ndarray], attempts: list[str]) -> PlanResult:
         start_arm = q_full[self.arm_indices]
         if all(np.max(np.abs(g - start_arm)) < 1e-4 for g in goals[:1]):

@@ -18,7 +18,7 @@ tree:
         child:
           sequence:
             - detect: {}
-            - grasp: {object: "{spoon}", part: stir}
+            - grasp: {object: "{spoon}", part: stir, hold: end}
     - lift: {height: 0.15}
     - stir: {in: "{receiver}", strokes: 3}
     - place: {}
