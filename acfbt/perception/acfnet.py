@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 from typing import Any
@@ -75,11 +76,12 @@ class ACFNetEstimator:
         checkpoint: str | Path | None = None,
         device: str = "cpu",
         merge_radius_m: float = 0.03,
-        num_threads: int | None = 2,
+        num_threads: int | None = None,
         min_keypoint_z: float | None = -0.02,
     ) -> None:
-        if num_threads:
-            torch.set_num_threads(num_threads)
+        if num_threads is None:  # an evaluation worker's share of the cores, else 2
+            num_threads = int(os.environ.get("OMP_NUM_THREADS", "2") or 2)
+        torch.set_num_threads(max(1, num_threads))
         decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE))
         self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)
         self.merge_radius_m = merge_radius_m

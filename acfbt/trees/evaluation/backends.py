@@ -78,9 +78,29 @@ def crash_record(trial: Trial, how: str) -> TrialRecord:
 # ---------------------------------------------------------------- local processes
 
 
-def _worker_main(conn: Connection, trial_fn: str, provider_fn: str) -> None:
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS", "LP_NUM_THREADS")
+"""Thread pools a worker sizes before its libraries start them: OpenMP/BLAS (torch, numpy)
+and Mesa's llvmpipe/lavapipe rasteriser threads."""
+
+
+def worker_threads(workers: int, cores: int | None = None) -> int:
+    """Threads per worker so that ``workers`` workers share the cores without
+    oversubscription (each gets its share, at least one)."""
+    cores = cores if cores is not None else (os.cpu_count() or 1)
+    return max(1, cores // max(1, workers))
+
+
+def limit_threads(threads: int) -> None:
+    """Size this process's thread pools to ``threads`` (before torch or SAPIEN load; a
+    value the user set in the environment is kept)."""
+    for name in THREAD_VARIABLES:
+        os.environ.setdefault(name, str(threads))
+
+
+def _worker_main(conn: Connection, trial_fn: str, provider_fn: str, threads: int) -> None:
     """A worker: answer each trial received with its record until None or the pipe closes."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
+    limit_threads(threads)
     worker = WorkerContext(provider_fn)
     try:
         while True:
@@ -101,10 +121,10 @@ def _worker_main(conn: Connection, trial_fn: str, provider_fn: str) -> None:
 
 
 class _Proc:
-    def __init__(self, ctx: Any, trial_fn: str, provider_fn: str) -> None:
+    def __init__(self, ctx: Any, trial_fn: str, provider_fn: str, threads: int) -> None:
         self.conn, child = ctx.Pipe(duplex=True)
         self.proc = ctx.Process(
-            target=_worker_main, args=(child, trial_fn, provider_fn), daemon=True
+            target=_worker_main, args=(child, trial_fn, provider_fn, threads), daemon=True
         )
         self.proc.start()
         child.close()
@@ -136,11 +156,12 @@ class LocalBackend:
     def run(self, trials: list[Trial]) -> Iterator[TrialRecord]:
         ctx = mp.get_context("spawn")
         pending = deque(trials)
+        threads = worker_threads(min(self.workers, len(trials)))
         procs: list[_Proc] = []
         clean = False
         try:
             for _ in range(min(self.workers, len(pending))):
-                procs.append(_Proc(ctx, self.trial_fn, self.provider_fn))
+                procs.append(_Proc(ctx, self.trial_fn, self.provider_fn, threads))
             for p in procs:
                 self._feed(p, pending)
             while any(p.trial is not None for p in procs):
@@ -167,7 +188,7 @@ class LocalBackend:
                     elif dead is not None:
                         yield crash_record(dead, _death(p.proc.exitcode))
                     if pending:
-                        fresh = _Proc(ctx, self.trial_fn, self.provider_fn)
+                        fresh = _Proc(ctx, self.trial_fn, self.provider_fn, threads)
                         self.replaced += 1
                         procs.append(fresh)
                         self._feed(fresh, pending)

@@ -1,7 +1,9 @@
 """``acfbt bench eval``: evaluation trials per minute with 1 and 2 local workers.
 
-Measured on a real library tree with the real episode factory (worker start-up and env
-builds included, as in a real run); skipped with a reason when either is missing.
+Measured on a real library tree with the real episode factory, worker start-up and env
+builds included as in a real run, and also from the trials' own wall times (the rate a long
+run approaches once every worker has built its env); skipped with a reason when either is
+missing.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ BENCH_TREE = "grasp_bottle.yaml"
 
 
 def bench_eval_workers(
-    trials: int = 6,
+    trials: int = 12,
     *,
     tree: str | Path | None = None,
     trial_fn: str = DEFAULT_TRIAL_FN,
@@ -57,10 +59,17 @@ def bench_eval_workers(
             if len(errors) == len(records):
                 return {"skipped": f"every trial failed with an error: {errors[0].error}"}
             out[f"trials_per_min_{k}w"] = 60.0 * len(records) / elapsed
+            # the same run without worker start-up: k workers each busy for their trials'
+            # wall time (what a long run approaches once every worker has built its env)
+            busy_s = max(sum(r.wall_time for r in records) / k, 1e-9)
+            out[f"trials_per_min_{k}w_after_startup"] = 60.0 * len(records) / busy_s
             out[f"wall_s_{k}w"] = elapsed
             out[f"errors_{k}w"] = len(errors)
             out[f"success_rate_{k}w"] = sum(r.task_success for r in records) / len(records)
     if len(workers) >= 2:
         a, b = workers[0], workers[-1]
         out[f"ratio_{b}w_over_{a}w"] = out[f"trials_per_min_{b}w"] / out[f"trials_per_min_{a}w"]
+        out[f"ratio_{b}w_over_{a}w_after_startup"] = (
+            out[f"trials_per_min_{b}w_after_startup"] / out[f"trials_per_min_{a}w_after_startup"]
+        )
     return out

@@ -13,7 +13,7 @@ def test_bench_eval_workers_with_fakes(fixtures, calls):
     )
     assert out["trials"] == 4 and out["errors_1w"] == 0 and out["errors_2w"] == 0
     assert out["trials_per_min_1w"] > 0 and out["trials_per_min_2w"] > 0
-    assert out["ratio_2w_over_1w"] > 0
+    assert out["ratio_2w_over_1w"] > 0 and out["ratio_2w_over_1w_after_startup"] > 0
 
 
 def test_bench_eval_workers_skips_without_tree(tmp_path):

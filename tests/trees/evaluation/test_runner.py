@@ -105,3 +105,25 @@ def test_failure_reason_names_the_failed_skill_inside_a_retry():
     )
     result = RunResult("t", None, 0, "FAILURE", False, "", 1.0, 1.0, 3)
     assert failure_reason(result, trace) == "t/retry/seq/grasp: gripper closed on nothing"
+
+
+def test_workers_share_the_cores_without_oversubscription(tmp_path, calls, fixtures, monkeypatch):
+    from acfbt.trees.evaluation.backends import THREAD_VARIABLES, worker_threads
+
+    assert worker_threads(1, cores=2) == 2
+    assert worker_threads(2, cores=2) == 1
+    assert worker_threads(3, cores=2) == 1
+    assert worker_threads(2, cores=16) == 8
+    for name in THREAD_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    plan = plan_trials(tree_rows([fixtures / "scoping.yaml"], trials=4), seed=0)
+    evaluate(plan, workers=2, **FAKES)
+    seen = {p.read_text() for p in calls.iterdir()}
+    share = worker_threads(2)
+    assert seen == {f"OMP_NUM_THREADS={share} LP_NUM_THREADS={share}"}
+    # a budget the user set is kept
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    for p in calls.iterdir():
+        p.unlink()
+    evaluate(plan, workers=2, **FAKES)
+    assert {p.read_text() for p in calls.iterdir()} == {f"OMP_NUM_THREADS=3 LP_NUM_THREADS={share}"}
