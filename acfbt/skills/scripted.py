@@ -8,6 +8,7 @@ when done. A failing phase either fails the skill with a reason or, through
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,14 +26,16 @@ class SkillFailure(Exception):
 
 def summarise_reasons(reasons: list[str], most: int = 3) -> str:
     """Why a search over candidates failed, the commonest reasons first with their counts
-    ("5x no collision-free IK at waypoint 1 of 9; 3x pose above unreachable"): the last
+    ("5x no collision-free IK at waypoint N of N; 3x pose above unreachable"): the last
     candidate's reason alone can hide what stopped the others."""
     if not reasons:
         return "no candidates"
-    counts = Counter(reasons)
+    # reasons that differ only in their numbers (waypoint 7 of 18, 8 of 18) count together
+    counts = Counter(re.sub(r"\d+(\.\d+)?", "N", why) for why in reasons)
     shown = [f"{n}x {why}" if n > 1 else why for why, n in counts.most_common(most)]
     if len(counts) > most:
-        shown.append(f"{len(counts) - most} other reasons")
+        rest = len(counts) - most
+        shown.append(f"{rest} other reason{'s' if rest > 1 else ''}")
     return "; ".join(shown)
 
 

@@ -72,7 +72,8 @@ def _build(task_spec: TaskSpec):
     from acfbt.tasks.registry import make_env
 
     try:
-        env = make_env(task_spec.id, **dict(task_spec.options))
+        # the executor asks the evaluator once, at the end: no per-step info["success"]
+        env = make_env(task_spec.id, **{"evaluate_every_step": False, **dict(task_spec.options)})
     except ValueError as exc:
         raise UserError(f"task {task_spec.id}: {exc}") from None
     return env, RobotSession(env)

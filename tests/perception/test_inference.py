@@ -178,3 +178,13 @@ def test_min_confidence_drops_weak_parts_before_they_join_objects():
     assert all(d.part.value != "handle" for d in dets)
     assert len(objects) == 1 and objects[0].category.value != "mug"
     assert "handle" not in {p.value for p in objects[0].parts}
+
+
+def test_object_confidence_is_the_noisy_or_of_its_parts():
+    from acfbt.perception.inference import object_confidence
+
+    assert object_confidence([0.8]) == pytest.approx(0.8)
+    assert object_confidence([0.8, 0.5]) == pytest.approx(0.9)
+    # a second part never lowers an object's confidence (the mean would: 0.65)
+    assert object_confidence([0.8, 0.5]) > object_confidence([0.8])
+    assert object_confidence([1.2, 0.3]) == pytest.approx(1.0)  # clipped to [0, 1]

@@ -238,3 +238,19 @@ def test_plan_upright_keeps_the_axis_within_its_lean_where_the_joint_line_tips(p
     )
     refused = planner.plan_upright(tipped[0], PANDA_REST_QPOS, axis_in_tcp)
     assert not refused.success and "goal leans" in refused.status
+
+
+def test_ik_chain_bisects_a_large_but_continuous_step(planner):
+    from acfbt.skills.motion.cartesian import ik_chain
+
+    start = planner.fk(PANDA_REST_QPOS)
+    turned = start.copy()  # 80 deg about the approach axis: joint 7 turns about 1.4 rad
+    turned[:3, :3] = start[:3, :3] @ rotation_about(np.array([0.0, 0, 1]), np.radians(80))
+    path, why = ik_chain(planner, [turned], PANDA_REST_QPOS, refine=0)
+    assert path is None and "IK jumps" in why and "waypoint 1 of 1" in why
+    path, why = ik_chain(planner, [turned], PANDA_REST_QPOS)
+    assert path is not None, why
+    assert len(path) > 2  # the halfway solutions joined the path
+    assert np.max(np.abs(np.diff(path, axis=0))) <= 0.5 + 1e-9
+    assert pose_error(planner.fk(path[-1]), turned)[0] < POS_TOL
+    assert pose_error(planner.fk(path[-1]), turned)[1] < np.radians(1)

@@ -261,3 +261,18 @@ def test_the_ready_pose_holds_the_hand_above_the_tallest_object():
     )
     tcp = MotionPlanner().fk(PANDA_READY_QPOS)
     assert tcp[2, 3] > tallest + 0.026 + 0.028 + 0.1  # neck and shoulder, 10 cm to spare
+
+
+def test_per_step_success_can_be_left_to_the_end(env_cache):
+    """The executor's envs skip ManiSkill's per-step info["success"]; the evaluator still
+    gives the same verdict when asked."""
+    every = env_cache("ACF-Pour-v1")
+    lazy = env_cache("ACF-Pour-v1", evaluate_every_step=False)
+    verdicts = []
+    for env in (every, lazy):
+        env.reset(seed=3)
+        q = env.unwrapped.agent.robot.get_qpos()[0].numpy()
+        _, _, _, _, info = env.step(np.concatenate([q[:7], [0.04]]))
+        verdicts.append((("success" in info), env.unwrapped.task_result()[:2]))
+    assert verdicts[0][0] and not verdicts[1][0]
+    assert verdicts[0][1] == verdicts[1][1]

@@ -7,8 +7,10 @@ from pydantic import Field
 
 from acfbt.skills.api import SkillParams
 from acfbt.skills.motion.stream import GRIPPER_OPEN
+from acfbt.skills.placement import clear_spot
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
+from acfbt.skills.world_model import anchor
 from acfbt.tasks.envs.base import PANDA_READY_QPOS
 
 
@@ -181,6 +183,11 @@ class PlaceParams(SkillParams):
         le=0.3,
         description="metres to lift straight up first (a spoon still over the bowl it stirred)",
     )
+    keep_clear: bool = Field(
+        default=False,
+        description="without `at`: put it down at the spot nearest where it was grasped that "
+        "stands in no other known object's corridor from the robot (the next grasp's way)",
+    )
 
 
 @register_skill("place")
@@ -196,11 +203,21 @@ class Place(ScriptedSkill):
             raise SkillFailure("place needs a held object; nothing is held")
         grasp_tcp = robot.held.grasp_tcp_world
         offset = np.zeros(3)
-        if self.params.at is not None:
-            anchor = np.mean(
-                [a.keypoint for a in robot.held.object_at_grasp.parts.values()], axis=0
-            )
-            offset[:2] = np.asarray(self.params.at) - anchor[:2]
+        origin = anchor(robot.held.object_at_grasp)
+        target = self.params.at
+        self._where = "where it was grasped" if target is None else f"at {target}"
+        if target is None and self.params.keep_clear:
+            others = [
+                anchor(o)
+                for o in self.context.world.objects()
+                if o.object_id != robot.held.object_id
+            ]
+            spot = clear_spot(origin, others, robot.planner.base_pose[:3, 3])
+            if spot is not None and np.linalg.norm(spot - origin[:2]) > 1e-6:
+                target = spot
+                self._where = f"{np.linalg.norm(spot - origin[:2]) * 100:.0f} cm from where it was grasped, clear of the others' way"
+        if target is not None:
+            offset[:2] = np.asarray(target) - origin[:2]
         down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
         above = _translated(down, [0, 0, 0.08])
 
@@ -235,4 +252,4 @@ class Place(ScriptedSkill):
         ]
 
     def done_message(self) -> str:
-        return "placed"
+        return f"placed {self._where}"

@@ -60,7 +60,7 @@ class PourParams(SkillParams):
     )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
     planned_candidates: int = Field(
-        default=4,
+        default=10,
         ge=0,
         le=40,
         description="pre-pour poses tried with the constrained (upright) RRT when no straight transport reaches any",
@@ -134,7 +134,7 @@ def upright_planned_transport(
     then,
     *,
     max_lean_deg: float = 5.0,
-    branches: int = 2,
+    branches: int = 6,
 ) -> tuple[tuple[np.ndarray, object] | None, str]:
     """The last resort when neither a Cartesian nor a joint line carries the pourer
     upright: RRTConnect on the manifold where its container axis leans at most

@@ -79,15 +79,18 @@ class Stir(ScriptedSkill):
                 reasons.append("pose above the container unreachable")
                 continue
             robot.set_obstacles(exclude=exclude)
-            path, why = ik_chain(robot.planner, poses[1:], seeds[0], check_collision=True)
-            if path is None:
-                reasons.append(why)
+            descend, why = ik_chain(robot.planner, poses[1:2], seeds[0])
+            if descend is None:
+                reasons.append(f"descent: {why}")
+                continue
+            strokes_path, why = ik_chain(robot.planner, poses[2:], descend[-1])
+            if strokes_path is None:
+                reasons.append(f"strokes: {why}")
                 continue
             break
         else:
             raise SkillFailure(f"no reachable stirring pose ({summarise_reasons(reasons)})")
         q_above = seeds[0]
-        descend, strokes_path = path[:2], path[1:]
 
         def to_above():
             robot.set_obstacles()

@@ -271,7 +271,8 @@ def rank_candidates(
     """Order ``candidates`` for ``planner`` (a ``MotionPlanner``) from ``q_current``.
 
     Tiers: 0 = pre-grasp and grasp both reachable collision-free; 1 = reachable only when
-    collisions are ignored; 2 = unreachable. Within a tier: cost = joint_weight x joint
+    collisions are ignored; 2 = unreachable (tiers 1 and 2 are told apart, and the
+    colliding link named, only when no candidate is feasible: "not diagnosed" otherwise). Within a tier: cost = joint_weight x joint
     distance (rad, current -> pre-grasp -> grasp) + side_weight x approach_side_cost.
     ``limit``: stop evaluating IK once this many feasible candidates are found (the rest
     are left unranked at the end, tier 3)."""
@@ -281,6 +282,7 @@ def rank_candidates(
         )
     q_arm = np.asarray(q_current, dtype=np.float64).reshape(-1)[:7]
     ranked: list[RankedCandidate] = []
+    infeasible: list[tuple[GraspCandidate, float, list]] = []
     feasible = 0
     for cand in candidates:
         side = side_weight * approach_side_cost(cand, base_position)
@@ -298,6 +300,13 @@ def rank_candidates(
             )
             ranked.append(RankedCandidate(cand, True, float(cost), "", pre[0], grasp[0], tier=0))
             feasible += 1
+            continue
+        infeasible.append((cand, side, pre))
+    # why the others failed (collision or reach) is only worth its IK calls when no
+    # candidate is feasible: then it is the skill's failure message
+    for cand, side, pre in infeasible:
+        if feasible:
+            ranked.append(RankedCandidate(cand, False, float(side), "not diagnosed", tier=1))
             continue
         what = "pre-grasp" if not pre else "grasp"
         free = planner.ik(

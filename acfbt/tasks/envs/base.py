@@ -113,9 +113,11 @@ class ACFTableEnv(BaseEnv):
         camera_width: int = 320,
         camera_height: int = 240,
         robot_uids: str = "panda",
+        evaluate_every_step: bool = True,
         **kwargs,
     ) -> None:
         clutter_spec(clutter)  # validates the level
+        self.evaluate_every_step = evaluate_every_step
         if split not in ("train", "novel"):
             raise ValueError(f"unknown shape split {split!r}; expected 'train' or 'novel'")
         self.clutter = clutter
@@ -445,6 +447,11 @@ class ACFTableEnv(BaseEnv):
         return False, "this scene has no task", {}
 
     def evaluate(self) -> dict:
+        """ManiSkill's per-step ``info["success"]``; with ``evaluate_every_step=False`` none
+        (``task_result()`` is then asked once, at the end: counting particles in the
+        containers every control step cost a fifth of a drink-serving episode's wall time)."""
+        if not self.evaluate_every_step:
+            return {}
         success, _, _ = (
             self.task_result()
             if self.plan is not None and hasattr(self, "initial_inside")

@@ -37,6 +37,6 @@ subtrees:
                 - grasp: {object: "{pourer}"}
         - lift: {height: 0.15}
         - pour: {into: "{receiver}"}
-        - place: {}
+        - place: {keep_clear: true}
         - release: {}
         - home: {}

@@ -1,0 +1,67 @@
+"""Where to put a held object down so it does not stand in the way of the next grasp.
+
+The robot reaches an object from its own side: the arm sweeps the corridor between the
+base and the object. A container put back where it was grasped can stand in another
+object's corridor (drink serve: a mug in front of the bottle poured next), so ``clear_spot``
+looks for the nearest table spot that keeps every other object's corridor free and a
+gap to every object.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+CORRIDOR_HALF_WIDTH = 0.10
+"""Half width (m) of the strip between the base and an object that the arm sweeps to
+reach it (a Panda hand is about 0.2 m across the fingers' opening direction)."""
+MIN_GAP = 0.13
+"""Least distance (m) between the placed object's centre and another object's."""
+REACH = (0.35, 0.72)
+"""Horizontal distances (m) from the base at which a tabletop place is comfortably reachable."""
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def blocks(spot, other, base, half_width: float = CORRIDOR_HALF_WIDTH) -> bool:
+    """Whether an object at ``spot`` (x, y) stands in the corridor from ``base`` to
+    ``other`` (the strip the arm sweeps to reach it, up to the object itself)."""
+    spot, other, base = (np.asarray(v, dtype=np.float64)[:2] for v in (spot, other, base))
+    return _segment_distance(spot, base, other) < half_width
+
+
+def clear_spot(
+    origin: Sequence[float],
+    others: Sequence[Sequence[float]],
+    base: Sequence[float],
+    *,
+    radii: Sequence[float] = (0.0, 0.06, 0.09, 0.12, 0.15, 0.18, 0.22),
+    directions: int = 16,
+    min_gap: float = MIN_GAP,
+    half_width: float = CORRIDOR_HALF_WIDTH,
+    reach: tuple[float, float] = REACH,
+) -> np.ndarray | None:
+    """The spot (x, y) nearest ``origin`` (rings of ``radii`` around it, ``directions`` per
+    ring) that is within ``reach`` of ``base``, at least ``min_gap`` from each of
+    ``others`` and in none of their corridors; None when no spot qualifies."""
+    origin = np.asarray(origin, dtype=np.float64)[:2]
+    base = np.asarray(base, dtype=np.float64)[:2]
+    others = [np.asarray(o, dtype=np.float64)[:2] for o in others]
+    for r in radii:
+        angles = [0.0] if r == 0.0 else np.linspace(0.0, 2 * np.pi, directions, endpoint=False)
+        ring = [origin + r * np.array([np.cos(a), np.sin(a)]) for a in angles]
+        ok = [
+            s
+            for s in ring
+            if reach[0] <= np.linalg.norm(s - base) <= reach[1]
+            and all(np.linalg.norm(s - o) >= min_gap for o in others)
+            and not any(blocks(s, o, base, half_width) for o in others)
+        ]
+        if ok:  # on a ring all are equally near the origin: the one nearest the base
+            return min(ok, key=lambda s: float(np.linalg.norm(s - base)))
+    return None

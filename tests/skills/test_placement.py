@@ -1,0 +1,39 @@
+"""Choosing a place that keeps the other objects' way from the robot free."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from acfbt.skills.placement import blocks, clear_spot
+
+BASE = (-0.615, 0.0)
+
+
+def test_a_spot_in_nobodys_way_is_kept():
+    origin = (-0.1, 0.2)
+    spot = clear_spot(origin, [(0.05, -0.2), (-0.05, 0.0)], BASE)
+    np.testing.assert_allclose(spot, origin)
+
+
+def test_a_mug_in_front_of_the_bottle_moves_out_of_its_corridor():
+    # drink serve, seed 1002: the mug stands between the robot and the bottle
+    mug, bottle, bowl, spoon = (-0.092, -0.222), (0.095, -0.229), (-0.013, -0.015), (-0.013, 0.185)
+    others = [bottle, bowl, spoon]
+    assert blocks(mug, bottle, BASE)
+    spot = clear_spot(mug, others, BASE)
+    assert spot is not None
+    assert not any(blocks(spot, o, BASE) for o in others)
+    assert min(np.linalg.norm(spot - np.asarray(o)) for o in others) >= 0.13
+    assert 0.0 < np.linalg.norm(spot - np.asarray(mug)) <= 0.22
+    assert 0.35 <= np.linalg.norm(spot - np.asarray(BASE)) <= 0.72
+
+
+def test_an_object_behind_another_does_not_block_it():
+    # the corridor ends at the object: a spot beyond it (seen from the base) is free
+    assert not blocks((0.2, 0.0), (0.0, 0.0), BASE)
+    assert blocks((-0.2, 0.0), (0.0, 0.0), BASE)
+
+
+def test_no_spot_when_everything_near_is_taken():
+    grid = [(x, y) for x in np.arange(-0.4, 0.3, 0.1) for y in np.arange(-0.4, 0.45, 0.1)]
+    assert clear_spot((0.0, 0.0), grid, BASE) is None
