@@ -254,3 +254,23 @@ def test_ik_chain_bisects_a_large_but_continuous_step(planner):
     assert np.max(np.abs(np.diff(path, axis=0))) <= 0.5 + 1e-9
     assert pose_error(planner.fk(path[-1]), turned)[0] < POS_TOL
     assert pose_error(planner.fk(path[-1]), turned)[1] < np.radians(1)
+
+
+def test_lift_draws_an_object_at_the_edge_of_the_workspace_toward_the_robot(planner):
+    from acfbt.skills.builtin.arm import lift_target
+
+    base = planner.base_pose[:3, 3]
+    edge = down_pose(base[0] + 0.80, 0.0, 0.08)  # top-down grasp 0.8 m out
+    q = planner.ik(edge, PANDA_REST_QPOS)
+    assert q, "the grasp pose itself must be reachable for this test"
+    straight_up = edge.copy()
+    straight_up[2, 3] += 0.3
+    assert not planner.ik(straight_up, q[0])
+    pose, drawn = lift_target(planner, edge, q[0], 0.3, 0.3)
+    assert drawn > 0 and planner.ik(pose, q[0])
+    assert pose[2, 3] == pytest.approx(edge[2, 3] + 0.3)
+    assert np.linalg.norm(pose[:2, 3] - base[:2]) == pytest.approx(0.80 - drawn, abs=1e-6)
+    # where straight up is reachable nothing is drawn in
+    near = down_pose(base[0] + 0.5, 0.0, 0.08)
+    pose, drawn = lift_target(planner, near, planner.ik(near, PANDA_REST_QPOS)[0], 0.15, 0.3)
+    assert drawn == 0.0 and pose[2, 3] == pytest.approx(0.08 + 0.15)

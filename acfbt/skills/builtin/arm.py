@@ -20,8 +20,32 @@ def _translated(pose: np.ndarray, delta) -> np.ndarray:
     return out
 
 
+def lift_target(
+    planner, tcp: np.ndarray, q: np.ndarray, height: float, draw_in: float, step: float = 0.04
+) -> tuple[np.ndarray, float]:
+    """The TCP pose ``height`` straight above ``tcp``, or, where IK cannot reach it, drawn
+    toward the robot base in ``step``s up to ``draw_in`` m: (pose, metres drawn in). The
+    straight-up pose comes back when none is reachable (the planner then says why)."""
+    up = _translated(tcp, [0, 0, height])
+    inward = planner.base_pose[:3, 3] - tcp[:3, 3]
+    inward[2] = 0.0
+    inward /= max(float(np.linalg.norm(inward)), 1e-9)
+    for pull in np.arange(0.0, draw_in + 1e-9, step):
+        candidate = _translated(up, pull * inward)
+        if planner.ik(candidate, q):
+            return candidate, float(pull)
+    return up, 0.0
+
+
 class LiftParams(SkillParams):
     height: float = Field(default=0.15, gt=0.0, le=0.4, description="metres straight up")
+    draw_in: float = Field(
+        default=0.12,
+        ge=0.0,
+        le=0.3,
+        description="where the hand cannot reach `height` straight up (an object at the edge "
+        "of the workspace), draw it up to this many metres toward the robot while lifting",
+    )
 
 
 @register_skill("lift")
@@ -33,7 +57,13 @@ class Lift(ScriptedSkill):
 
     def script(self):
         robot = self.robot
-        target = _translated(robot.tcp_pose(), [0, 0, self.params.height])
+        self._drawn_in = 0.0
+
+        def target():
+            pose, self._drawn_in = lift_target(
+                robot.planner, robot.tcp_pose(), robot.q(), self.params.height, self.params.draw_in
+            )
+            return pose
 
         def still_holding():
             if robot.held is not None and not robot.holds_something():
@@ -50,7 +80,8 @@ class Lift(ScriptedSkill):
         ]
 
     def done_message(self) -> str:
-        return f"lifted {self.params.height:.2f} m"
+        drawn = f", drawn {self._drawn_in:.2f} m toward the robot" if self._drawn_in else ""
+        return f"lifted {self.params.height:.2f} m{drawn}"
 
 
 class RetreatParams(SkillParams):
