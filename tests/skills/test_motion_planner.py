@@ -274,3 +274,23 @@ def test_lift_draws_an_object_at_the_edge_of_the_workspace_toward_the_robot(plan
     near = down_pose(base[0] + 0.5, 0.0, 0.08)
     pose, drawn = lift_target(planner, near, planner.ik(near, PANDA_REST_QPOS)[0], 0.15, 0.3)
     assert drawn == 0.0 and pose[2, 3] == pytest.approx(0.08 + 0.15)
+
+
+def test_plans_after_a_constrained_plan_are_unconstrained(planner):
+    """mplib 0.1.1's OMPL planner kept the constrained space after a constrained call, so
+    the next ordinary plan failed ("Approximate solution"): plan_upright uses its own."""
+    tcp = planner.fk(PANDA_REST_QPOS)
+    tipped = tcp.copy()
+    tipped[:3, :3] = rotation_about(np.array([1.0, 0, 0]), np.radians(60)) @ tcp[:3, :3]
+    tipped[:3, 3] += [0.1, 0.1, 0.0]
+    q_tipped = planner.ik(tipped, PANDA_REST_QPOS)[0]
+    axis_in_tcp = np.linalg.inv(tcp)[:3, :3] @ np.array([0.0, 0.0, 1.0])
+    goal = tcp.copy()
+    goal[:3, :3] = rotation_about(np.array([0.0, 0, 1]), np.pi / 2) @ tcp[:3, :3]
+    goal[:3, 3] += [0.1, 0.3, 0.0]
+    upright = planner.plan_upright(
+        planner.ik(goal, PANDA_REST_QPOS)[0], PANDA_REST_QPOS, axis_in_tcp
+    )
+    assert upright.success, upright.status
+    after = planner.plan_to_qpos(q_tipped, PANDA_REST_QPOS)
+    assert after.success, after.status

@@ -586,7 +586,12 @@ class MotionPlanner:
             return PlanResult("Goal in collision", "constrained rrt")
         self._apply_flags()
         self.mp.robot.set_qpos(q_full, True)
-        status, path = self.mp.planner.plan(
+        # a planner of its own: mplib 0.1.1's OMPL planner keeps the constrained state
+        # space after a constrained call, and every later unconstrained plan then ends in
+        # "Approximate solution" (measured; tests/skills/test_motion_planner.py)
+        from mplib.pymp.planning import ompl
+
+        status, path = ompl.OMPLPlanner(world=self.world).plan(
             q_full[self.arm_indices],
             [goal],
             planner_name="RRTConnect",
