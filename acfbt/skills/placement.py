@@ -35,7 +35,7 @@ def blocks(spot, other, base, half_width: float = CORRIDOR_HALF_WIDTH) -> bool:
     return _segment_distance(spot, base, other) < half_width
 
 
-def clear_spot(
+def clear_spots(
     origin: Sequence[float],
     others: Sequence[Sequence[float]],
     base: Sequence[float],
@@ -45,13 +45,15 @@ def clear_spot(
     min_gap: float = MIN_GAP,
     half_width: float = CORRIDOR_HALF_WIDTH,
     reach: tuple[float, float] = REACH,
-) -> np.ndarray | None:
-    """The spot (x, y) nearest ``origin`` (rings of ``radii`` around it, ``directions`` per
-    ring) that is within ``reach`` of ``base``, at least ``min_gap`` from each of
-    ``others`` and in none of their corridors; None when no spot qualifies."""
+) -> list[np.ndarray]:
+    """Spots (x, y) on rings of ``radii`` around ``origin`` (``directions`` per ring),
+    nearest the origin first (on a ring, nearest the base first), that are within
+    ``reach`` of ``base``, at least ``min_gap`` from each of ``others`` and in none of
+    their corridors."""
     origin = np.asarray(origin, dtype=np.float64)[:2]
     base = np.asarray(base, dtype=np.float64)[:2]
     others = [np.asarray(o, dtype=np.float64)[:2] for o in others]
+    out: list[np.ndarray] = []
     for r in radii:
         angles = [0.0] if r == 0.0 else np.linspace(0.0, 2 * np.pi, directions, endpoint=False)
         ring = [origin + r * np.array([np.cos(a), np.sin(a)]) for a in angles]
@@ -62,6 +64,11 @@ def clear_spot(
             and all(np.linalg.norm(s - o) >= min_gap for o in others)
             and not any(blocks(s, o, base, half_width) for o in others)
         ]
-        if ok:  # on a ring all are equally near the origin: the one nearest the base
-            return min(ok, key=lambda s: float(np.linalg.norm(s - base)))
-    return None
+        out += sorted(ok, key=lambda s: float(np.linalg.norm(s - base)))
+    return out
+
+
+def clear_spot(origin, others, base, **kwargs) -> np.ndarray | None:
+    """The first of :func:`clear_spots`, None when no spot qualifies."""
+    spots = clear_spots(origin, others, base, **kwargs)
+    return spots[0] if spots else None

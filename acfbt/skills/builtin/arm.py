@@ -7,7 +7,7 @@ from pydantic import Field
 
 from acfbt.skills.api import SkillParams
 from acfbt.skills.motion.stream import GRIPPER_OPEN
-from acfbt.skills.placement import clear_spot
+from acfbt.skills.placement import clear_spots
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
 from acfbt.skills.world_model import anchor
@@ -243,10 +243,17 @@ class Place(ScriptedSkill):
                 for o in self.context.world.objects()
                 if o.object_id != robot.held.object_id
             ]
-            spot = clear_spot(origin, others, robot.planner.base_pose[:3, 3])
-            if spot is not None and np.linalg.norm(spot - origin[:2]) > 1e-6:
-                target = spot
-                self._where = f"{np.linalg.norm(spot - origin[:2]) * 100:.0f} cm from where it was grasped, clear of the others' way"
+            for spot in clear_spots(origin, others, robot.planner.base_pose[:3, 3]):
+                if np.linalg.norm(spot - origin[:2]) < 1e-6:
+                    break  # where it was grasped is clear
+                shift = np.append(spot - origin[:2], self.params.clearance)
+                down = _translated(grasp_tcp, shift)
+                if robot.planner.ik(down, robot.q()) and robot.planner.ik(
+                    _translated(down, [0, 0, 0.08]), robot.q()
+                ):
+                    target = spot
+                    self._where = f"{np.linalg.norm(spot - origin[:2]) * 100:.0f} cm from where it was grasped, clear of the others' way"
+                    break
         if target is not None:
             offset[:2] = np.asarray(target) - origin[:2]
         down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
