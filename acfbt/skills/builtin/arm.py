@@ -185,17 +185,27 @@ class Release(ScriptedSkill):
         ]
         if self.params.back_off > 0:
 
-            def back_off_target():
+            def back_off():
+                # along the approach axis; where that has no path (a hand low beside a
+                # neighbour), straight up; where neither, the next motion plans from here
                 tcp = robot.tcp_pose()
-                return _translated(tcp, -self.params.back_off * tcp[:3, 2])
+                for label, target in (
+                    ("back off", _translated(tcp, -self.params.back_off * tcp[:3, 2])),
+                    ("back off upward", _translated(tcp, [0, 0, self.params.back_off])),
+                ):
+                    result = robot.plan_pose(target, label, straight=True)
+                    if result.success:
+                        return robot.stream(result)
+                self._stayed = True
+                return HoldStream(robot.q(), robot.gripper, 1)
 
-            phases.append(
-                Phase("back off", planned(robot, back_off_target, "back off", straight=True))
-            )
+            phases.append(Phase("back off", back_off))
         return phases
 
     def done_message(self) -> str:
-        return "released"
+        return (
+            "released (no free back-off: stayed)" if getattr(self, "_stayed", False) else "released"
+        )
 
 
 class PlaceParams(SkillParams):
