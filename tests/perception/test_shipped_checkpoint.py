@@ -28,8 +28,20 @@ def fresh_test_scenes(tmp_path_factory):
     return root
 
 
-def test_shipped_checkpoint_reaches_half_map_at_15deg_5cm(fresh_test_scenes):
-    predictor = FramePredictor(load_model())
+VECTOR_CHECKPOINT = DEFAULT_CHECKPOINT.with_name("acfnet_vector.pt")
+"""The ACF-Vector ablation (the axis regressed as a unit vector), shipped beside it."""
+
+
+@pytest.mark.parametrize(
+    "checkpoint,variant",
+    [(DEFAULT_CHECKPOINT, "endpoints"), (VECTOR_CHECKPOINT, "vector")],
+    ids=["endpoints", "vector"],
+)
+def test_shipped_checkpoint_reaches_half_map_at_15deg_5cm(fresh_test_scenes, checkpoint, variant):
+    assert checkpoint.stat().st_size <= 20 * 2**20
+    model = load_model(checkpoint)
+    assert model.config.variant == variant
+    predictor = FramePredictor(model)
     report, _ = evaluate_dataset(fresh_test_scenes, predictor.predict, split="test")
     mean = report["map"]["mean"]["15deg_5cm"]
     assert report["images"] == 8
