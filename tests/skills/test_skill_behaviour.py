@@ -146,7 +146,7 @@ def test_mistyped_parameter_is_a_validation_error(tmp_path):
     message = str(tree_info.value)
     assert "unknown parameter 'heigth'" in message
     assert "did you mean 'height'?" in message
-    assert "(parameters: height)" in message
+    assert "(parameters: height, draw_in)" in message
 
 
 # --- preconditions -----------------------------------------------------------------------------
