@@ -556,17 +556,17 @@ class MotionPlanner:
         goal = np.asarray(q_goal, dtype=np.float64).reshape(-1)[:ARM_DOF]
         tolerance = float(np.sin(np.radians(max_lean_deg)))
 
-        def horizontal(x) -> tuple[np.ndarray, np.ndarray]:
+        def horizontal(x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            """(full joint vector, the axis in the base frame, its horizontal part) at x."""
             full = self._full_qpos(x, finger)
             v = self._tcp_base(full)[:3, :3] @ axis
-            return full, v - np.dot(v, up) * up
+            return full, v, v - np.dot(v, up) * up
 
         def f(x, out) -> None:
-            out[0] = np.linalg.norm(horizontal(x)[1])
+            out[0] = np.linalg.norm(horizontal(x)[2])
 
         def jac(x, out) -> None:
-            full, h = horizontal(x)
-            v = self._tcp_base(full)[:3, :3] @ axis
+            full, v, h = horizontal(x)
             self.pin.compute_full_jacobian(full)
             omega = np.asarray(self.pin.get_link_jacobian(self.tcp_index, local=False))[3:]
             dv = np.cross(omega[:, self.arm_indices].T, v)  # (7, 3)
@@ -576,7 +576,7 @@ class MotionPlanner:
         attempts: list[str] = []
         t0 = time.perf_counter()
         for q, name in ((q_full, "start"), (goal, "goal")):
-            lean = np.degrees(np.arcsin(min(1.0, np.linalg.norm(horizontal(q)[1]))))
+            lean = np.degrees(np.arccos(np.clip(np.dot(horizontal(q)[1], up), -1.0, 1.0)))
             if lean > max_lean_deg:
                 return PlanResult(f"{name} leans {lean:.0f} deg", "constrained rrt")
         problem = self._start_problem(q_full)
