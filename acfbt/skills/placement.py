@@ -2,8 +2,8 @@
 
 The robot reaches an object from its own side: the arm sweeps the corridor between the
 base and the object. A container put back where it was grasped can stand in another
-object's corridor (drink serve: a mug in front of the bottle poured next), so ``clear_spot``
-looks for the nearest table spot that keeps every other object's corridor free and a
+object's corridor (drink serve: a mug in front of the bottle poured next), so ``clear_spots``
+lists the nearest table spots that keeps every other object's corridor free and a
 gap to every object.
 """
 
@@ -66,9 +66,3 @@ def clear_spots(
         ]
         out += sorted(ok, key=lambda s: float(np.linalg.norm(s - base)))
     return out
-
-
-def clear_spot(origin, others, base, **kwargs) -> np.ndarray | None:
-    """The first of :func:`clear_spots`, None when no spot qualifies."""
-    spots = clear_spots(origin, others, base, **kwargs)
-    return spots[0] if spots else None

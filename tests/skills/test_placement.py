@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from acfbt.skills.placement import blocks, clear_spot
+from acfbt.skills.placement import blocks, clear_spots
 
 BASE = (-0.615, 0.0)
 
 
 def test_a_spot_in_nobodys_way_is_kept():
     origin = (-0.1, 0.2)
-    spot = clear_spot(origin, [(0.05, -0.2), (-0.05, 0.0)], BASE)
+    spot = clear_spots(origin, [(0.05, -0.2), (-0.05, 0.0)], BASE)[0]
     np.testing.assert_allclose(spot, origin)
 
 
@@ -20,8 +20,9 @@ def test_a_mug_in_front_of_the_bottle_moves_out_of_its_corridor():
     mug, bottle, bowl, spoon = (-0.092, -0.222), (0.095, -0.229), (-0.013, -0.015), (-0.013, 0.185)
     others = [bottle, bowl, spoon]
     assert blocks(mug, bottle, BASE)
-    spot = clear_spot(mug, others, BASE)
-    assert spot is not None
+    spots = clear_spots(mug, others, BASE)
+    assert spots
+    spot = spots[0]
     assert not any(blocks(spot, o, BASE) for o in others)
     assert min(np.linalg.norm(spot - np.asarray(o)) for o in others) >= 0.13
     assert 0.0 < np.linalg.norm(spot - np.asarray(mug)) <= 0.22
@@ -36,4 +37,4 @@ def test_an_object_behind_another_does_not_block_it():
 
 def test_no_spot_when_everything_near_is_taken():
     grid = [(x, y) for x in np.arange(-0.4, 0.3, 0.1) for y in np.arange(-0.4, 0.45, 0.1)]
-    assert clear_spot((0.0, 0.0), grid, BASE) is None
+    assert clear_spots((0.0, 0.0), grid, BASE) == []

@@ -243,7 +243,12 @@ class Place(ScriptedSkill):
         if robot.held is None:
             raise SkillFailure("place needs a held object; nothing is held")
         grasp_tcp = robot.held.grasp_tcp_world
-        offset = np.zeros(3)
+
+        def put_down(shift_xy) -> tuple[np.ndarray, np.ndarray]:
+            """The TCP poses putting it down shifted by ``shift_xy``, and 8 cm above."""
+            down = _translated(grasp_tcp, [*shift_xy, self.params.clearance])
+            return down, _translated(down, [0, 0, 0.08])
+
         origin = anchor(robot.held.object_at_grasp)
         target = self.params.at
         self._where = "where it was grasped" if target is None else f"at {target}"
@@ -256,18 +261,11 @@ class Place(ScriptedSkill):
             for spot in clear_spots(origin, others, robot.planner.base_pose[:3, 3]):
                 if np.linalg.norm(spot - origin[:2]) < 1e-6:
                     break  # where it was grasped is clear
-                shift = np.append(spot - origin[:2], self.params.clearance)
-                down = _translated(grasp_tcp, shift)
-                if robot.planner.ik(down, robot.q()) and robot.planner.ik(
-                    _translated(down, [0, 0, 0.08]), robot.q()
-                ):
+                if all(robot.planner.ik(pose, robot.q()) for pose in put_down(spot - origin[:2])):
                     target = spot
                     self._where = f"{np.linalg.norm(spot - origin[:2]) * 100:.0f} cm from where it was grasped, clear of the others' way"
                     break
-        if target is not None:
-            offset[:2] = np.asarray(target) - origin[:2]
-        down = _translated(grasp_tcp, offset + [0, 0, self.params.clearance])
-        above = _translated(down, [0, 0, 0.08])
+        down, above = put_down(np.zeros(2) if target is None else np.asarray(target) - origin[:2])
 
         to_above = planned(robot, above, "above place")
 

@@ -272,8 +272,9 @@ def rank_candidates(
 
     Tiers: 0 = pre-grasp and grasp both reachable collision-free; 1 = reachable only when
     collisions are ignored; 2 = unreachable (tiers 1 and 2 are told apart, and the
-    colliding link named, only when no candidate is feasible: "not diagnosed" otherwise). Within a tier: cost = joint_weight x joint
-    distance (rad, current -> pre-grasp -> grasp) + side_weight x approach_side_cost.
+    colliding link named, only when no candidate is feasible: "not diagnosed" otherwise).
+    Within a tier: cost = joint_weight x joint distance (rad, current -> pre-grasp ->
+    grasp) + side_weight x approach_side_cost.
     ``limit``: stop evaluating IK once this many feasible candidates are found (the rest
     are left unranked at the end, tier 3)."""
     if base_position is None:
