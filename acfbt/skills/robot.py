@@ -25,8 +25,9 @@ from acfbt.skills.motion.timing import time_parameterize
 GRASP_MIN_FINGER = 0.0025
 """A closed gripper whose fingers stay wider apart than this (m per finger) holds something."""
 
-STUCK_CLEAR_RADIUS = 0.06
-"""Camera points this close to a link the arm is touching them with are cleared."""
+STUCK_CLEAR_RADII = (0.06, 0.10, 0.14)
+"""Growing radii (m) of the spheres around the links touching camera points, and the TCP,
+in which those points are cleared when the arm starts a plan in collision with them."""
 
 GRIPPER_CLEAR_RADIUS = 0.06
 """Camera points this close to the TCP at grasp time belong to the grasped part."""
@@ -183,36 +184,38 @@ class RobotSession:
 
     def _unstuck(self, plan) -> PlanResult:
         """Plan; if the arm already touches obstacle points where it stands, those points
-        cannot be obstacles to avoid (the arm is there): drop the camera points within
-        ``STUCK_CLEAR_RADIUS`` of the touching links and plan once more."""
+        cannot be obstacles to avoid (the arm is there, or they are stale): drop the camera
+        points near the touching links and the TCP, in spheres growing through
+        ``STUCK_CLEAR_RADII`` until the start is free (a hand is 20 cm wide), and plan once
+        more."""
         result = plan()
         if not result.status.startswith("Start state in collision"):
             return result
-        links = {
-            a
-            for a, b in self.planner.collisions(self.qpos(), self._fingers())
-            if "point_cloud" in b
-        }
-        links |= {
-            b
-            for a, b in self.planner.collisions(self.qpos(), self._fingers())
-            if "point_cloud" in a
-        }
-        links.discard("attached_tool")
-        if not links and self.held is None:
-            return result
-        centres = [
-            self.planner.link_pose(self.q(), name)[:3, 3]
-            for name in links
-            if name in self.planner.link_names
-        ]
-        centres.append(self.tcp_pose()[:3, 3])
-        for centre in centres:
-            self.camera_points = [
-                remove_near(p, centre, STUCK_CLEAR_RADIUS) for p in self.camera_points
+        for radius in STUCK_CLEAR_RADII:
+            links = self._links_touching_points()
+            if not links and (self.held is None or radius > STUCK_CLEAR_RADII[0]):
+                break
+            centres = [
+                self.planner.link_pose(self.q(), name)[:3, 3]
+                for name in links
+                if name in self.planner.link_names
             ]
-        self.set_obstacles(exclude=self._last_exclude)
+            centres.append(self.tcp_pose()[:3, 3])
+            for centre in centres:
+                self.camera_points = [remove_near(p, centre, radius) for p in self.camera_points]
+            self.set_obstacles(exclude=self._last_exclude)
         return plan()
+
+    def _links_touching_points(self) -> set[str]:
+        """Robot links (not the held object's box) in collision with the obstacle points."""
+        links = set()
+        for a, b in self.planner.collisions(self.qpos(), self._fingers()):
+            if "point_cloud" in b:
+                links.add(a)
+            elif "point_cloud" in a:
+                links.add(b)
+        links.discard("attached_tool")
+        return links
 
     def set_obstacles(self, exclude: list[tuple[np.ndarray, float]] = ()) -> int:
         """Rebuild the planner's obstacle cloud from the last camera points (world),

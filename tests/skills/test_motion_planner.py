@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.skills.builtin.arm import lift_target
 from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
 from acfbt.skills.motion.cartesian import rotation_about
 from acfbt.skills.motion.collision import build_obstacle_cloud
@@ -257,8 +258,6 @@ def test_ik_chain_bisects_a_large_but_continuous_step(planner):
 
 
 def test_lift_draws_an_object_at_the_edge_of_the_workspace_toward_the_robot(planner):
-    from acfbt.skills.builtin.arm import lift_target
-
     base = planner.base_pose[:3, 3]
     edge = down_pose(base[0] + 0.80, 0.0, 0.08)  # top-down grasp 0.8 m out
     q = planner.ik(edge, PANDA_REST_QPOS)
@@ -266,14 +265,29 @@ def test_lift_draws_an_object_at_the_edge_of_the_workspace_toward_the_robot(plan
     straight_up = edge.copy()
     straight_up[2, 3] += 0.3
     assert not planner.ik(straight_up, q[0])
-    pose, drawn = lift_target(planner, edge, q[0], 0.3, 0.3)
-    assert drawn > 0 and planner.ik(pose, q[0])
+    pose, rise, drawn, _ = lift_target(planner, edge, q[0], 0.3, 0.3)
+    assert rise == 0.3 and drawn > 0 and planner.ik(pose, q[0])
     assert pose[2, 3] == pytest.approx(edge[2, 3] + 0.3)
     assert np.linalg.norm(pose[:2, 3] - base[:2]) == pytest.approx(0.80 - drawn, abs=1e-6)
     # where straight up is reachable nothing is drawn in
     near = down_pose(base[0] + 0.5, 0.0, 0.08)
-    pose, drawn = lift_target(planner, near, planner.ik(near, PANDA_REST_QPOS)[0], 0.15, 0.3)
+    pose, rise, drawn, _ = lift_target(
+        planner, near, planner.ik(near, PANDA_REST_QPOS)[0], 0.15, 0.3
+    )
     assert drawn == 0.0 and pose[2, 3] == pytest.approx(0.08 + 0.15)
+
+
+def test_lift_goes_as_high_as_the_wrist_allows_when_no_draw_in_reaches_the_height(planner):
+    """Drink serve, seed 1002: a side grasp of a far bottle with the hand's x axis down;
+    0.15 m up no IK exists even drawn in (joint limits of the wrist), 0.10 m up one does."""
+    q = np.array([0.517, 1.098, -0.866, -1.848, -2.841, 2.174, 1.386])
+    grasp = planner.fk(q)
+    pose, rise, drawn, _ = lift_target(planner, grasp, q, 0.15, 0.12)
+    assert rise == 0.15 and not planner.ik(pose, q)  # no fallback below the height asked
+    pose, rise, drawn, q_lift = lift_target(planner, grasp, q, 0.15, 0.12, min_height=0.08)
+    assert 0.08 <= rise < 0.15 and q_lift is not None
+    assert pose_error(planner.fk(q_lift), pose)[0] < POS_TOL
+    assert pose[2, 3] == pytest.approx(grasp[2, 3] + rise)
 
 
 def test_plans_after_a_constrained_plan_are_unconstrained(planner):

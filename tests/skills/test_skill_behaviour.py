@@ -146,7 +146,7 @@ def test_mistyped_parameter_is_a_validation_error(tmp_path):
     message = str(tree_info.value)
     assert "unknown parameter 'heigth'" in message
     assert "did you mean 'height'?" in message
-    assert "(parameters: height, draw_in)" in message
+    assert "(parameters: height, draw_in, min_height)" in message
 
 
 # --- preconditions -----------------------------------------------------------------------------
@@ -279,3 +279,24 @@ def test_grasp_hold_end_of_a_bottle_says_it_needs_a_utensil(pool):
     assert run(grasp, episode) == Status.FAILURE
     assert "hold: end needs a utensil's stir part" in grasp.feedback_message
     assert episode.sim_time() == start
+
+
+# --- planning from a start in collision ----------------------------------------------------------
+def test_a_plan_that_starts_touching_stale_points_clears_them_beyond_the_first_radius(pool):
+    """Drink serve, seed 1015: after a failed close the hand stood in stale points of the
+    bottle 8-10 cm from its link origins and the TCP, out of the first 6 cm sphere; every
+    later candidate's plan started in collision. The cleared sphere now grows."""
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
+    robot = episode.context.robot
+    hand = robot.planner.link_pose(robot.q(), "panda_hand")
+    stale = hand[:3, 3] + hand[:3, :3] @ np.array([0.0, 0.08, 0.04])  # inside the hand's side
+    far = hand[:3, 3] + np.array([0.0, 0.0, 0.5])  # a point nowhere near the arm stays
+    robot.camera_points = [np.array([stale, far])]
+    robot.set_obstacles()
+    assert robot._links_touching_points(), "the stale point must touch the hand for this test"
+    up = robot.tcp_pose()
+    up[2, 3] += 0.05
+    result = robot.plan_pose(up, "up", straight=True)
+    assert result.success, result.status
+    left = np.concatenate(robot.camera_points)
+    assert len(left) == 1 and np.allclose(left[0], far)

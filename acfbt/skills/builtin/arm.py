@@ -21,20 +21,34 @@ def _translated(pose: np.ndarray, delta) -> np.ndarray:
 
 
 def lift_target(
-    planner, tcp: np.ndarray, q: np.ndarray, height: float, draw_in: float, step: float = 0.04
-) -> tuple[np.ndarray, float]:
-    """The TCP pose ``height`` straight above ``tcp``, or, where IK cannot reach it, drawn
-    toward the robot base in ``step``s up to ``draw_in`` m: (pose, metres drawn in). The
-    straight-up pose comes back when none is reachable (the planner then says why)."""
-    up = _translated(tcp, [0, 0, height])
+    planner,
+    tcp: np.ndarray,
+    q: np.ndarray,
+    height: float,
+    draw_in: float,
+    min_height: float | None = None,
+    step: float = 0.04,
+) -> tuple[np.ndarray, float, float, np.ndarray | None]:
+    """Where to lift to: the TCP pose ``height`` straight above ``tcp``, or, where IK
+    cannot reach it, drawn toward the robot base in ``step``s up to ``draw_in`` m, or, where
+    no such pose is reachable either (the wrist at a joint limit, not the arm at full
+    stretch), as high as reachable down to ``min_height``, in 2 cm steps:
+    (pose, height reached, metres drawn in, its IK solution). ``q`` may carry the finger
+    joints (a closed hand collides differently). The straight-up pose and no solution come
+    back when none is reachable (the planner then says why)."""
     inward = planner.base_pose[:3, 3] - tcp[:3, 3]
     inward[2] = 0.0
     inward /= max(float(np.linalg.norm(inward)), 1e-9)
-    for pull in np.arange(0.0, draw_in + 1e-9, step):
-        candidate = _translated(up, pull * inward)
-        if planner.ik(candidate, q):
-            return candidate, float(pull)
-    return up, 0.0
+    lowest = height if min_height is None else min(min_height, height)
+    heights = np.arange(height, lowest - 1e-9, -0.02)
+    for rise in heights:
+        up = _translated(tcp, [0, 0, rise])
+        for pull in np.arange(0.0, draw_in + 1e-9, step):
+            candidate = _translated(up, pull * inward)
+            solutions = planner.ik(candidate, q)
+            if solutions:
+                return candidate, float(rise), float(pull), solutions[0]
+    return _translated(tcp, [0, 0, height]), float(height), 0.0, None
 
 
 class LiftParams(SkillParams):
@@ -45,6 +59,13 @@ class LiftParams(SkillParams):
         le=0.3,
         description="where the hand cannot reach `height` straight up (an object at the edge "
         "of the workspace), draw it up to this many metres toward the robot while lifting",
+    )
+    min_height: float = Field(
+        default=0.08,
+        gt=0.0,
+        le=0.4,
+        description="where `height` is out of reach even drawn in (the wrist at a joint "
+        "limit), lift as high as reachable, but at least this many metres",
     )
 
 
@@ -57,13 +78,20 @@ class Lift(ScriptedSkill):
 
     def script(self):
         robot = self.robot
-        self._drawn_in = 0.0
+        p = self.params
+        self._drawn_in, self._height = 0.0, p.height
 
-        def target():
-            pose, self._drawn_in = lift_target(
-                robot.planner, robot.tcp_pose(), robot.q(), self.params.height, self.params.draw_in
+        def lift():
+            pose, self._height, self._drawn_in, q_goal = lift_target(
+                robot.planner, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
             )
-            return pose
+            result = robot.plan_pose(pose, "lift", straight=True, fallback=q_goal is None)
+            if not result.success and q_goal is not None:
+                # near a joint limit a fresh IK may miss the solution just found: go to it
+                result = robot.plan_qpos(q_goal, "lift")
+            if not result.success:
+                raise SkillFailure(f"planner found no path to lift: {result.status}")
+            return robot.stream(result)
 
         def still_holding():
             if robot.held is not None and not robot.holds_something():
@@ -74,14 +102,19 @@ class Lift(ScriptedSkill):
         return [
             Phase(
                 f"lift {self.params.height:.2f} m",
-                planned(robot, target, "lift", straight=True),
+                lift,
                 check=still_holding,
             )
         ]
 
     def done_message(self) -> str:
         drawn = f", drawn {self._drawn_in:.2f} m toward the robot" if self._drawn_in else ""
-        return f"lifted {self.params.height:.2f} m{drawn}"
+        short = (
+            f" ({self.params.height:.2f} m is out of reach)"
+            if self._height < self.params.height - 1e-9
+            else ""
+        )
+        return f"lifted {self._height:.2f} m{short}{drawn}"
 
 
 class RetreatParams(SkillParams):
