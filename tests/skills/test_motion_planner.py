@@ -241,6 +241,33 @@ def test_plan_upright_keeps_the_axis_within_its_lean_where_the_joint_line_tips(p
     assert not refused.success and "goal leans" in refused.status
 
 
+def test_plan_upright_never_returns_a_path_through_the_point_cloud(planner):
+    """mplib 0.1.1's constrained RRT ignored the point cloud (drink serve, seed 1015: the
+    hand carrying a mug swept a bottle over); its paths are now checked."""
+    start = planner.fk(PANDA_REST_QPOS)
+    axis_in_tcp = np.linalg.inv(start)[:3, :3] @ np.array([0.0, 0.0, 1.0])
+    goal = start.copy()
+    goal[:3, :3] = rotation_about(np.array([0.0, 0, 1]), -np.pi / 2) @ start[:3, :3]
+    goal[:3, 3] += [-0.1, 0.35, 0.05]
+    q_goal = planner.ik(goal, PANDA_REST_QPOS, n_seeds=40)[0]
+    middle = (start[:3, 3] + goal[:3, 3]) / 2
+    grid = np.stack(
+        np.meshgrid(
+            np.linspace(-0.1, 0.1, 11), np.linspace(-0.05, 0.05, 6), np.linspace(-0.1, 0.1, 11)
+        ),
+        axis=-1,
+    ).reshape(-1, 3)
+    planner.set_obstacle_points(middle + grid)  # a block of points across the way
+    assert not planner.collisions(PANDA_REST_QPOS) and not planner.collisions(q_goal)
+    for seed in range(3):
+        seed_planning(seed)
+        result = planner.plan_upright(q_goal, PANDA_REST_QPOS, axis_in_tcp, max_lean_deg=5.0)
+        if result.success:
+            assert not any(planner.collisions(q) for q in result.trajectory.positions)
+        else:
+            assert "collides" in result.status or "RRT Failed" in result.status
+
+
 def test_ik_chain_bisects_a_large_but_continuous_step(planner):
     from acfbt.skills.motion.cartesian import ik_chain
 

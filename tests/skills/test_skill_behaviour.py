@@ -300,3 +300,24 @@ def test_a_plan_that_starts_touching_stale_points_clears_them_beyond_the_first_r
     assert result.success, result.status
     left = np.concatenate(robot.camera_points)
     assert len(left) == 1 and np.allclose(left[0], far)
+
+
+def test_a_released_object_is_back_in_the_collision_world(pool):
+    """Drink serve, seed 1015: `home` after a release swept the just-placed mug over; its
+    points had left the collision world at the grasp and never came back."""
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
+    robot = episode.context.robot
+    ports = perceive(episode, "bottle")
+    assert run(make("grasp", episode, ports, object="{obj}"), episode) == Status.SUCCESS
+    assert run(make("lift", episode, ports, height=0.1), episode) == Status.SUCCESS
+
+    def points_on_the_bottle() -> int:
+        where = episode.u.object_pose(episode.u.object("target").name)[:3, 3]
+        pts = robot.planner.obstacle_points
+        return int((np.linalg.norm(pts[:, :2] - where[:2], axis=1) < 0.05).sum())
+
+    assert points_on_the_bottle() == 0  # held: its points are its box's
+    assert run(make("place", episode, ports), episode) == Status.SUCCESS
+    release = make("release", episode, ports)
+    assert run(release, episode) == Status.SUCCESS, release.feedback_message
+    assert points_on_the_bottle() > 20

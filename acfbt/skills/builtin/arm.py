@@ -206,6 +206,16 @@ class Release(ScriptedSkill):
 
         def forget():
             robot.release_hold()
+            if self.params.back_off <= 0:
+                see_it_again()
+            return None
+
+        def see_it_again():
+            # the object's points left the collision world when it was grasped; it now
+            # stands here, in the way of what follows (seen with the hand backed off, so the
+            # points about the fingers are not cleared as the hand's own)
+            robot.refresh_cloud()
+            robot.set_obstacles()
             return None
 
         phases = [
@@ -232,7 +242,7 @@ class Release(ScriptedSkill):
                 self._stayed = True
                 return HoldStream(robot.q(), robot.gripper, 1)
 
-            phases.append(Phase("back off", back_off))
+            phases.append(Phase("back off", back_off, check=see_it_again))
         return phases
 
     def done_message(self) -> str:

@@ -24,6 +24,9 @@ from acfbt.skills.scripted import (
 
 UP = np.array([0.0, 0.0, 1.0])
 
+TRANSPORT_CLEARANCE = 0.025
+"""Buffer (m) around the seen points tried first for the upright transport and the tilt."""
+
 
 class PourParams(SkillParams):
     into: Ref = Field(description="blackboard reference to the receiving container")
@@ -221,23 +224,34 @@ class Pour(ScriptedSkill):
             poses = self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:]
             return lambda q: ik_chain(robot.planner, poses, q)
 
-        # first the lines (Cartesian, then joint space) to every candidate; only where all
-        # fail, the slower constrained search, to the first few candidates
-        for target_kp, beside, transport in candidates:
-            carry, why = ik_chain(robot.planner, transport, robot.q())
-            if carry is None:
-                carry, why2 = upright_joint_transport(
-                    robot.planner, robot.q(), transport[-1], axis_in_tcp
-                )
+        def straight_lines():
+            """The first candidate reached by a line (Cartesian, then joint space) and its
+            tilt: (carry, tilt) or None, with the reasons of the others."""
+            for target_kp, beside, transport in candidates:
+                carry, why = ik_chain(robot.planner, transport, robot.q())
                 if carry is None:
-                    reasons.append(f"transport: {why}; joint line: {why2}")
+                    carry, why2 = upright_joint_transport(
+                        robot.planner, robot.q(), transport[-1], axis_in_tcp
+                    )
+                    if carry is None:
+                        reasons.append(f"transport: {why}; joint line: {why2}")
+                        continue
+                tilt, why = tilt_from(target_kp, beside, transport)(carry[-1])
+                if tilt is None:
+                    reasons.append(f"tilt: {why}")
                     continue
-            tilt, why = tilt_from(target_kp, beside, transport)(carry[-1])
-            if tilt is None:
-                reasons.append(f"tilt: {why}")
-                continue
-            self._plan = (carry, tilt)
-            break
+                return carry, tilt
+            return None
+
+        # first the lines to every candidate, keeping a wider berth from the seen points
+        # (the hand carrying a mug past a bottle's unseen far side knocked it over), then
+        # with the usual one; only where all fail, the slower constrained search, to the
+        # first few candidates
+        with robot.planner.point_buffer(TRANSPORT_CLEARANCE):
+            self._plan = straight_lines()
+        if self._plan is None:
+            reasons.clear()
+            self._plan = straight_lines()
         for target_kp, beside, transport in candidates[: p.planned_candidates]:
             if self._plan is not None:
                 break

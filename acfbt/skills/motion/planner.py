@@ -604,15 +604,36 @@ class MotionPlanner:
         if status != "Exact solution":
             attempts.append(f"constrained rrt: {status}")
             return PlanResult(f"RRT Failed. {status}", "constrained rrt", attempts=attempts)
+        # mplib 0.1.1's constrained planner returned paths through the point cloud (drink
+        # serve, seed 1015: the hand swept a bottle over), so its path is checked here
+        path = np.asarray(path, dtype=np.float64)
+        hit = self._first_collision(path, finger)
+        if hit is not None:
+            attempts.append(f"constrained rrt: {hit}")
+            return PlanResult(hit, "constrained rrt", attempts=attempts)
         res = PlanResult(
             SUCCESS,
             "constrained rrt",
-            path=np.asarray(path, dtype=np.float64),
+            path=path,
             goal_qpos=goal,
             attempts=attempts,
             planning_ms=(time.perf_counter() - t0) * 1000,
         )
         return self._timed(res, res.path)
+
+    def _first_collision(
+        self, path: np.ndarray, fingers: float | None, step_rad: float = 0.05
+    ) -> str | None:
+        """Where a joint path (rows of arm joints) first collides, checked at its waypoints
+        and every ``step_rad`` between them, or None where it is free."""
+        for i, (a, b) in enumerate(zip(path[:-1], path[1:])):
+            n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step_rad)))
+            for t in np.linspace(0.0, 1.0, n + 1)[1:]:
+                pairs = self.collisions(a + t * (b - a), fingers)
+                if pairs:
+                    where = ", ".join(f"{x}-{y}" for x, y in pairs[:2])
+                    return f"path collides between waypoints {i} and {i + 1} ({where})"
+        return None
 
     def _rrt(self, q_full: np.ndarray, goals: list[np.ndarray], attempts: list[str]) -> PlanResult:
         start_arm = q_full[self.arm_indices]
