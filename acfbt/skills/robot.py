@@ -191,10 +191,12 @@ class RobotSession:
         result = plan()
         if not result.status.startswith("Start state in collision"):
             return result
+        cleared = False
         for radius in STUCK_CLEAR_RADII:
             links = self._links_touching_points()
-            if not links and (self.held is None or radius > STUCK_CLEAR_RADII[0]):
-                break
+            if not links and (self.held is None or cleared):
+                break  # free of the points (or in collision with something else)
+            cleared = True
             centres = [
                 self.planner.link_pose(self.q(), name)[:3, 3]
                 for name in links
@@ -204,7 +206,7 @@ class RobotSession:
             for centre in centres:
                 self.camera_points = [remove_near(p, centre, radius) for p in self.camera_points]
             self.set_obstacles(exclude=self._last_exclude)
-        return plan()
+        return plan() if cleared else result
 
     def _links_touching_points(self) -> set[str]:
         """Robot links (not the held object's box) in collision with the obstacle points."""
