@@ -8,6 +8,8 @@ toward the receiver; hold; return upright.
 
 from __future__ import annotations
 
+from contextlib import nullcontext
+
 import numpy as np
 from pydantic import Field
 
@@ -94,6 +96,45 @@ def upright_transport(
         pose[:3, 3] = kp + r @ (tcp[:3, 3] - keypoint)
         poses.append(pose)
     return poses
+
+
+def over_transport(
+    tcp: np.ndarray,
+    keypoint: np.ndarray,
+    target_keypoint: np.ndarray,
+    yaw: float,
+    carry_z: float,
+) -> list[np.ndarray]:
+    """The upright transport over whatever stands between: straight up until the pourer's
+    keypoint is at ``carry_z``, across at that height (turning by ``yaw``), and down to
+    ``target_keypoint``."""
+    up = np.array([keypoint[0], keypoint[1], carry_z])
+    across = np.array([target_keypoint[0], target_keypoint[1], carry_z])
+    poses = upright_transport(tcp, keypoint, up, 0.0)
+    poses += upright_transport(poses[-1], up, across, yaw)
+    poses += upright_transport(poses[-1], across, target_keypoint, 0.0)
+    return poses
+
+
+def carry_height(
+    points: np.ndarray,
+    keypoint: np.ndarray,
+    target_keypoint: np.ndarray,
+    below_keypoint: float,
+    *,
+    corridor: float = 0.12,
+    margin: float = 0.04,
+) -> float:
+    """The keypoint height at which a held container whose bottom is ``below_keypoint``
+    under its keypoint passes ``margin`` above every point within ``corridor`` (m,
+    horizontally) of the straight way from ``keypoint`` to ``target_keypoint``; never
+    lower than either end."""
+    a, b = keypoint[:2], target_keypoint[:2]
+    ab = b - a
+    t = np.clip(((points[:, :2] - a) @ ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0)
+    near = np.linalg.norm(points[:, :2] - (a + t[:, None] * ab), axis=1) < corridor
+    top = float(points[near, 2].max()) if near.any() else -np.inf
+    return max(float(keypoint[2]), float(target_keypoint[2]), top + below_keypoint + margin)
 
 
 def upright_joint_transport(
@@ -211,10 +252,12 @@ class Pour(ScriptedSkill):
         self._plan = None
         reasons = []
         candidates = []  # (target keypoint, direction beside the receiver, transport poses)
+        targets = []  # (target keypoint, direction beside the receiver)
         for side in (0, 1, -1, 2, -2, 3, -3, 4):
             phi = base + side * np.pi / 4
             beside = np.array([np.cos(phi), np.sin(phi), 0.0])
-            target_kp = dst.keypoint + p.height * UP + radius * beside
+            targets.append((dst.keypoint + p.height * UP + radius * beside, beside))
+        for target_kp, beside in targets:
             for yaw in (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2):
                 candidates.append(
                     (target_kp, beside, upright_transport(tcp, src.keypoint, target_kp, yaw))
@@ -224,18 +267,30 @@ class Pour(ScriptedSkill):
             poses = self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:]
             return lambda q: ik_chain(robot.planner, poses, q)
 
-        def straight_lines():
-            """The first candidate reached by a line (Cartesian, then joint space) and its
-            tilt: (carry, tilt) or None, with the reasons of the others."""
-            for target_kp, beside, transport in candidates:
+        # the same targets reached over what stands in the way (a bottle between the
+        # mug and the bowl): up, across above the highest seen point near the way, down
+        below_kp = max(0.02, float(robot.held.object_at_grasp.part("container").keypoint[2]))
+        over = []
+        for target_kp, beside in targets:
+            carry_z = carry_height(robot.planner.obstacle_points, src.keypoint, target_kp, below_kp)
+            if carry_z > max(src.keypoint[2], target_kp[2]) + 0.01:
+                route = over_transport(tcp, src.keypoint, target_kp, 0.0, carry_z)
+                over.append((target_kp, beside, route))
+
+        def straight_lines(routes, joint_line: bool):
+            """The first route reached along its poses (Cartesian; else, with
+            ``joint_line``, a joint line to its end) and its tilt: (carry, tilt) or None,
+            with the reasons of the others."""
+            for target_kp, beside, transport in routes:
                 carry, why = ik_chain(robot.planner, transport, robot.q())
-                if carry is None:
+                if carry is None and joint_line:
                     carry, why2 = upright_joint_transport(
                         robot.planner, robot.q(), transport[-1], axis_in_tcp
                     )
-                    if carry is None:
-                        reasons.append(f"transport: {why}; joint line: {why2}")
-                        continue
+                    why = f"{why}; joint line: {why2}"
+                if carry is None:
+                    reasons.append(f"transport: {why}")
+                    continue
                 tilt, why = tilt_from(target_kp, beside, transport)(carry[-1])
                 if tilt is None:
                     reasons.append(f"tilt: {why}")
@@ -243,15 +298,17 @@ class Pour(ScriptedSkill):
                 return carry, tilt
             return None
 
-        # first the lines to every candidate, keeping a wider berth from the seen points
-        # (the hand carrying a mug past a bottle's unseen far side knocked it over), then
-        # with the usual one; only where all fail, the slower constrained search, to the
-        # first few candidates
-        with robot.planner.point_buffer(TRANSPORT_CLEARANCE):
-            self._plan = straight_lines()
-        if self._plan is None:
+        # first the lines to every candidate, then over the top, keeping a wider berth from
+        # the seen points (the hand carrying a mug past a bottle's unseen far side knocked
+        # it over); then both with the usual one; only where all fail, the slower
+        # constrained search, to the first few candidates
+        for clearance in (TRANSPORT_CLEARANCE, None):
             reasons.clear()
-            self._plan = straight_lines()
+            berth = robot.planner.point_buffer(clearance) if clearance else nullcontext()
+            with berth:
+                self._plan = straight_lines(candidates, True) or straight_lines(over, False)
+            if self._plan is not None:
+                break
         for target_kp, beside, transport in candidates[: p.planned_candidates]:
             if self._plan is not None:
                 break
