@@ -268,6 +268,21 @@ def test_plan_upright_never_returns_a_path_through_the_point_cloud(planner):
             assert "collides" in result.status or "RRT Failed" in result.status
 
 
+def test_points_low_beside_the_fixed_base_are_not_obstacles(planner):
+    """Drink serve, seed 1034: particles spilled around the base put the ready pose in
+    collision with panda_link0, so `home` had no goal."""
+    from acfbt.tasks.envs.base import PANDA_READY_QPOS
+
+    base = planner.base_pose[:3, 3]
+    ring = np.array(
+        [[base[0] + 0.09 * np.cos(a), base[1] + 0.09 * np.sin(a), 0.008] for a in range(6)]
+    )
+    away = np.array([[base[0] + 0.5, 0.0, 0.01], [base[0], base[1] + 0.5, 0.05]])
+    planner.set_obstacle_points(np.vstack([ring, away]))
+    np.testing.assert_allclose(planner.obstacle_points, away)
+    assert not planner.collisions(PANDA_READY_QPOS)
+
+
 def test_ik_chain_bisects_a_large_but_continuous_step(planner):
     from acfbt.skills.motion.cartesian import ik_chain
 

@@ -42,6 +42,11 @@ FINGER_OPEN = 0.04
 PANDA_REST_QPOS = np.array([0.0, np.pi / 8, 0.0, -np.pi * 5 / 8, 0.0, np.pi * 3 / 4, np.pi / 4])
 """The ``rest`` keyframe of ManiSkill's Panda (arm joints)."""
 SUCCESS = "Success"
+
+BASE_CLEAR_RADIUS = 0.15
+BASE_CLEAR_HEIGHT = 0.10
+"""Obstacle points within this radius (m) of the base's vertical axis and this height above
+its foot are dropped (the fixed ``panda_link0`` stands there; no moving link reaches it)."""
 SCREW_DAMPING = 0.02
 """Damping of the screw motion's least-squares steps (m-equivalent)."""
 
@@ -310,8 +315,16 @@ class MotionPlanner:
 
     def set_obstacle_points(self, points_world, radius: float | None = None) -> None:
         """Replace the obstacle point cloud (N, 3, world frame). Build it with
-        :func:`acfbt.skills.motion.collision.build_obstacle_cloud`. An empty cloud clears it."""
+        :func:`acfbt.skills.motion.collision.build_obstacle_cloud`. An empty cloud clears it.
+
+        Points low beside the base (within ``BASE_CLEAR_RADIUS`` of its axis and
+        ``BASE_CLEAR_HEIGHT`` of its foot) are dropped: the base cannot move out of their
+        way, and no moving link reaches there (drink serve, seed 1034: spilled particles
+        around the base put the home pose in collision with ``panda_link0``)."""
         pts = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
+        base = self.base_pose[:3, 3]
+        beside = np.linalg.norm(pts[:, :2] - base[:2], axis=1) < BASE_CLEAR_RADIUS
+        pts = pts[~(beside & (pts[:, 2] < base[2] + BASE_CLEAR_HEIGHT))]
         if radius is not None:
             self.point_radius = float(radius)
         self.obstacle_points = pts
