@@ -238,13 +238,12 @@ class Pour(ScriptedSkill):
             upright = rotation_about(lean, np.arcsin(min(1.0, np.linalg.norm(lean))))
             tcp = rotate_pose_about_point(tcp, upright, src.keypoint)
         angles = np.radians(np.linspace(0.0, p.tilt_deg, p.waypoints))
+        # the container keypoint is its geometric centre, so its mouth is about as far above
+        # it, and its bottom as far below, as it was above the table when grasped
+        half_height = max(0.02, float(robot.held.object_at_grasp.part("container").keypoint[2]))
         radius = p.radius
         if radius is None:
-            # the container keypoint is its geometric centre, so the mouth is about as far
-            # above it as it was above the table when grasped
-            grasp_kp = robot.held.object_at_grasp.part("container").keypoint
-            mouth = max(0.02, float(grasp_kp[2]))
-            radius = mouth * np.sin(np.radians(p.tilt_deg)) + p.mouth_lead
+            radius = half_height * np.sin(np.radians(p.tilt_deg)) + p.mouth_lead
         # where beside the receiver: first on the line toward the pourer, then around it
         home_dir = src.keypoint[:2] - dst.keypoint[:2]
         base = np.arctan2(home_dir[1], home_dir[0]) if np.linalg.norm(home_dir) > 1e-6 else np.pi
@@ -269,10 +268,11 @@ class Pour(ScriptedSkill):
 
         # the same targets reached over what stands in the way (a bottle between the
         # mug and the bowl): up, across above the highest seen point near the way, down
-        below_kp = max(0.02, float(robot.held.object_at_grasp.part("container").keypoint[2]))
         over = []
         for target_kp, beside in targets:
-            carry_z = carry_height(robot.planner.obstacle_points, src.keypoint, target_kp, below_kp)
+            carry_z = carry_height(
+                robot.planner.obstacle_points, src.keypoint, target_kp, half_height
+            )
             if carry_z > max(src.keypoint[2], target_kp[2]) + 0.01:
                 route = over_transport(tcp, src.keypoint, target_kp, 0.0, carry_z)
                 over.append((target_kp, beside, route))
