@@ -45,7 +45,7 @@ def lift_target(
         up = _translated(tcp, [0, 0, rise])
         for pull in np.arange(0.0, draw_in + 1e-9, step):
             candidate = _translated(up, pull * inward)
-            solutions = planner.ik(candidate, q)
+            solutions = planner.ik(candidate, q, nearest=True)
             if solutions:
                 return candidate, float(rise), float(pull), solutions[0]
     return _translated(tcp, [0, 0, height]), float(height), 0.0, None
@@ -304,7 +304,10 @@ class Place(ScriptedSkill):
             for spot in clear_spots(origin, others, robot.planner.base_pose[:3, 3]):
                 if np.linalg.norm(spot - origin[:2]) < 1e-6:
                     break  # where it was grasped is clear
-                if all(robot.planner.ik(pose, robot.q()) for pose in put_down(spot - origin[:2])):
+                if all(
+                    robot.planner.ik(pose, robot.q(), nearest=True)
+                    for pose in put_down(spot - origin[:2])
+                ):
                     target = spot
                     self._where = f"{np.linalg.norm(spot - origin[:2]) * 100:.0f} cm from where it was grasped, clear of the others' way"
                     break

@@ -282,27 +282,41 @@ def rank_candidates(
             planner.base_pose[:3, 3] if hasattr(planner, "base_pose") else PANDA_BASE_POSITION
         )
     q_arm = np.asarray(q_current, dtype=np.float64).reshape(-1)[:7]
-    ranked: list[RankedCandidate] = []
-    infeasible: list[tuple[GraspCandidate, float, list]] = []
-    feasible = 0
-    for cand in candidates:
-        side = side_weight * approach_side_cost(cand, base_position)
-        if limit is not None and feasible >= limit:
-            ranked.append(RankedCandidate(cand, False, np.inf, "not evaluated", tier=3))
-            continue
-        pre = planner.ik(cand.pre_grasp, q_current)
+
+    def reach(cand: GraspCandidate, thorough: bool):
+        """IK at the pre-grasp, then at the grasp seeded from it; quick: each the seed's
+        own branch, else one round of random restarts (thorough: and a second round)."""
+        pre = planner.ik(cand.pre_grasp, q_current, nearest=True, retry=thorough)
         if not pre and rest_seed is not None:  # an odd start configuration: seed from rest
-            pre = planner.ik(cand.pre_grasp, rest_seed)
-        grasp = planner.ik(cand.pose, pre[0] if pre else q_current)
-        if pre and grasp:
-            cost = (
-                joint_weight * (np.linalg.norm(pre[0] - q_arm) + np.linalg.norm(grasp[0] - pre[0]))
-                + side
-            )
-            ranked.append(RankedCandidate(cand, True, float(cost), "", pre[0], grasp[0], tier=0))
-            feasible += 1
-            continue
-        infeasible.append((cand, side, pre))
+            pre = planner.ik(cand.pre_grasp, rest_seed, nearest=True, retry=thorough)
+        grasp = planner.ik(cand.pose, pre[0], nearest=True, retry=thorough) if pre else []
+        return pre, grasp
+
+    ranked: list[RankedCandidate] = []
+    feasible = 0
+    pending = list(candidates)
+    # the quick pass first; the thorough one (twice the restarts) only when it finds none
+    for thorough in (False, True):
+        infeasible: list[tuple[GraspCandidate, float, list]] = []
+        for cand in pending:
+            side = side_weight * approach_side_cost(cand, base_position)
+            if limit is not None and feasible >= limit:
+                ranked.append(RankedCandidate(cand, False, np.inf, "not evaluated", tier=3))
+                continue
+            pre, grasp = reach(cand, thorough)
+            if pre and grasp:
+                cost = (
+                    joint_weight
+                    * (np.linalg.norm(pre[0] - q_arm) + np.linalg.norm(grasp[0] - pre[0]))
+                    + side
+                )
+                ranked.append(RankedCandidate(cand, True, float(cost), "", pre[0], grasp[0]))
+                feasible += 1
+                continue
+            infeasible.append((cand, side, pre))
+        if feasible:
+            break
+        pending = [cand for cand, _, _ in infeasible]
     # why the others failed (collision or reach) is only worth its IK calls when no
     # candidate is feasible: then it is the skill's failure message
     for cand, side, pre in infeasible:

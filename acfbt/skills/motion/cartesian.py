@@ -42,8 +42,11 @@ def _continuous_steps(
 ) -> tuple[list[np.ndarray] | None, str]:
     """Solutions reaching ``pose`` from ``q_from`` (at ``pose_from``) without jumps."""
     q, jump = None, np.inf
-    for seeds in (6, 30):  # a wider random restart when the nearest branch jumps
-        solutions = planner.ik(pose, q_from, check_collision=check_collision, n_seeds=seeds)
+    # the seed's own branch first; a wider random restart when it jumps
+    for seeds, nearest in ((6, True), (30, False)):
+        solutions = planner.ik(
+            pose, q_from, check_collision=check_collision, n_seeds=seeds, nearest=nearest
+        )
         if solutions:
             q = min(solutions, key=lambda s: float(np.max(np.abs(s - q_from))))
             jump = float(np.max(np.abs(q - q_from)))

@@ -431,9 +431,17 @@ class MotionPlanner:
         check_collision: bool = True,
         n_seeds: int = 20,
         threshold: float = 1e-3,
+        nearest: bool = False,
+        retry: bool = True,
     ) -> list[np.ndarray]:
         """Joint solutions (7-vectors) reaching ``target_pose_world`` with the TCP, within
-        the joint limits and (by default) collision-free, closest to ``q_seed`` first."""
+        the joint limits and (by default) collision-free, closest to ``q_seed`` first.
+
+        ``nearest``: when CLIK from ``q_seed`` itself converges, its solution alone (the
+        seed's own branch, without the ``n_seeds`` random restarts: one CLIK run instead of
+        twenty); the restarts only when it does not. For callers that want one solution
+        near the seed: ranking grasps, chaining Cartesian waypoints, lifting.
+        ``retry``: when the restarts find nothing, a second round of twice as many."""
         goal = to_pose7(self.world_to_base(target_pose_world))
         seed = self._full_qpos(q_seed)
         if check_collision:
@@ -443,8 +451,12 @@ class MotionPlanner:
             self.world.set_use_attach(False)
         # mplib's IK: CLIK from the seed then random restarts, wraps revolute joints,
         # rejects joint-limit violations and collisions (collide_full: self + world).
-        status, sols = self.mp.IK(goal, seed.copy(), n_init_qpos=n_seeds, threshold=threshold)
-        if not sols:  # random restarts: one more, larger round before giving up
+        sols = []
+        if nearest:
+            status, sols = self.mp.IK(goal, seed.copy(), n_init_qpos=1, threshold=threshold)
+        if not sols:
+            status, sols = self.mp.IK(goal, seed.copy(), n_init_qpos=n_seeds, threshold=threshold)
+        if not sols and retry:  # random restarts: one more, larger round before giving up
             status, sols = self.mp.IK(
                 goal, seed.copy(), n_init_qpos=2 * n_seeds, threshold=threshold
             )
