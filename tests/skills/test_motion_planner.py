@@ -96,6 +96,21 @@ def test_ik_solutions_are_valid(planner):
     assert planner.ik(down_pose(2.0, 0, 0.2), PANDA_REST_QPOS) == []  # out of reach
 
 
+def test_nearest_ik_is_the_seeds_own_branch_and_falls_back_to_the_restarts(planner):
+    seed = planner.ik(down_pose(0.1, 0.1, 0.15), PANDA_REST_QPOS)[0]
+    near = down_pose(0.12, 0.1, 0.15)  # 2 cm from the seed's pose
+    sols = planner.ik(near, seed, nearest=True)
+    assert len(sols) == 1
+    dp, dr = pose_error(planner.fk(sols[0]), near)
+    assert dp < 1e-3 and dr < 1e-2
+    assert np.abs(sols[0] - seed).max() < 0.3  # the seed's branch, not a random restart's
+    assert len(planner.ik(near, seed)) > 1  # without it: every branch the restarts find
+    # a seed whose CLIK does not converge (past the base) still gets the restarts' answer
+    far_seed = np.array([2.8, 1.7, 2.8, -0.1, 2.8, 3.7, 2.8])
+    assert planner.ik(near, far_seed, nearest=True)
+    assert planner.ik(down_pose(2.0, 0, 0.2), seed, nearest=True) == []
+
+
 def test_obstacle_points_block_a_straight_move_and_rrt_goes_around(planner):
     start_q = planner.ik(down_pose(0.0, -0.2, 0.15), PANDA_REST_QPOS)[0]
     target = down_pose(0.0, 0.2, 0.15)
