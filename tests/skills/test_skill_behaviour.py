@@ -321,3 +321,52 @@ def test_a_released_object_is_back_in_the_collision_world(pool):
     release = make("release", episode, ports)
     assert run(release, episode) == Status.SUCCESS, release.feedback_message
     assert points_on_the_bottle() > 20
+
+
+# --- pouring from higher when a neighbour blocks the pouring poses ------------------------------
+def blocked_pour(pool, **params):
+    """Pour seed 0 with the pourer grasped and lifted, and a seen ring of points around the
+    receiver at the height the pourer would sit at with H = 0.15 (as a bottle standing
+    between the robot and the bowl blocked the wrist in drink serve, seed 1015)."""
+    episode = pool.get(TaskSpec("ACF-Pour-v1"), ORACLE, 0)
+    robot = episode.context.robot
+    ports = perceive(episode, "bowl")
+    ports.values["receiver"] = ports.values["obj"]
+    select = make("select", episode, ports, category="mug", **{"as": "obj"})
+    if run(select, episode) != Status.SUCCESS:
+        select = make("select", episode, ports, category="bottle", **{"as": "obj"})
+        assert run(select, episode) == Status.SUCCESS
+    assert run(make("grasp", episode, ports, object="{obj}"), episode) == Status.SUCCESS
+    assert run(make("lift", episode, ports, height=0.15), episode) == Status.SUCCESS
+    receiver = episode.context.world.get(ports.values["receiver"]).part("container").keypoint
+    # the pourer's bottom is its keypoint's height at the grasp below its keypoint: the
+    # ring meets it at H = 0.15 and stands 3 cm under it at H = 0.19
+    bottom = float(robot.held.object_at_grasp.part("container").keypoint[2])
+    angles = np.linspace(0, 2 * np.pi, 72, endpoint=False)
+    radii = np.linspace(0.02, 0.12, 6)
+    ring = np.array(
+        [
+            receiver + [r * np.cos(a), r * np.sin(a), 0.16 - bottom + dz]
+            for a in angles
+            for r in radii
+            for dz in (-0.01, 0.0, 0.01)
+        ]
+    )
+    robot.camera_points.append(ring)
+    robot.set_obstacles()
+    pour = make("pour", episode, ports, into="{receiver}", **params)
+    return episode, robot, receiver, run(pour, episode), pour
+
+
+def test_pour_goes_higher_when_no_pouring_pose_at_h_is_reachable(pool):
+    episode, robot, receiver, status, pour = blocked_pour(pool, fallback_heights=[])
+    assert status == Status.FAILURE
+    assert "no reachable pouring pose" in pour.feedback_message
+    episode, robot, receiver, status, pour = blocked_pour(pool)
+    assert status == Status.SUCCESS, pour.feedback_message
+    assert pour.feedback_message.endswith("from H = 0.19 m"), pour.feedback_message
+    held = robot.held_acfs_world().part("container").keypoint
+    assert abs(held[2] - receiver[2] - 0.19) < 0.02, held[2] - receiver[2]
+    assert run(make("wait", episode, DictPorts(), seconds=1.0), episode) == Status.SUCCESS
+    success, reason = episode.evaluate()
+    assert success, reason

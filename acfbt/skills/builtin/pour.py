@@ -9,6 +9,7 @@ toward the receiver; hold; return upright.
 from __future__ import annotations
 
 from contextlib import nullcontext
+from typing import Annotated
 
 import numpy as np
 from pydantic import Field
@@ -60,10 +61,21 @@ class PourParams(SkillParams):
     tilt_speed: float = Field(
         default=0.12, gt=0.0, le=1.0, description="speed scale of the tilting motion"
     )
+    return_speed: float = Field(
+        default=0.3,
+        gt=0.0,
+        le=1.0,
+        description="speed scale of the return upright (the pourer is empty by then)",
+    )
     transport_speed: float = Field(
         default=0.5, gt=0.0, le=1.0, description="speed scale of the upright transport"
     )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
+    fallback_heights: list[Annotated[float, Field(gt=0.0, le=0.4)]] = Field(
+        default=[0.19, 0.22],
+        description="higher H tried in turn when no pouring pose at `height` is reachable "
+        "(the wrist then clears a neighbour standing between the robot and the receiver)",
+    )
     planned_candidates: int = Field(
         default=10,
         ge=0,
@@ -250,32 +262,35 @@ class Pour(ScriptedSkill):
         axis_in_tcp = np.linalg.inv(robot.tcp_pose())[:3, :3] @ src.axis  # for the fallback
         self._plan = None
         reasons = []
-        candidates = []  # (target keypoint, direction beside the receiver, transport poses)
-        targets = []  # (target keypoint, direction beside the receiver)
-        for side in (0, 1, -1, 2, -2, 3, -3, 4):
-            phi = base + side * np.pi / 4
-            beside = np.array([np.cos(phi), np.sin(phi), 0.0])
-            targets.append((dst.keypoint + p.height * UP + radius * beside, beside))
-        for target_kp, beside in targets:
-            for yaw in (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2):
-                candidates.append(
-                    (target_kp, beside, upright_transport(tcp, src.keypoint, target_kp, yaw))
+
+        def routes_at(height: float):
+            """Transports to the pouring poses ``height`` above the receiver keypoint:
+            straight lines (target keypoint, direction beside the receiver, poses), and the
+            same targets reached over what stands in the way (a bottle between the mug and
+            the bowl): up, across above the highest seen point near the way, down."""
+            targets = []
+            for side in (0, 1, -1, 2, -2, 3, -3, 4):
+                phi = base + side * np.pi / 4
+                beside = np.array([np.cos(phi), np.sin(phi), 0.0])
+                targets.append((dst.keypoint + height * UP + radius * beside, beside))
+            lines = [
+                (target_kp, beside, upright_transport(tcp, src.keypoint, target_kp, yaw))
+                for target_kp, beside in targets
+                for yaw in (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2)
+            ]
+            over = []
+            for target_kp, beside in targets:
+                carry_z = carry_height(
+                    robot.planner.obstacle_points, src.keypoint, target_kp, half_height
                 )
+                if carry_z > max(src.keypoint[2], target_kp[2]) + 0.01:
+                    route = over_transport(tcp, src.keypoint, target_kp, 0.0, carry_z)
+                    over.append((target_kp, beside, route))
+            return lines, over
 
         def tilt_from(target_kp, beside, transport):
             poses = self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:]
             return lambda q: ik_chain(robot.planner, poses, q)
-
-        # the same targets reached over what stands in the way (a bottle between the
-        # mug and the bowl): up, across above the highest seen point near the way, down
-        over = []
-        for target_kp, beside in targets:
-            carry_z = carry_height(
-                robot.planner.obstacle_points, src.keypoint, target_kp, half_height
-            )
-            if carry_z > max(src.keypoint[2], target_kp[2]) + 0.01:
-                route = over_transport(tcp, src.keypoint, target_kp, 0.0, carry_z)
-                over.append((target_kp, beside, route))
 
         def straight_lines(routes, joint_line: bool):
             """The first route reached along its poses (Cartesian; else, with
@@ -298,31 +313,42 @@ class Pour(ScriptedSkill):
                 return carry, tilt
             return None
 
-        # first the lines to every candidate, then over the top, keeping a wider berth from
-        # the seen points (the hand carrying a mug past a bottle's unseen far side knocked
-        # it over); then both with the usual one; only where all fail, the slower
-        # constrained search, to the first few candidates
-        for clearance in (TRANSPORT_CLEARANCE, None):
-            reasons.clear()
-            berth = robot.planner.point_buffer(clearance) if clearance else nullcontext()
-            with berth:
-                self._plan = straight_lines(candidates, True) or straight_lines(over, False)
-            if self._plan is not None:
-                break
-        for target_kp, beside, transport in candidates[: p.planned_candidates]:
-            if self._plan is not None:
-                break
-            plan, why = upright_planned_transport(
-                robot.planner,
-                robot.q(),
-                transport[-1],
-                axis_in_tcp,
-                tilt_from(target_kp, beside, transport),
-            )
-            if plan is None:
+        def constrained(routes):
+            """The first route's end reached by the constrained (upright) RRT, and its
+            tilt: (carry, tilt) or None, with the reasons of the others."""
+            for target_kp, beside, transport in routes:
+                plan, why = upright_planned_transport(
+                    robot.planner,
+                    robot.q(),
+                    transport[-1],
+                    axis_in_tcp,
+                    tilt_from(target_kp, beside, transport),
+                )
+                if plan is not None:
+                    return plan
                 reasons.append(f"planned transport: {why}")
-            else:
-                self._plan = plan
+            return None
+
+        # at H: first the lines to every candidate, then over the top, keeping a wider
+        # berth from the seen points (the hand carrying a mug past a bottle's unseen far
+        # side knocked it over); then both with the usual one; where all fail, the slower
+        # constrained search to the first few candidates; and only then the same lines at
+        # each higher H (the wrist then passes above a neighbour standing between the
+        # robot and the receiver)
+        for height in (p.height, *p.fallback_heights):
+            lines, over = routes_at(height)
+            for clearance in (TRANSPORT_CLEARANCE, None):
+                reasons.clear()
+                berth = robot.planner.point_buffer(clearance) if clearance else nullcontext()
+                with berth:
+                    self._plan = straight_lines(lines, True) or straight_lines(over, False)
+                if self._plan is not None:
+                    break
+            if self._plan is None and height == p.height:
+                self._plan = constrained(lines[: p.planned_candidates])
+            if self._plan is not None:
+                self._height = height
+                break
         if self._plan is None:
             raise SkillFailure(
                 f"no reachable pouring pose beside the receiver ({summarise_reasons(reasons)})"
@@ -344,9 +370,9 @@ class Pour(ScriptedSkill):
                 ),
             ),
             Phase(
-                "return upright", lambda: timed(np.vstack([robot.q(), tilt[::-1]]), p.tilt_speed)
+                "return upright", lambda: timed(np.vstack([robot.q(), tilt[::-1]]), p.return_speed)
             ),
         ]
 
     def done_message(self) -> str:
-        return f"poured into {self._receiver}"
+        return f"poured into {self._receiver} from H = {self._height:.2f} m"
