@@ -21,6 +21,7 @@ from acfbt.skills.motion.planner import MotionPlanner, PlanResult
 from acfbt.skills.motion.seeding import seed_planning
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
 from acfbt.skills.motion.timing import time_parameterize
+from acfbt.skills.motion.upright import upright_joint_line
 
 GRASP_MIN_FINGER = 0.0025
 """A closed gripper whose fingers stay wider apart than this (m per finger) holds something."""
@@ -178,6 +179,24 @@ class RobotSession:
             return self.planner.plan_to_qpos(q_goal, self.qpos(), fingers=self._fingers())
 
         return self._record(label, self._unstuck(plan))
+
+    def upright_path(
+        self, q_goal: np.ndarray, axis_in_tcp: np.ndarray, max_lean_deg: float = 15.0
+    ) -> tuple[np.ndarray | None, str]:
+        """A joint path from here to ``q_goal`` along which the held container's axis
+        (``axis_in_tcp``, TCP frame) stays within ``max_lean_deg`` of upright: the joint
+        line, else RRTConnect on the manifold where it leans at most 5 deg. (None, why)
+        where neither is found."""
+        fingers = self._fingers()
+        path, why = upright_joint_line(
+            self.planner, self.q(), q_goal, axis_in_tcp, max_lean_deg=max_lean_deg, fingers=fingers
+        )
+        if path is not None:
+            return path, "ok"
+        planned = self.planner.plan_upright(q_goal, self.q(), axis_in_tcp, fingers=fingers)
+        if planned.success:
+            return planned.path, "ok"
+        return None, f"joint line: {why}; upright RRT: {planned.status}"
 
     def _fingers(self) -> float:
         return 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)

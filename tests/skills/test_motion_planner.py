@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.skills.builtin.arm import lift_target
+from acfbt.skills.builtin.arm import LIFT_MAX_TRAVEL, lift_target
 from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
 from acfbt.skills.motion.cartesian import rotation_about
 from acfbt.skills.motion.collision import build_obstacle_cloud
@@ -345,6 +345,25 @@ def test_lift_goes_as_high_as_the_wrist_allows_when_no_draw_in_reaches_the_heigh
     assert 0.08 <= rise < 0.15 and q_lift is not None
     assert pose_error(planner.fk(q_lift), pose)[0] < POS_TOL
     assert pose[2, 3] == pytest.approx(grasp[2, 3] + rise)
+
+
+def test_lift_passes_over_an_ik_solution_on_another_branch():
+    """Drink serve, seed 1002: the only IK 0.15 m up turned the wrist 5.8 rad, and the RRT
+    there swung the full bottle over. A lift's goal stays within LIFT_MAX_TRAVEL."""
+
+    class Planner:  # IK on another branch above 0.10 m, near the start below
+        base_pose = np.eye(4)
+
+        def ik(self, pose, q, nearest=False):
+            far = pose[2, 3] > 0.5 + 0.10 + 1e-9
+            return [np.asarray(q)[:7] + (5.8 if far else 0.2)]
+
+    tcp = np.eye(4)
+    tcp[:3, 3] = [0.5, 0.0, 0.5]
+    q = np.zeros(9)
+    pose, rise, drawn, q_goal = lift_target(Planner(), tcp, q, 0.15, 0.0, min_height=0.08)
+    assert rise == pytest.approx(0.09) and drawn == 0.0
+    assert np.abs(q_goal - q[:7]).max() <= LIFT_MAX_TRAVEL
 
 
 def test_plans_after_a_constrained_plan_are_unconstrained(planner):

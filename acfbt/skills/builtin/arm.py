@@ -20,6 +20,11 @@ def _translated(pose: np.ndarray, delta) -> np.ndarray:
     return out
 
 
+LIFT_MAX_TRAVEL = 1.0
+"""Most a joint may turn (rad) on the way to a lift's goal: further is another IK branch,
+and an arm swinging between branches with a full bottle spills it (drink serve 1002)."""
+
+
 def lift_target(
     planner,
     tcp: np.ndarray,
@@ -28,14 +33,18 @@ def lift_target(
     draw_in: float,
     min_height: float | None = None,
     step: float = 0.04,
+    max_travel: float = LIFT_MAX_TRAVEL,
 ) -> tuple[np.ndarray, float, float, np.ndarray | None]:
     """Where to lift to: the TCP pose ``height`` straight above ``tcp``, or, where IK
     cannot reach it, drawn toward the robot base in ``step``s up to ``draw_in`` m, or, where
     no such pose is reachable either (the wrist at a joint limit, not the arm at full
     stretch), as high as reachable down to ``min_height``, in 2 cm steps:
     (pose, height reached, metres drawn in, its IK solution). ``q`` may carry the finger
-    joints (a closed hand collides differently). The straight-up pose and no solution come
-    back when none is reachable (the planner then says why)."""
+    joints (a closed hand collides differently). A solution more than ``max_travel`` rad
+    from ``q`` in any joint is another IK branch, not a lift, and does not count. The
+    straight-up pose and no solution come back when none is reachable (the planner then
+    says why)."""
+    q_arm = np.asarray(q, dtype=np.float64).reshape(-1)[:7]
     inward = planner.base_pose[:3, 3] - tcp[:3, 3]
     inward[2] = 0.0
     inward /= max(float(np.linalg.norm(inward)), 1e-9)
@@ -46,7 +55,7 @@ def lift_target(
         for pull in np.arange(0.0, draw_in + 1e-9, step):
             candidate = _translated(up, pull * inward)
             solutions = planner.ik(candidate, q, nearest=True)
-            if solutions:
+            if solutions and np.max(np.abs(solutions[0] - q_arm)) <= max_travel:
                 return candidate, float(rise), float(pull), solutions[0]
     return _translated(tcp, [0, 0, height]), float(height), 0.0, None
 
@@ -85,9 +94,20 @@ class Lift(ScriptedSkill):
             pose, self._height, self._drawn_in, q_goal = lift_target(
                 robot.planner, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
             )
-            result = robot.plan_pose(pose, "lift", straight=True, fallback=q_goal is None)
+            held = robot.held_acfs_world()
+            container = held is not None and held.has("container")
+            # no free RRT with a held container: it may swing it over (drink serve 1002)
+            fallback = q_goal is None and not container
+            result = robot.plan_pose(pose, "lift", straight=True, fallback=fallback)
             if not result.success and q_goal is not None:
-                # near a joint limit a fresh IK may miss the solution just found: go to it
+                # near a joint limit a fresh IK may miss the solution just found: go to
+                # it, a held container upright
+                if container:
+                    axis_in_tcp = robot.tcp_pose()[:3, :3].T @ held.part("container").axis
+                    path, why = robot.upright_path(q_goal, axis_in_tcp)
+                    if path is None:
+                        raise SkillFailure(f"planner found no upright path to lift: {why}")
+                    return robot.stream_path(path, robot.planner.speed_scale)
                 result = robot.plan_qpos(q_goal, "lift")
             if not result.success:
                 raise SkillFailure(f"planner found no path to lift: {result.status}")

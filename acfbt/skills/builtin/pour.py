@@ -16,6 +16,7 @@ from pydantic import Field
 
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
+from acfbt.skills.motion.upright import upright_joint_line
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (
     HoldStream,
@@ -165,19 +166,11 @@ def upright_joint_transport(
     solutions = planner.ik(goal_pose, q_start, n_seeds=30)
     if not solutions:
         return None, "no collision-free IK at the pre-pour pose"
-    why = "no candidate"
     for q_goal in solutions[:4]:
-        n = max(2, int(np.ceil(np.max(np.abs(q_goal - q_start)) / step_rad)))
-        path = q_start + np.linspace(0.0, 1.0, n + 1)[:, None] * (q_goal - q_start)
-        for q in path[1:]:
-            lean = np.degrees(np.arccos(np.clip((planner.fk(q)[:3, :3] @ axis_in_tcp)[2], -1, 1)))
-            if lean > max_lean_deg:
-                why = f"the joint line leans the pourer {lean:.0f} deg"
-                break
-            if planner.collisions(q):
-                why = "the joint line collides"
-                break
-        else:
+        path, why = upright_joint_line(
+            planner, q_start, q_goal, axis_in_tcp, max_lean_deg=max_lean_deg, step_rad=step_rad
+        )
+        if path is not None:
             return path, "ok"
     return None, why
 

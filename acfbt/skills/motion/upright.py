@@ -1,0 +1,38 @@
+"""Keeping a held container upright in joint space: how far it leans at a configuration,
+and a joint-space straight line checked for that lean and for collisions (the fallback
+where a Cartesian line meets a joint limit or an IK branch jump: a joint line has none)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def lean_deg(planner, q: np.ndarray, axis_in_tcp: np.ndarray) -> float:
+    """Angle (deg) from world up of the held container's axis (``axis_in_tcp``, in the TCP
+    frame) with the arm at ``q``."""
+    up = (planner.fk(q)[:3, :3] @ axis_in_tcp)[2]
+    return float(np.degrees(np.arccos(np.clip(up, -1.0, 1.0))))
+
+
+def upright_joint_line(
+    planner,
+    q_start: np.ndarray,
+    q_goal: np.ndarray,
+    axis_in_tcp: np.ndarray,
+    *,
+    max_lean_deg: float = 15.0,
+    step_rad: float = 0.05,
+    fingers: float | None = None,
+) -> tuple[np.ndarray | None, str]:
+    """The joint-space straight line from ``q_start`` to ``q_goal`` (a row every
+    ``step_rad`` at most) along which the container leans at most ``max_lean_deg`` and the
+    arm stays collision-free, or (None, why not)."""
+    n = max(2, int(np.ceil(np.max(np.abs(q_goal - q_start)) / step_rad)))
+    path = q_start + np.linspace(0.0, 1.0, n + 1)[:, None] * (q_goal - q_start)
+    for q in path[1:]:
+        lean = lean_deg(planner, q, axis_in_tcp)
+        if lean > max_lean_deg:
+            return None, f"the joint line leans the container {lean:.0f} deg"
+        if planner.collisions(q, fingers):
+            return None, "the joint line collides"
+    return path, "ok"
