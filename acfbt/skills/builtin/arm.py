@@ -96,21 +96,23 @@ class Lift(ScriptedSkill):
             )
             held = robot.held_acfs_world()
             container = held is not None and held.has("container")
-            # no free RRT with a held container: it may swing it over (drink serve 1002)
+            # no free RRT to a fresh IK goal with a held container: it may swing it over
             fallback = q_goal is None and not container
             result = robot.plan_pose(pose, "lift", straight=True, fallback=fallback)
+            why = ""
             if not result.success and q_goal is not None:
                 # near a joint limit a fresh IK may miss the solution just found: go to
-                # it, a held container upright
+                # it, a held container upright where it can (the free RRT last: from a
+                # start beside the points only it found a way out, acfnet 1017, 1024)
                 if container:
                     axis_in_tcp = robot.tcp_pose()[:3, :3].T @ held.part("container").axis
                     path, why = robot.upright_path(q_goal, axis_in_tcp)
-                    if path is None:
-                        raise SkillFailure(f"planner found no upright path to lift: {why}")
-                    return robot.stream_path(path, robot.planner.speed_scale)
+                    if path is not None:
+                        return robot.stream_path(path, robot.planner.speed_scale)
+                    why = f"upright: {why}; "
                 result = robot.plan_qpos(q_goal, "lift")
             if not result.success:
-                raise SkillFailure(f"planner found no path to lift: {result.status}")
+                raise SkillFailure(f"planner found no path to lift: {why}{result.status}")
             return robot.stream(result)
 
         def still_holding():
