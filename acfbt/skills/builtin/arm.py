@@ -94,7 +94,7 @@ class Lift(ScriptedSkill):
             pose, self._height, self._drawn_in, q_goal = lift_target(
                 robot.planner, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
             )
-            held = robot.held_acfs_world()
+            held = robot.held.acfs_in_tcp if robot.held is not None else None
             container = held is not None and held.has("container")
             # no free RRT to a fresh IK goal with a held container: it may swing it over
             fallback = q_goal is None and not container
@@ -105,8 +105,7 @@ class Lift(ScriptedSkill):
                 # it, a held container upright where it can (the free RRT last: from a
                 # start beside the points only it found a way out, acfnet 1017, 1024)
                 if container:
-                    axis_in_tcp = robot.tcp_pose()[:3, :3].T @ held.part("container").axis
-                    path, why = robot.upright_path(q_goal, axis_in_tcp)
+                    path, why = robot.upright_path(q_goal, held.part("container").axis)
                     if path is not None:
                         return robot.stream_path(path, robot.planner.speed_scale)
                     why = f"upright: {why}; "

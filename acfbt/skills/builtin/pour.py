@@ -252,7 +252,7 @@ class Pour(ScriptedSkill):
         # where beside the receiver: first on the line toward the pourer, then around it
         home_dir = src.keypoint[:2] - dst.keypoint[:2]
         base = np.arctan2(home_dir[1], home_dir[0]) if np.linalg.norm(home_dir) > 1e-6 else np.pi
-        axis_in_tcp = np.linalg.inv(robot.tcp_pose())[:3, :3] @ src.axis  # for the fallback
+        axis_in_tcp = robot.held.acfs_in_tcp.part("container").axis  # for the fallbacks
         self._plan = None
         reasons = []
 
