@@ -14,6 +14,7 @@ import numpy as np
 from acfbt.perception.acf import ObjectACFs
 from acfbt.skills.motion.collision import (
     build_obstacle_cloud,
+    remove_box_points,
     remove_held_object_points,
     remove_near,
 )
@@ -32,6 +33,15 @@ in which those points are cleared when the arm starts a plan in collision with t
 
 GRIPPER_CLEAR_RADIUS = 0.06
 """Camera points this close to the TCP at grasp time belong to the grasped part."""
+
+DEBRIS_HEIGHT = 0.02
+"""Camera points lower than this (m above the table) under a held object's footprint where
+it is put down are spilled particles (9 mm across) or crumbs it will stand on, not obstacles
+(drink serve, oracle seeds 1009 and 1036: a bottle's put-down found no IK, every solution
+put its box into particles spilled beside the spot)."""
+
+DEBRIS_FOOTPRINT_MARGIN = 0.02
+"""Metres around the held box's footprint (the fingers beside it) cleared of debris."""
 
 HELD_FILTER_MARGIN = 0.015
 """Camera points this close to the held object's box are taken as the object itself."""
@@ -306,6 +316,32 @@ class RobotSession:
                 )
                 for p in self.camera_points
             ]
+
+    def clear_debris_under(self, tcp_pose: np.ndarray) -> int:
+        """Drop the camera points lower than ``DEBRIS_HEIGHT`` above the table under the
+        held object's footprint with the TCP at ``tcp_pose`` (where it is about to be put
+        down), and rebuild the obstacles. Returns how many points were dropped."""
+        table_z = self.planner.table_top_z
+        if self.held is None or table_z is None or not self.camera_points:
+            return 0
+        box_in_tcp, half = self._held_box_in_tcp()
+        box = np.asarray(tcp_pose, dtype=np.float64) @ box_in_tcp
+        x = box[:3, 0] - np.dot(box[:3, 0], [0.0, 0.0, 1.0]) * np.array([0.0, 0.0, 1.0])
+        x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-6 else np.array([1.0, 0.0, 0.0])
+        slab = np.eye(4)  # the footprint, upright, from under the table to DEBRIS_HEIGHT
+        slab[:3, :3] = np.stack([x, np.cross([0.0, 0.0, 1.0], x), [0.0, 0.0, 1.0]], axis=1)
+        slab[:3, 3] = [box[0, 3], box[1, 3], table_z + (DEBRIS_HEIGHT - 0.05) / 2]
+        slab_half = [
+            half[0] + DEBRIS_FOOTPRINT_MARGIN,
+            half[1] + DEBRIS_FOOTPRINT_MARGIN,
+            (DEBRIS_HEIGHT + 0.05) / 2,
+        ]
+        before = sum(len(p) for p in self.camera_points)
+        self.camera_points = [
+            remove_box_points(p, slab, slab_half, margin=0.0) for p in self.camera_points
+        ]
+        self.set_obstacles(exclude=self._last_exclude)
+        return before - sum(len(p) for p in self.camera_points)
 
     def object_exclusion(self, obj: ObjectACFs) -> list[tuple[np.ndarray, float]]:
         """Spheres covering an object (from its ACFs and its category's size prior), to take

@@ -370,3 +370,74 @@ def test_pour_goes_higher_when_no_pouring_pose_at_h_is_reachable(pool):
     assert run(make("wait", episode, DictPorts(), seconds=1.0), episode) == Status.SUCCESS
     success, reason = episode.evaluate()
     assert success, reason
+
+
+# --- putting down among spilled particles -------------------------------------------------------
+def spilled_around(centre: np.ndarray, table_z: float) -> np.ndarray:
+    """Camera points as particles spilled on the table around ``centre``: a disc 30 cm
+    across, one point per centimetre, 11 mm up (the tops of 9 mm particles, some resting
+    on others; in seed 1009 the highest under the bottle's footprint was 10.3 mm up)."""
+    grid = np.arange(-0.15, 0.1501, 0.01)
+    return np.array(
+        [
+            [centre[0] + dx, centre[1] + dy, table_z + 0.011]
+            for dx in grid
+            for dy in grid
+            if dx * dx + dy * dy <= 0.15**2
+        ]
+    )
+
+
+def test_place_puts_a_bottle_down_among_spilled_particles(pool, monkeypatch):
+    """Drink serve, oracle seeds 1009 and 1036: after the pours, every IK solution for the
+    bottle's put-down pose put its box into particles spilled beside its spot; the place
+    failed. Particles under the held object's footprint are debris it stands on."""
+    import acfbt.skills.robot as robot_module
+
+    debris = robot_module.DEBRIS_HEIGHT
+
+    def place_among_particles(debris_height: float):
+        monkeypatch.setattr(robot_module, "DEBRIS_HEIGHT", debris_height)
+        episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
+        robot = episode.context.robot
+        ports = perceive(episode, "bottle")
+        assert run(make("grasp", episode, ports, object="{obj}"), episode) == Status.SUCCESS
+        assert run(make("lift", episode, ports, height=0.1), episode) == Status.SUCCESS
+        spot = robot.held.object_at_grasp.part("container").keypoint
+        particles = spilled_around(spot, robot.planner.table_top_z)
+        see = type(robot).refresh_cloud
+
+        def see_the_particles() -> None:  # the cameras see them on every fresh picture
+            see(robot)
+            robot.camera_points.append(particles)
+
+        monkeypatch.setattr(robot, "refresh_cloud", see_the_particles)
+        place = make("place", episode, ports)
+        return episode, spot, run(place, episode), place
+
+    _, _, status, place = place_among_particles(0.0)
+    assert status == Status.FAILURE
+    assert "IK failed" in place.feedback_message, place.feedback_message
+    episode, spot, status, place = place_among_particles(debris)
+    assert status == Status.SUCCESS, place.feedback_message
+    assert run(make("release", episode, DictPorts()), episode) == Status.SUCCESS
+    bottle = episode.u.object_pose(episode.u.object("target").name)
+    assert np.linalg.norm(bottle[:2, 3] - spot[:2]) < 0.03  # down where it was grasped
+    assert bottle[2, 2] > np.cos(np.radians(10))  # standing upright
+
+
+def test_clearing_debris_keeps_what_is_tall_or_beside_the_footprint(pool):
+    episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
+    robot = episode.context.robot
+    ports = perceive(episode, "bottle")
+    assert run(make("grasp", episode, ports, object="{obj}"), episode) == Status.SUCCESS
+    tcp = robot.tcp_pose()
+    under = robot.held_acfs_world().part("container").keypoint.copy()
+    z0 = robot.planner.table_top_z
+    low_under = [under[0], under[1], z0 + 0.009]
+    tall_under = [under[0], under[1], z0 + 0.03]
+    low_beside = [under[0] + 0.15, under[1], z0 + 0.009]
+    robot.camera_points = [np.array([low_under, tall_under, low_beside])]
+    assert robot.clear_debris_under(tcp) == 1
+    left = np.concatenate(robot.camera_points)
+    np.testing.assert_allclose(left, [tall_under, low_beside])

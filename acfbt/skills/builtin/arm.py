@@ -272,6 +272,11 @@ class Release(ScriptedSkill):
         )
 
 
+NEARBY_RADII = (0.04, 0.08)
+"""Rings (m) around where a held object was grasped on which a plain ``place`` may put it
+down when that very spot has no IK."""
+
+
 class PlaceParams(SkillParams):
     at: list[float] | None = Field(
         default=None,
@@ -314,27 +319,36 @@ class Place(ScriptedSkill):
             return down, _translated(down, [0, 0, 0.08])
 
         origin = anchor(robot.held.object_at_grasp)
-        target = self.params.at
-        self._where = "where it was grasped" if target is None else f"at {target}"
-        if target is None and self.params.keep_clear:
+        base = robot.planner.base_pose[:3, 3]
+        if self.params.at is not None:
+            spots = [np.asarray(self.params.at, dtype=np.float64)]
+        elif self.params.keep_clear:
             others = [
                 anchor(o)
                 for o in self.context.world.objects()
                 if o.object_id != robot.held.object_id
             ]
-            for spot in clear_spots(origin, others, robot.planner.base_pose[:3, 3]):
-                if np.linalg.norm(spot - origin[:2]) < 1e-6:
-                    break  # where it was grasped is clear
-                if all(
-                    robot.planner.ik(pose, robot.q(), nearest=True)
-                    for pose in put_down(spot - origin[:2])
-                ):
-                    target = spot
-                    self._where = f"{np.linalg.norm(spot - origin[:2]) * 100:.0f} cm from where it was grasped, clear of the others' way"
-                    break
-        down, above = put_down(np.zeros(2) if target is None else np.asarray(target) - origin[:2])
+            spots = clear_spots(origin, others, base)
+        else:  # where it was grasped, else a few centimetres beside it
+            spots = [origin[:2], *clear_spots(origin, [], base, radii=NEARBY_RADII)]
+        fallback = spots[0] if self.params.at is not None else origin[:2]
+        chosen: dict[str, np.ndarray] = {}
 
-        to_above = planned(robot, above, "above place")
+        def choose_spot() -> np.ndarray:
+            """The first spot whose put-down and the pose above it have IK, with the debris
+            under the held object there cleared; else ``fallback`` (the planner says why)."""
+            for spot in spots:
+                down, above = put_down(spot - origin[:2])
+                robot.clear_debris_under(down)
+                if all(robot.planner.ik(pose, robot.q(), nearest=True) for pose in (down, above)):
+                    break
+            else:
+                spot = fallback
+                down, above = put_down(spot - origin[:2])
+                robot.clear_debris_under(down)
+            chosen["down"], chosen["above"] = down, above
+            self._where = self._describe(spot, origin)
+            return above
 
         def carry():
             # fresh pictures: a start in collision (the spoon's box reaching into the bowl)
@@ -343,12 +357,13 @@ class Place(ScriptedSkill):
             before = robot.camera_points
             robot.refresh_cloud()
             robot.set_obstacles()
+            above = choose_spot()
             try:
-                return to_above()
+                return planned(robot, above, "above place")()
             except SkillFailure:
                 robot.camera_points = before
-                robot.set_obstacles()
-                return to_above()
+                robot.clear_debris_under(chosen["down"])
+                return planned(robot, above, "above place")()
 
         def lift_clear():
             # best effort: where no straight lift is free, the carry plans from here
@@ -361,8 +376,19 @@ class Place(ScriptedSkill):
         phases = [Phase("lift clear", lift_clear)] if self.params.lift > 0 else []
         return phases + [
             Phase("carry above the place", carry),
-            Phase("lower to the table", planned(robot, down, "place", straight=True)),
+            Phase(
+                "lower to the table", planned(robot, lambda: chosen["down"], "place", straight=True)
+            ),
         ]
+
+    def _describe(self, spot: np.ndarray, origin: np.ndarray) -> str:
+        if self.params.at is not None:
+            return f"at {self.params.at}"
+        off = float(np.linalg.norm(spot - origin[:2]))
+        if off < 1e-6:
+            return "where it was grasped"
+        clear = ", clear of the others' way" if self.params.keep_clear else ""
+        return f"{off * 100:.0f} cm from where it was grasped{clear}"
 
     def done_message(self) -> str:
         return f"placed {self._where}"
