@@ -13,7 +13,7 @@ from acfbt.errors import UserError
 from acfbt.perception.acf import ObjectACFs, camera_to_world
 from acfbt.perception.dense import seed_grid
 from acfbt.perception.estimators import register_estimator
-from acfbt.perception.fusion import fuse_objects
+from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
 from acfbt.perception.inference import (
     ROBOT_MIN_CONFIDENCE,
     DecodeConfig,
@@ -101,5 +101,6 @@ class ACFNetEstimator:
                 for o in fused
                 if min(a.keypoint[2] for a in o.parts.values()) >= self.min_keypoint_z
             ]
+        fused = suppress_interpenetrating(fused)
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused

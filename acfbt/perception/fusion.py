@@ -4,6 +4,9 @@ Objects from all views (already in the world frame) are taken by decreasing conf
 one joins an earlier fused object when they share a part class whose keypoints are within
 ``merge_radius_m`` (~3 cm). A fused part's keypoint is the confidence-weighted mean, its
 axis the normalised confidence-weighted mean axis, its confidence the maximum.
+
+Then ``suppress_interpenetrating`` drops a fused container that could only stand where a
+more confident one of its category stands: their bodies would interpenetrate.
 """
 
 from __future__ import annotations
@@ -11,7 +14,19 @@ from __future__ import annotations
 import numpy as np
 
 from acfbt.perception.acf import ACF, WORLD, ObjectACFs
-from acfbt.perception.vocabulary import PartClass, category_from_parts
+from acfbt.perception.vocabulary import Category, PartClass, category_from_parts
+
+MIN_CONTAINER_SEPARATION_M = {
+    Category.BOWL: 0.085,
+    Category.MUG: 0.055,
+    Category.BOTTLE: 0.04,
+}
+"""Least distance (m) between the container keypoints of two containers of a category that
+stand side by side: twice the thinnest body radius at the keypoint's height over the
+families' train and novel ranges (bowl 0.048, mug 0.033, bottle 0.025; ``tasks.objects
+.families``) less 1 cm for keypoint error. Drink serve, acfnet seeds 1026 and 1039: a
+second, less confident bowl 3.3 and 7.7 cm from the real one (its keypoint under the table
+top) was the nearest bowl, so the pours and the stir aimed at it."""
 
 
 def _fuse_part(acfs: list[ACF]) -> ACF:
@@ -57,3 +72,26 @@ def fuse_objects(objects: list[ObjectACFs], merge_radius_m: float = 0.03) -> lis
         ObjectACFs(f"det_{i}", cat, parts, confidence=conf)
         for i, (conf, cat, parts) in enumerate(fused)
     ]
+
+
+def suppress_interpenetrating(
+    objects: list[ObjectACFs],
+    min_separation_m: dict[Category, float] = MIN_CONTAINER_SEPARATION_M,
+) -> list[ObjectACFs]:
+    """Keep, by decreasing confidence, each container whose keypoint is at least its
+    category's ``min_separation_m`` from every kept container of that category (two
+    bodies cannot share the space); other objects pass."""
+    kept: list[ObjectACFs] = []
+    for obj in sorted(objects, key=lambda o: -o.confidence):
+        gap = min_separation_m.get(obj.category)
+        if gap is not None and obj.has(PartClass.CONTAINER):
+            here = obj.part(PartClass.CONTAINER).keypoint
+            if any(
+                k.category == obj.category
+                and k.has(PartClass.CONTAINER)
+                and np.linalg.norm(k.part(PartClass.CONTAINER).keypoint - here) < gap
+                for k in kept
+            ):
+                continue
+        kept.append(obj)
+    return kept

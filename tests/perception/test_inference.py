@@ -188,3 +188,33 @@ def test_object_confidence_is_the_noisy_or_of_its_parts():
     # a second part never lowers an object's confidence (the mean would: 0.65)
     assert object_confidence([0.8, 0.5]) > object_confidence([0.8])
     assert object_confidence([1.2, 0.3]) == pytest.approx(1.0)  # clipped to [0, 1]
+
+
+def _container(object_id: str, category, keypoint, confidence: float):
+    from acfbt.perception.acf import ACF, WORLD, ObjectACFs
+
+    part = ACF.from_unnormalised(
+        PartClass.CONTAINER,
+        np.asarray(keypoint, float),
+        [0, 0, 1.0],
+        confidence=confidence,
+        frame=WORLD,
+    )
+    return ObjectACFs(object_id, category, {PartClass.CONTAINER: part}, confidence=confidence)
+
+
+def test_a_less_confident_container_inside_another_of_its_category_is_dropped():
+    """Drink serve, acfnet seed 1039: a second bowl 7.7 cm from the real one."""
+    from acfbt.perception.fusion import MIN_CONTAINER_SEPARATION_M, suppress_interpenetrating
+    from acfbt.perception.vocabulary import Category
+
+    gap = MIN_CONTAINER_SEPARATION_M[Category.BOWL]
+    real = _container("real", Category.BOWL, [0.03, -0.14, 0.03], 0.94)
+    inside = _container("ghost", Category.BOWL, [0.03 + gap - 0.005, -0.14, 0.03], 0.44)
+    beside = _container("next", Category.BOWL, [0.03, -0.14 + gap + 0.005, 0.03], 0.5)
+    mug = _container("mug", Category.MUG, [0.05, -0.14, 0.03], 0.6)  # other category: kept
+    kept = suppress_interpenetrating([inside, real, beside, mug])
+    assert [o.object_id for o in kept] == ["real", "mug", "next"]
+    # the more confident one stays, whichever comes first
+    first = _container("first", Category.BOWL, [0.04, -0.14, 0.03], 0.3)
+    assert [o.object_id for o in suppress_interpenetrating([first, real])] == ["real"]
