@@ -2,7 +2,8 @@
 
 A re-detection is matched to the objects already known (same category, nearest anchor
 keypoint within a gate), so a reference taken earlier keeps pointing at the same object,
-now with fresher frames.
+now with fresher frames; unless the object is where it was (within ``STILL_GATE_M``) and
+was seen more confidently before: then the earlier, surer frames stay.
 """
 
 from __future__ import annotations
@@ -14,6 +15,12 @@ import numpy as np
 from acfbt.perception.acf import ObjectACFs
 
 MATCH_GATE_M = 0.08
+
+STILL_GATE_M = 0.03
+"""A re-detection this close (m, anchors) to a known object is the object not moved: it
+replaces the known frames only when at least as confident. Drink serve, acfnet seed 1024:
+after both pours the bowl, full of particles the network never saw in training, was
+re-detected 2 cm off (confidence 0.81, first 0.94 and 0.2 cm off), and the stir missed."""
 
 
 @dataclass(frozen=True)
@@ -89,6 +96,12 @@ class WorldModel:
             if stable is None:
                 stable = f"{det.category.value}_{self._next}"
                 self._next += 1
-            self._objects[stable] = ObjectACFs(stable, det.category, det.parts, det.confidence)
+            known_obj = self._objects.get(stable)
+            still = (
+                known_obj is not None
+                and np.linalg.norm(anchor(det) - anchor(known_obj)) < STILL_GATE_M
+            )
+            if not (still and known_obj.confidence > det.confidence):
+                self._objects[stable] = ObjectACFs(stable, det.category, det.parts, det.confidence)
             ids.append(stable)
         return ids

@@ -6,7 +6,7 @@ from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.skills.world_model import WorldModel
 
 
-def _mug(x, y, oid="det"):
+def _mug(x, y, oid="det", confidence=1.0):
     return ObjectACFs(
         oid,
         "mug",
@@ -14,6 +14,7 @@ def _mug(x, y, oid="det"):
             "container": ACF("container", [x, y, 0.05], [0, 0, 1]),
             "handle": ACF("handle", [x + 0.05, y, 0.05], [-1, 0, 0]),
         },
+        confidence=confidence,
     )
 
 
@@ -41,3 +42,16 @@ def test_held_object_is_not_overwritten():
     (a,) = world.update([_mug(0.0, 0.0)])
     world.update([_mug(0.005, 0.0)], keep={a})
     np.testing.assert_allclose(world.get(a).part("container").keypoint, [0.0, 0.0, 0.05])
+
+
+def test_a_less_confident_redetection_of_an_unmoved_object_keeps_the_surer_frames():
+    world = WorldModel()
+    (a,) = world.update([_mug(0.0, 0.0, confidence=0.94)])
+    unsure = _mug(0.02, 0.0, confidence=0.81)  # 2 cm off: the same, unmoved mug, less sure
+    assert world.update([unsure]) == [a]
+    np.testing.assert_allclose(world.get(a).part("container").keypoint, [0.0, 0.0, 0.05])
+    moved = _mug(0.05, 0.0, confidence=0.5)  # 5 cm away: it moved; the fresh frames win
+    assert world.update([moved]) == [a]
+    np.testing.assert_allclose(world.get(a).part("container").keypoint, [0.05, 0.0, 0.05])
+    world.update([_mug(0.06, 0.0, confidence=0.9)])  # unmoved but surer: it wins
+    np.testing.assert_allclose(world.get(a).part("container").keypoint, [0.06, 0.0, 0.05])
