@@ -40,6 +40,10 @@ it is put down are spilled particles (9 mm across) or crumbs it will stand on, n
 (drink serve, oracle seeds 1009 and 1036: a bottle's put-down found no IK, every solution
 put its box into particles spilled beside the spot)."""
 
+TABLE_FILTER_Z = 0.005
+"""Camera points lower than this (m above the table) are the table's own; the obstacle cloud
+drops them anyway (``build_obstacle_cloud``)."""
+
 DEBRIS_FOOTPRINT_MARGIN = 0.02
 """Metres around the held box's footprint (the fingers beside it) cleared of debris."""
 
@@ -262,6 +266,7 @@ class RobotSession:
         # no coarse link-capsule filtering here: it would also erase objects near the hand
         cloud = build_obstacle_cloud(
             self.camera_points,
+            table_z=(self.planner.table_top_z or 0.0) + TABLE_FILTER_Z,
             link_positions=None,
             tcp_pose=self.tcp_pose() if held_box is not None else None,
             held_box_in_tcp=held_box[0] if held_box is not None else None,
@@ -318,30 +323,30 @@ class RobotSession:
             ]
 
     def clear_debris_under(self, tcp_pose: np.ndarray) -> int:
-        """Drop the camera points lower than ``DEBRIS_HEIGHT`` above the table under the
-        held object's footprint with the TCP at ``tcp_pose`` (where it is about to be put
-        down), and rebuild the obstacles. Returns how many points were dropped."""
+        """Drop the camera points between the table filter (``TABLE_FILTER_Z`` above the
+        table) and ``DEBRIS_HEIGHT`` under the held object's footprint with the TCP at
+        ``tcp_pose`` (where it is about to be put down), and rebuild the obstacles if any
+        went. Returns how many were dropped."""
         table_z = self.planner.table_top_z
         if self.held is None or table_z is None or not self.camera_points:
             return 0
         box_in_tcp, half = self._held_box_in_tcp()
         box = np.asarray(tcp_pose, dtype=np.float64) @ box_in_tcp
-        x = box[:3, 0] - np.dot(box[:3, 0], [0.0, 0.0, 1.0]) * np.array([0.0, 0.0, 1.0])
+        up = np.array([0.0, 0.0, 1.0])
+        x = box[:3, 0] - np.dot(box[:3, 0], up) * up
         x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-6 else np.array([1.0, 0.0, 0.0])
-        slab = np.eye(4)  # the footprint, upright, from under the table to DEBRIS_HEIGHT
-        slab[:3, :3] = np.stack([x, np.cross([0.0, 0.0, 1.0], x), [0.0, 0.0, 1.0]], axis=1)
-        slab[:3, 3] = [box[0, 3], box[1, 3], table_z + (DEBRIS_HEIGHT - 0.05) / 2]
-        slab_half = [
-            half[0] + DEBRIS_FOOTPRINT_MARGIN,
-            half[1] + DEBRIS_FOOTPRINT_MARGIN,
-            (DEBRIS_HEIGHT + 0.05) / 2,
-        ]
-        before = sum(len(p) for p in self.camera_points)
-        self.camera_points = [
-            remove_box_points(p, slab, slab_half, margin=0.0) for p in self.camera_points
-        ]
-        self.set_obstacles(exclude=self._last_exclude)
-        return before - sum(len(p) for p in self.camera_points)
+        low, high = table_z + TABLE_FILTER_Z, table_z + DEBRIS_HEIGHT
+        slab = np.eye(4)  # the footprint, upright, between the two heights
+        slab[:3, :3] = np.stack([x, np.cross(up, x), up], axis=1)
+        slab[:3, 3] = [box[0, 3], box[1, 3], (low + high) / 2]
+        margin = DEBRIS_FOOTPRINT_MARGIN
+        slab_half = [half[0] + margin, half[1] + margin, (high - low) / 2]
+        kept = [remove_box_points(p, slab, slab_half, margin=0.0) for p in self.camera_points]
+        dropped = sum(len(p) for p in self.camera_points) - sum(len(p) for p in kept)
+        if dropped:
+            self.camera_points = kept
+            self.set_obstacles(exclude=self._last_exclude)
+        return dropped
 
     def object_exclusion(self, obj: ObjectACFs) -> list[tuple[np.ndarray, float]]:
         """Spheres covering an object (from its ACFs and its category's size prior), to take

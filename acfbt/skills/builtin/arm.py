@@ -336,15 +336,22 @@ class Place(ScriptedSkill):
 
         def choose_spot() -> np.ndarray:
             """The first spot whose put-down and the pose above it have IK, with the debris
-            under the held object there cleared; else ``fallback`` (the planner says why)."""
+            under the held object there cleared; else ``fallback`` (the planner says why).
+            Only the chosen spot's debris stays cleared."""
+            seen = robot.camera_points
             for spot in spots:
                 down, above = put_down(spot - origin[:2])
+                if robot.camera_points is not seen:  # the last spot's clearing undone
+                    robot.camera_points = seen
+                    robot.set_obstacles()
                 robot.clear_debris_under(down)
                 if all(robot.planner.ik(pose, robot.q(), nearest=True) for pose in (down, above)):
                     break
             else:
                 spot = fallback
                 down, above = put_down(spot - origin[:2])
+                robot.camera_points = seen
+                robot.set_obstacles()
                 robot.clear_debris_under(down)
             chosen["down"], chosen["above"] = down, above
             self._where = self._describe(spot, origin)
