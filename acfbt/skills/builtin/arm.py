@@ -369,6 +369,7 @@ class Place(ScriptedSkill):
                 return planned(robot, above, "above place")()
             except SkillFailure:
                 robot.camera_points = before
+                robot.set_obstacles()
                 robot.clear_debris_under(chosen["down"])
                 return planned(robot, above, "above place")()
 
