@@ -339,21 +339,23 @@ class Place(ScriptedSkill):
             under the held object there cleared; else ``fallback`` (the planner says why).
             Only the chosen spot's debris stays cleared."""
             seen = robot.camera_points
-            for spot in spots:
+
+            def cleared_at(spot) -> tuple[np.ndarray, np.ndarray]:
                 down, above = put_down(spot - origin[:2])
                 if robot.camera_points is not seen:  # the last spot's clearing undone
                     robot.camera_points = seen
                     robot.set_obstacles()
                 robot.clear_debris_under(down)
+                return down, above
+
+            for spot in spots:
+                down, above = cleared_at(spot)
                 if all(robot.planner.ik(pose, robot.q(), nearest=True) for pose in (down, above)):
                     break
             else:
                 spot = fallback
-                down, above = put_down(spot - origin[:2])
-                robot.camera_points = seen
-                robot.set_obstacles()
-                robot.clear_debris_under(down)
-            chosen["down"], chosen["above"] = down, above
+                down, above = cleared_at(spot)
+            chosen["down"] = down
             self._where = self._describe(spot, origin)
             return above
 
