@@ -11,9 +11,11 @@ from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.skills.grasping.candidates import (
     approach_side_cost,
     bottle_candidates,
+    fallback_grasp_candidates,
     grasp_candidates,
     mug_candidates,
     spoon_candidates,
+    turned_spoon_candidates,
 )
 from acfbt.skills.grasping.frames import (
     GraspGeometryError,
@@ -144,6 +146,51 @@ def test_spoon_candidates(keypoint, pitch, yaw):
             assert c.approach[2] < 0
     assert sorted({c.params["offset"] for c in cands}) == [-0.03, 0.0, 0.03]
     assert len({c.params["rotation_deg"] for c in cands}) == 8
+
+
+@settings(max_examples=40, deadline=None)
+@given(points, angles)
+def test_turned_spoon_pinches_and_where_the_spoon_squares_up_to(keypoint, yaw):
+    axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])  # lying flat
+    stir = ACF("stir", keypoint, axis)
+    straight = spoon_candidates(stir, rotations=1)  # top-down, offsets 0, +3, -3 cm
+    turned = turned_spoon_candidates(stir, turns_deg=(30.0, -30.0))
+    assert len(turned) == 3 * 2 * 2
+    spoon = ObjectACFs(
+        "spoon_0", "spoon", {"stir": stir, "scoop": ACF("scoop", keypoint + 0.08 * axis, UP)}
+    )
+    for c in turned:
+        assert is_rigid_frame(c.pose) and is_rigid_frame(c.settles)
+        (twin,) = [
+            s
+            for s in straight
+            if s.params["offset"] == c.params["offset"]
+            and s.params["flipped"] == c.params["flipped"]
+        ]
+        # the same top-down pinch at the same point, turned about its approach
+        np.testing.assert_allclose(c.pose[:3, 3], twin.pose[:3, 3], atol=1e-9)
+        np.testing.assert_allclose(c.approach, twin.approach, atol=1e-9)
+        turn = np.degrees(
+            np.arctan2(np.cross(twin.closing, c.closing) @ c.approach, twin.closing @ c.closing)
+        )
+        assert turn == pytest.approx(c.params["turn_deg"], abs=1e-6)
+        # closing on the handle squares it up: the spoon ends where the straight pinch has it
+        after = c.object_after_closing(spoon)
+        np.testing.assert_allclose(c.settles @ twin.pose, c.pose, atol=1e-9)
+        grip = c.pose[:3, 3]
+        for part in ("stir", "scoop"):
+            before_in_hand = np.linalg.inv(twin.pose) @ np.r_[spoon.part(part).keypoint, 1.0]
+            now_in_hand = np.linalg.inv(c.pose) @ np.r_[after.part(part).keypoint, 1.0]
+            np.testing.assert_allclose(now_in_hand, before_in_hand, atol=1e-9)
+        assert np.linalg.norm(after.part("stir").keypoint - grip) == pytest.approx(
+            np.linalg.norm(stir.keypoint - grip), abs=1e-9
+        )
+    # fallbacks come in sets, the smaller turn first; other parts have none
+    sets = fallback_grasp_candidates(spoon)
+    assert [sorted({c.params["turn_deg"] for c in s}) for s in sets] == [[-30, 30], [-45, 45]]
+    bottle = ObjectACFs("b", "bottle", {"container": ACF("container", keypoint, UP)})
+    assert fallback_grasp_candidates(bottle) == []
+    assert spoon_candidates(stir)[0].object_after_closing(spoon) is spoon
 
 
 def test_pre_grasp_backs_off_along_minus_z():

@@ -75,6 +75,30 @@ def test_straight_move_reaches_the_target(planner):
         assert np.linalg.norm(off) < 0.01
 
 
+def test_a_failed_screw_takes_the_joint_line_only_where_it_keeps_to_the_line(planner, monkeypatch):
+    # the screw's steps can drift through the null space onto obstacle points although
+    # both ends are clear (drink serve 1072: the forearm over the mug, 0.9 cm short of a
+    # spoon); the joint line to the nearest IK solution is the second way
+    monkeypatch.setattr(
+        planner, "_screw_path", lambda target, q: ("screw plan failed: collision (x-y)", None)
+    )
+    start_q = planner.ik(down_pose(0.1, 0.1, 0.2), PANDA_REST_QPOS)[0]
+    target = down_pose(0.1, 0.1, 0.1)
+    res = planner.plan_to_pose(target, start_q, straight=True, fallback=False)
+    assert res.method == "joint line" and "joint line: Success" in res.attempts
+    reached(planner, res, target)
+    start = planner.fk(start_q)[:3, 3]
+    d = target[:3, 3] - start
+    for q in res.path:
+        p = planner.fk(q)[:3, 3] - start
+        assert np.linalg.norm(p - np.dot(p, d) / np.dot(d, d) * d) <= 0.01
+    # across the table the joint line bows away from the straight segment: refused
+    start_q = planner.ik(down_pose(0.0, -0.3, 0.1), PANDA_REST_QPOS)[0]
+    res = planner.plan_to_pose(down_pose(0.0, 0.3, 0.1), start_q, straight=True, fallback=False)
+    assert not res.success and res.status.startswith("screw plan failed")
+    assert any("leaves the line" in a for a in res.attempts), res.attempts
+
+
 def test_free_move_with_rrt_and_qpos_goal(planner):
     target = down_pose(0.15, -0.2, 0.2)
     res = planner.plan_to_pose(target, PANDA_REST_QPOS, straight=False)

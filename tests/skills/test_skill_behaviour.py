@@ -271,6 +271,35 @@ def test_grasp_hold_end_takes_the_spoon_toward_its_handle_end(pool):
     assert along < -0.02, along
 
 
+def test_a_spoon_between_two_containers_is_pinched_turned_and_its_frames_follow(pool, monkeypatch):
+    # drink serve 1060: the bowl and the mug stand 12-15 cm to either side of the handle,
+    # across it, where the 20 cm wide hand of every straight pinch goes
+    import acfbt.skills.builtin.grasp as grasp_module
+
+    episode = pool.get(TaskSpec("ACF-DrinkServe-v1"), ORACLE, 1060)
+    ports = perceive(episode, "spoon")
+    with monkeypatch.context() as m:  # without the turned pinches: no grasp
+        m.setattr(grasp_module, "fallback_grasp_candidates", lambda *a, **k: [])
+        grasp = make("grasp", episode, ports, object="{obj}", part="stir", hold="end")
+        assert run(grasp, episode) == Status.FAILURE
+        assert "no reachable grasp" in grasp.feedback_message, grasp.feedback_message
+    robot = episode.context.robot
+    grasp = make("grasp", episode, ports, object="{obj}", part="stir", hold="end")
+    assert run(grasp, episode) == Status.SUCCESS, grasp.feedback_message
+    assert (
+        "spoon turned +30" in grasp.feedback_message or "spoon turned -30" in grasp.feedback_message
+    )
+    assert run(make("lift", episode, ports, height=0.15), episode) == Status.SUCCESS
+    # the handle squared up between the pads: the held frames say where the spoon is now
+    held = robot.held_acfs_world()
+    truth = episode.u.object_acfs(episode.u.object("spoon"))
+    for part, acf in truth.parts.items():
+        error_m = float(np.linalg.norm(held.part(part).keypoint - acf.keypoint))
+        assert error_m < 0.01, f"{part.value} keypoint off by {error_m * 100:.1f} cm"
+        assert angle_deg(held.part(part).axis, acf.axis) < 5.0
+    assert truth.part("scoop").keypoint[2] > 0.1  # lifted off the table
+
+
 def test_grasp_hold_end_of_a_bottle_says_it_needs_a_utensil(pool):
     episode = pool.get(TaskSpec(BOTTLE), ORACLE, 0)
     ports = perceive(episode, "bottle")

@@ -16,7 +16,12 @@ from pydantic import Field
 
 from acfbt.perception.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
-from acfbt.skills.grasping import above_table, grasp_candidates, rank_candidates
+from acfbt.skills.grasping import (
+    above_table,
+    fallback_grasp_candidates,
+    grasp_candidates,
+    rank_candidates,
+)
 from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
@@ -64,8 +69,12 @@ class Grasp(ScriptedSkill):
         obj = world.get(ref)
         self._object = obj
         candidates = grasp_candidates(obj, self.params.part, pre_distance=self.params.pre_distance)
+        fallback = fallback_grasp_candidates(
+            obj, self.params.part, pre_distance=self.params.pre_distance
+        )
         if robot.planner.table_top_z is not None:
             candidates = above_table(candidates, robot.planner.table_top_z)
+            fallback = [above_table(f, robot.planner.table_top_z) for f in fallback]
         robot.refresh_cloud()
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
@@ -81,12 +90,27 @@ class Grasp(ScriptedSkill):
             chosen = {id(c) for c in preferred}
             ranked += self._rank([c for c in candidates if id(c) not in chosen])
         self._queue = [r for r in ranked if r.feasible]
-        self._total = len(candidates)
+        self._fallback = fallback
+        self._total = len(candidates) + sum(map(len, fallback))
         self._tried: list[str] = []
         if not self._queue:
+            ranked += self._rank_fallback()
+        if not self._queue:
             reasons = summarise_reasons([r.reason for r in ranked if r.reason], most=2)
-            raise SkillFailure(f"no reachable grasp among {len(candidates)} candidates ({reasons})")
+            raise SkillFailure(f"no reachable grasp among {self._total} candidates ({reasons})")
         return self._candidate_phases()
+
+    def _rank_fallback(self):
+        """Rank fallback sets into the queue, one after another until one has a feasible
+        candidate, when the queue has run out: grasps that square the object up as they
+        close only come after every grasp that leaves it where it lies."""
+        ranked = []
+        while self._fallback and not self._queue:
+            self.robot.set_obstacles(exclude=self._without_target)
+            this_set = self._rank(self._fallback.pop(0))
+            self._queue += [r for r in this_set if r.feasible]
+            ranked += this_set
+        return ranked
 
     def _rank(self, candidates):
         return rank_candidates(
@@ -120,7 +144,7 @@ class Grasp(ScriptedSkill):
         def holds():
             if not robot.holds_something():
                 return f"gripper closed on nothing ({cand.label})"
-            robot.take_hold(self._object.object_id, self._object)
+            robot.take_hold(self._object.object_id, cand.object_after_closing(self._object))
             return None
 
         return [
@@ -147,7 +171,11 @@ class Grasp(ScriptedSkill):
 
     def recover(self, phase: Phase, message: str):
         self._last_error = message
-        if not self._queue or len(self._tried) >= self.params.attempts:
+        if len(self._tried) >= self.params.attempts:
+            return None
+        if not self._queue:
+            self._rank_fallback()
+        if not self._queue:
             return None
         robot = self.robot
         phases = []

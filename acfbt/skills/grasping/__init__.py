@@ -5,10 +5,12 @@ from acfbt.skills.grasping.candidates import (
     RankedCandidate,
     above_table,
     bottle_candidates,
+    fallback_grasp_candidates,
     grasp_candidates,
     mug_candidates,
     rank_candidates,
     spoon_candidates,
+    turned_spoon_candidates,
 )
 from acfbt.skills.grasping.frames import (
     GraspGeometryError,
@@ -25,6 +27,7 @@ __all__ = [
     "above_table",
     "bottle_candidates",
     "bottle_frame",
+    "fallback_grasp_candidates",
     "grasp_candidates",
     "mug_candidates",
     "mug_handle_frame",
@@ -32,4 +35,5 @@ __all__ = [
     "rank_candidates",
     "spoon_candidates",
     "spoon_frame",
+    "turned_spoon_candidates",
 ]

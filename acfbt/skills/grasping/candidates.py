@@ -9,7 +9,10 @@ straight move failed:
 - bottle: 8 approaches around the body axis, 45° apart, at the keypoint and 3 cm above it
   (a higher hand clears a spoon or a mug standing close; every family's body reaches
   more than 4 cm above its keypoint);
-- spoon (stir part): 8 rotations about the stir axis, and offsets of ±3 cm along it.
+- spoon (stir part): 8 rotations about the stir axis, and offsets of ±3 cm along it;
+  here also, as fallbacks, the top-down pinch turned by ±30°, then ±45°, about its approach
+  (:func:`turned_spoon_candidates`): the hand is 20 cm wide across the handle, and a bowl
+  or bottle standing 12-16 cm to either side of it is in the hand's way.
 
 Each candidate carries the TCP grasp pose and its pre-grasp pose (backed off along -z).
 :func:`rank_candidates` orders them for a robot: reachable and collision-free first
@@ -20,7 +23,7 @@ a penalty for approaching toward the robot base instead of away from it).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -46,6 +49,10 @@ BOTTLE_DIRECTIONS = 8
 BOTTLE_HEIGHTS = (0.0, 0.03)
 SPOON_ROTATIONS = 8
 SPOON_OFFSETS = (0.0, 0.03, -0.03)
+SPOON_TURNS_DEG = ((30.0, -30.0), (45.0, -45.0))
+"""Turned pinches, one set after the other: at 30° the handle squares up between the pads
+to within a few tenths of a millimetre of the prediction; at 45° it stops about 10° short
+(the scoop 1.5 cm off), so those come last."""
 FINGERTIP_CLEARANCE = 0.013
 """Lowest TCP height above the table: the Panda's fingertips reach about 1.2 cm below the
 TCP, so a top-down pinch of a handle lying flat (keypoint 9 mm up) must stop higher."""
@@ -62,6 +69,14 @@ class GraspCandidate:
     part: PartClass
     label: str
     params: dict = field(default_factory=dict)
+    settles: np.ndarray | None = None
+    """World transform the object is expected to undergo as the fingers close (a pinch
+    turned across a straight handle squares the handle up between the pads); None: it
+    stays where it lies."""
+
+    def object_after_closing(self, acfs: ObjectACFs) -> ObjectACFs:
+        """Where ``acfs`` (world) will be once the fingers have closed on it."""
+        return acfs if self.settles is None else acfs.transformed(self.settles, "world")
 
     @property
     def approach(self) -> np.ndarray:
@@ -72,8 +87,10 @@ class GraspCandidate:
         return self.pose[:3, 1]
 
 
-def _candidate(pose, part, label, pre_distance, **params) -> GraspCandidate:
-    return GraspCandidate(np.asarray(pose), pre_grasp(pose, pre_distance), part, label, params)
+def _candidate(pose, part, label, pre_distance, settles=None, **params) -> GraspCandidate:
+    return GraspCandidate(
+        np.asarray(pose), pre_grasp(pose, pre_distance), part, label, params, settles
+    )
 
 
 def mug_candidates(
@@ -181,11 +198,47 @@ def spoon_candidates(
     return out
 
 
-def grasp_candidates(
-    obj: ObjectACFs, part: PartClass | str | None = None, **kwargs
+def turned_spoon_candidates(
+    stir: ACF,
+    *,
+    turns_deg: Sequence[float] = SPOON_TURNS_DEG[0],
+    offsets: Sequence[float] = SPOON_OFFSETS,
+    depth: float = 0.0,
+    pre_distance: float = PRE_GRASP_DISTANCE,
 ) -> list[GraspCandidate]:
-    """The candidate set for grasping ``obj`` by ``part`` (default: the category's grasp
-    part: mug -> handle, spoon/spatula/hammer -> stir, bottle/bowl -> container)."""
+    """The top-down pinch of :func:`spoon_candidates` turned by ``turns_deg`` about its
+    approach axis (through the TCP), x ``offsets`` along the stir axis, each also flipped.
+
+    The hand's 20 cm width then lies across the handle at a slant, clear of what stands
+    beside the spoon. Closing on a straight handle at a slant squares the handle up
+    between the pads: the utensil turns with the hand, about the grasp point, and each
+    candidate's ``settles`` says so, so the held frames are where the utensil ends up."""
+    base = spoon_frame(stir, depth=depth)
+    out = []
+    for off in offsets:
+        straight = offset_along(base, stir.axis, off)
+        for turn in turns_deg:
+            pose = rotate_pose(straight, straight[:3, 2], np.deg2rad(turn))
+            settles = pose @ np.linalg.inv(straight)
+            for flipped in (False, True):
+                out.append(
+                    _candidate(
+                        flip_fingers(pose) if flipped else pose,
+                        PartClass.STIR,
+                        f"spoon turned {turn:+.0f} offset {off * 100:+.0f} cm{' flipped' if flipped else ''}",
+                        pre_distance,
+                        settles=settles,
+                        turn_deg=float(turn),
+                        offset=off,
+                        flipped=flipped,
+                    )
+                )
+    return out
+
+
+def _grasp_part(obj: ObjectACFs, part: PartClass | str | None) -> PartClass:
+    """``part``, or the category's grasp part (mug -> handle, spoon/spatula/hammer -> stir,
+    bottle/bowl -> container); ``obj`` must be in the world frame."""
     if obj.frame != "world":
         raise GraspGeometryError(
             f"object {obj.object_id}: ACFs must be in the world frame, got {obj.frame}"
@@ -197,7 +250,27 @@ def grasp_candidates(
             Category.SPATULA: PartClass.STIR,
             Category.HAMMER: PartClass.STIR,
         }.get(obj.category, PartClass.CONTAINER)
-    part = PartClass(part)
+    return PartClass(part)
+
+
+def fallback_grasp_candidates(
+    obj: ObjectACFs, part: PartClass | str | None = None, **kwargs
+) -> list[list[GraspCandidate]]:
+    """Candidate sets to try, in turn, when none of :func:`grasp_candidates` works: for a
+    utensil's stir part the turned pinches (:func:`turned_spoon_candidates`), the smaller
+    turn first; none for other parts."""
+    if _grasp_part(obj, part) != PartClass.STIR:
+        return []
+    stir = obj.part(PartClass.STIR)
+    return [turned_spoon_candidates(stir, turns_deg=turns, **kwargs) for turns in SPOON_TURNS_DEG]
+
+
+def grasp_candidates(
+    obj: ObjectACFs, part: PartClass | str | None = None, **kwargs
+) -> list[GraspCandidate]:
+    """The candidate set for grasping ``obj`` by ``part`` (default: the category's grasp
+    part: mug -> handle, spoon/spatula/hammer -> stir, bottle/bowl -> container)."""
+    part = _grasp_part(obj, part)
     if part == PartClass.HANDLE:
         return mug_candidates(obj.part(PartClass.HANDLE), obj.part(PartClass.CONTAINER), **kwargs)
     if part == PartClass.CONTAINER:
@@ -221,7 +294,7 @@ def above_table(
         pose, pre = np.array(c.pose), np.array(c.pre_grasp)
         pose[2, 3] += lift
         pre[2, 3] += lift
-        out.append(GraspCandidate(pose, pre, c.part, c.label, {**c.params, "raised": lift}))
+        out.append(replace(c, pose=pose, pre_grasp=pre, params={**c.params, "raised": lift}))
     return out
 
 

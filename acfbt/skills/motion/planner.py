@@ -48,6 +48,10 @@ BASE_CLEAR_HEIGHT = 0.10
 """Obstacle points within this radius (m) of the base's vertical axis and this height above
 its foot are dropped (the fixed ``panda_link0`` stands there; no moving link reaches it)."""
 SCREW_DAMPING = 0.02
+STRAIGHT_LINE_TOLERANCE = 0.01
+"""How far (m) the TCP may stray from a straight move's segment on the joint-line way."""
+STRAIGHT_TURN_TOLERANCE = np.deg2rad(3.0)
+"""How far (rad) its orientation may stray from the shortest turn between the two ends."""
 """Damping of the screw motion's least-squares steps (m-equivalent)."""
 
 
@@ -510,10 +514,16 @@ class MotionPlanner:
         if straight:
             status, path = self._screw_path(target_world, q_full)
             attempts.append(f"screw: {status}")
+            method = "screw"
+            if status.startswith("screw plan failed"):
+                line, why = self._straight_joint_line(target_world, q_full)
+                attempts.append(f"joint line: {why}")
+                if line is not None:
+                    status, path, method = SUCCESS, line, "joint line"
             if status == SUCCESS:
                 res = PlanResult(
                     status,
-                    "screw",
+                    method,
                     attempts=attempts,
                     goal_qpos=path[-1],
                     planning_ms=(time.perf_counter() - t0) * 1000,
@@ -537,6 +547,48 @@ class MotionPlanner:
         res.method = "screw->rrt" if straight else "rrt"
         res.planning_ms = (time.perf_counter() - t0) * 1000
         return self._timed(res, res.path) if res.status == SUCCESS else res
+
+    def _straight_joint_line(
+        self,
+        target_world: np.ndarray,
+        q_full: np.ndarray,
+        max_deviation: float = STRAIGHT_LINE_TOLERANCE,
+        step_rad: float = 0.02,
+    ) -> tuple[np.ndarray | None, str]:
+        """A straight move's second way: the joint-space line to the collision-free IK
+        solution nearest the start, kept when the TCP stays within ``max_deviation`` (m) of
+        the straight segment and the arm collision-free along it (a row every ``step_rad``).
+
+        The screw's resolved-rate steps drift through the arm's null space, and a far
+        reach low over a cluttered table can bring the forearm onto an object's points
+        although both ends of the move are clear. (None, why not) otherwise."""
+        goals = self.ik(target_world, q_full, nearest=True, retry=False)
+        if not goals:
+            return None, "no collision-free IK at the goal"
+        idx = self.arm_indices
+        q0, q1 = q_full[idx], goals[0]
+        n = max(2, int(np.ceil(np.max(np.abs(q1 - q0)) / step_rad)))
+        path = q0 + np.linspace(0.0, 1.0, n + 1)[:, None] * (q1 - q0)
+        start = self.fk(q0)
+        a = start[:3, 3]
+        seg = target_world[:3, 3] - a
+        length = float(np.linalg.norm(seg))
+        turn = pose_error(start, target_world)[1]
+        fingers = q_full[ARM_DOF] if self.n_joints > ARM_DOF else None
+        for q in path[1:]:
+            tcp = self.fk(q)
+            p = tcp[:3, 3] - a
+            along = float(np.clip(np.dot(p, seg) / length, 0.0, length)) if length > 1e-9 else 0.0
+            off = float(np.linalg.norm(p - along * seg / max(length, 1e-9)))
+            if off > max_deviation:
+                return None, f"the TCP leaves the line by {off * 100:.1f} cm"
+            # on the shortest turn from start to goal the two angles add up to the whole turn
+            detour = pose_error(tcp, start)[1] + pose_error(tcp, target_world)[1] - turn
+            if detour > 2 * STRAIGHT_TURN_TOLERANCE:
+                return None, f"the TCP turns {np.rad2deg(detour / 2):.0f} deg off the way"
+            if self.collisions(q, fingers):
+                return None, "collides"
+        return path, SUCCESS
 
     def plan_to_qpos(self, q_goal, q_start, *, fingers: float | None = None) -> PlanResult:
         """Plan from ``q_start`` to the joint vector ``q_goal`` with RRTConnect."""
@@ -746,7 +798,15 @@ class MotionPlanner:
                 return "screw plan failed: joint limit", None
             self.world.set_qpos_all(qpos[idx])
             if self.world.collide():
-                return "screw plan failed: collision", None
+                pairs = sorted(
+                    {f"{c.link_name1}-{c.link_name2}" for c in self.world.collide_full()}
+                )
+                left = float(np.linalg.norm(target_b[:3, 3] - self._tcp_base(qpos)[:3, 3]))
+                return (
+                    f"screw plan failed: collision ({', '.join(pairs)}; "
+                    f"{left * 100:.1f} cm short of the goal)",
+                    None,
+                )
             path.append(qpos[idx].copy())
         else:
             return f"screw plan failed: not converged in {max_steps} steps", None
