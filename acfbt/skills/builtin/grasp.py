@@ -6,6 +6,8 @@ container keypoint closing across the body, a spoon at the stir part aligned wit
 stir axis. Candidates (the paper's released code) are ranked by IK feasibility,
 collision and approach cost; each is tried in turn: free move to the pre-grasp pose,
 straight approach along the approach axis, close, check that the fingers hold something.
+When none is reachable or holds, the part's fallback sets follow, one set at a time (a
+utensil's pinch turned about its approach: the object squares up as the fingers close).
 """
 
 from __future__ import annotations
