@@ -48,11 +48,11 @@ BASE_CLEAR_HEIGHT = 0.10
 """Obstacle points within this radius (m) of the base's vertical axis and this height above
 its foot are dropped (the fixed ``panda_link0`` stands there; no moving link reaches it)."""
 SCREW_DAMPING = 0.02
+"""Damping of the screw motion's least-squares steps (m-equivalent)."""
 STRAIGHT_LINE_TOLERANCE = 0.01
 """How far (m) the TCP may stray from a straight move's segment on the joint-line way."""
 STRAIGHT_TURN_TOLERANCE = np.deg2rad(3.0)
 """How far (rad) its orientation may stray from the shortest turn between the two ends."""
-"""Damping of the screw motion's least-squares steps (m-equivalent)."""
 
 
 class PlanningError(RuntimeError):
@@ -128,6 +128,14 @@ def to_matrix(pose, name: str = "pose") -> np.ndarray:
 def to_pose7(matrix) -> np.ndarray:
     m = np.asarray(matrix, dtype=np.float64)
     return np.concatenate([m[:3, 3], matrix_to_quat_wxyz(m[:3, :3])])
+
+
+def joint_line(q_start, q_goal, step_rad: float) -> np.ndarray:
+    """The joint-space straight line from ``q_start`` to ``q_goal``, both ends included,
+    a row every ``step_rad`` at most (at least two steps)."""
+    q_start, q_goal = np.asarray(q_start, dtype=np.float64), np.asarray(q_goal, dtype=np.float64)
+    n = max(2, int(np.ceil(np.max(np.abs(q_goal - q_start)) / step_rad)))
+    return q_start + np.linspace(0.0, 1.0, n + 1)[:, None] * (q_goal - q_start)
 
 
 def pose_error(a, b) -> tuple[float, float]:
@@ -565,10 +573,8 @@ class MotionPlanner:
         goals = self.ik(target_world, q_full, nearest=True, retry=False)
         if not goals:
             return None, "no collision-free IK at the goal"
-        idx = self.arm_indices
-        q0, q1 = q_full[idx], goals[0]
-        n = max(2, int(np.ceil(np.max(np.abs(q1 - q0)) / step_rad)))
-        path = q0 + np.linspace(0.0, 1.0, n + 1)[:, None] * (q1 - q0)
+        q0 = q_full[self.arm_indices]
+        path = joint_line(q0, goals[0], step_rad)
         start = self.fk(q0)
         a = start[:3, 3]
         seg = target_world[:3, 3] - a
@@ -586,9 +592,8 @@ class MotionPlanner:
             detour = pose_error(tcp, start)[1] + pose_error(tcp, target_world)[1] - turn
             if detour > 2 * STRAIGHT_TURN_TOLERANCE:
                 return None, f"the TCP turns {np.rad2deg(detour / 2):.0f} deg off the way"
-            if self.collisions(q, fingers):
-                return None, "collides"
-        return path, SUCCESS
+        collision = self._first_collision(path, fingers, step_rad)
+        return (None, collision) if collision else (path, SUCCESS)
 
     def plan_to_qpos(self, q_goal, q_start, *, fingers: float | None = None) -> PlanResult:
         """Plan from ``q_start`` to the joint vector ``q_goal`` with RRTConnect."""

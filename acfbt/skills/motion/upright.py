@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from acfbt.skills.motion.planner import joint_line
+
 
 def lean_deg(planner, q: np.ndarray, axis_in_tcp: np.ndarray) -> float:
     """Angle (deg) from world up of the held container's axis (``axis_in_tcp``, in the TCP
@@ -27,8 +29,7 @@ def upright_joint_line(
     """The joint-space straight line from ``q_start`` to ``q_goal`` (a row every
     ``step_rad`` at most) along which the container leans at most ``max_lean_deg`` and the
     arm stays collision-free, or (None, why not)."""
-    n = max(2, int(np.ceil(np.max(np.abs(q_goal - q_start)) / step_rad)))
-    path = q_start + np.linspace(0.0, 1.0, n + 1)[:, None] * (q_goal - q_start)
+    path = joint_line(q_start, q_goal, step_rad)
     for q in path[1:]:
         lean = lean_deg(planner, q, axis_in_tcp)
         if lean > max_lean_deg:
