@@ -77,7 +77,9 @@ def main() -> None:
     from rich.markup import escape
 
     from acfbt.skills.registry import SkillRegistryError
+    from acfbt.threads import single_threaded_blas
 
+    single_threaded_blas()  # before any command loads numpy
     err = Console(stderr=True)
     usage_errors = _click_errors()
     try:

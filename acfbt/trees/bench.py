@@ -189,8 +189,7 @@ def bench_episodes(
             spec = load_tree(LIBRARY / f"{name}.yaml")
             sims, walls, wins = [], [], 0
             for seed in seeds:
-                episode = pool.get(spec.task, spec.perception, seed)
-                episode.u.observe()  # warm the renderer outside the timing
+                episode = pool.get(spec.task, spec.perception, seed)  # renderer warmed
                 start = time.perf_counter()
                 result = run_tree(spec, episode, max_sim_time=150.0, seed=seed)
                 walls.append(time.perf_counter() - start)

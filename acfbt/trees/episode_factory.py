@@ -76,6 +76,10 @@ def _build(task_spec: TaskSpec):
         env = make_env(task_spec.id, **{"evaluate_every_step": False, **dict(task_spec.options)})
     except ValueError as exc:
         raise UserError(f"task {task_spec.id}: {exc}") from None
+    # the first picture in a process compiles the renderer's shaders (about 9 s on lavapipe,
+    # 19 s when two workers compile at once): part of building the env, not of the first
+    # episode's first observation, whose wall time would otherwise carry it
+    env.unwrapped.observe()
     return env, RobotSession(env)
 
 

@@ -22,6 +22,7 @@ from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from acfbt.errors import UserError
+from acfbt.threads import single_threaded_blas
 from acfbt.trees.evaluation.results import TrialRecord
 from acfbt.trees.evaluation.runner import (
     DEFAULT_PROVIDER_FN,
@@ -78,9 +79,10 @@ def crash_record(trial: Trial, how: str) -> TrialRecord:
 # ---------------------------------------------------------------- local processes
 
 
-THREAD_VARIABLES = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS", "LP_NUM_THREADS")
-"""Thread pools a worker sizes before its libraries start them: OpenMP/BLAS (torch, numpy)
-and Mesa's llvmpipe/lavapipe rasteriser threads."""
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "LP_NUM_THREADS")
+"""Thread pools a worker sizes to its share of the cores before its libraries start them:
+OpenMP and MKL (torch) and Mesa's llvmpipe/lavapipe rasteriser threads. numpy's BLAS gets
+one thread in every worker (:mod:`acfbt.threads`)."""
 
 
 def worker_threads(workers: int, cores: int | None = None) -> int:
@@ -92,7 +94,8 @@ def worker_threads(workers: int, cores: int | None = None) -> int:
 
 def limit_threads(threads: int) -> None:
     """Size this process's thread pools to ``threads`` (before torch or SAPIEN load; a
-    value the user set in the environment is kept)."""
+    value the user set in the environment is kept) and numpy's BLAS to one."""
+    single_threaded_blas()
     for name in THREAD_VARIABLES:
         os.environ.setdefault(name, str(threads))
 

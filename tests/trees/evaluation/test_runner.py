@@ -114,16 +114,19 @@ def test_workers_share_the_cores_without_oversubscription(tmp_path, calls, fixtu
     assert worker_threads(2, cores=2) == 1
     assert worker_threads(3, cores=2) == 1
     assert worker_threads(2, cores=16) == 8
-    for name in THREAD_VARIABLES:
+    for name in (*THREAD_VARIABLES, "OPENBLAS_NUM_THREADS"):
         monkeypatch.delenv(name, raising=False)
     plan = plan_trials(tree_rows([fixtures / "scoping.yaml"], trials=4), seed=0)
     evaluate(plan, workers=2, **FAKES)
     seen = {p.read_text() for p in calls.iterdir()}
     share = worker_threads(2)
-    assert seen == {f"OMP_NUM_THREADS={share} LP_NUM_THREADS={share}"}
+    # numpy's BLAS gets one thread whatever the share (its second thread only spins)
+    assert seen == {f"OMP_NUM_THREADS={share} LP_NUM_THREADS={share} OPENBLAS_NUM_THREADS=1"}
     # a budget the user set is kept
     monkeypatch.setenv("OMP_NUM_THREADS", "3")
     for p in calls.iterdir():
         p.unlink()
     evaluate(plan, workers=2, **FAKES)
-    assert {p.read_text() for p in calls.iterdir()} == {f"OMP_NUM_THREADS=3 LP_NUM_THREADS={share}"}
+    assert {p.read_text() for p in calls.iterdir()} == {
+        f"OMP_NUM_THREADS=3 LP_NUM_THREADS={share} OPENBLAS_NUM_THREADS=1"
+    }

@@ -68,7 +68,9 @@ def counting_trial(trial: Trial, worker: WorkerContext):
     out.mkdir(parents=True, exist_ok=True)
     provider = worker.provider
     name = f"{Path(trial.tree).stem}.{trial.seed}.{os.getpid()}.{id(provider)}.{uuid.uuid4().hex}"
-    threads = {k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "LP_NUM_THREADS")}
+    threads = {
+        k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "LP_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+    }
     (out / name).write_text(" ".join(f"{k}={v}" for k, v in threads.items()))
     for item in filter(None, os.environ.get("ACFBT_EVAL_CRASH", "").split(",")):
         how, _, seed = item.partition(":")
