@@ -22,7 +22,7 @@ from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from acfbt.errors import UserError
-from acfbt.threads import single_threaded_blas
+from acfbt.threads import BLAS_THREADS, single_threaded_blas
 from acfbt.trees.evaluation.results import TrialRecord
 from acfbt.trees.evaluation.runner import (
     DEFAULT_PROVIDER_FN,
@@ -276,7 +276,10 @@ class RayBackend:
             raise UserError("--backend ray needs ray: pip install 'acfbt[ray]'") from None
         if ray.is_initialized():
             return False
-        env = {"PYTHONPATH": os.pathsep.join(p for p in sys.path if p and os.path.isdir(p))}
+        env = {
+            "PYTHONPATH": os.pathsep.join(p for p in sys.path if p and os.path.isdir(p)),
+            BLAS_THREADS: os.environ.get(BLAS_THREADS, "1"),  # before the actors load numpy
+        }
         kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
         try:
             if self.address is not None:

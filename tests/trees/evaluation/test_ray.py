@@ -19,11 +19,17 @@ def _comparable(records):
     )
 
 
-def test_ray_matches_local(fixtures, calls):
+def test_ray_matches_local(fixtures, calls, monkeypatch):
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
     rows = tree_rows([fixtures / "scoping.yaml", fixtures / "retry.yaml"], trials=3)
     plan = plan_trials(rows, seed=2)
     fakes = {"trial_fn": TRIAL_FN, "provider_fn": PROVIDER_FN}
     local = evaluate(plan, workers=2, backend="local", **fakes)
+    for p in calls.iterdir():
+        p.unlink()
     remote = evaluate(plan, workers=2, backend="ray", **fakes)
     assert len(remote) == len(plan)
     assert _comparable(remote) == _comparable(local)
+    # the actors, like local workers, run numpy's BLAS on one thread
+    seen = {p.read_text() for p in calls.iterdir()}
+    assert seen and all("OPENBLAS_NUM_THREADS=1" in s for s in seen), seen
