@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import time
 from pathlib import Path
 from typing import Any
@@ -76,11 +75,12 @@ class ACFNetEstimator:
         checkpoint: str | Path | None = None,
         device: str = "cpu",
         merge_radius_m: float = 0.03,
-        num_threads: int | None = None,
+        num_threads: int = 1,
         min_keypoint_z: float | None = -0.02,
     ) -> None:
-        if num_threads is None:  # an evaluation worker's share of the cores, else 2
-            num_threads = int(os.environ.get("OMP_NUM_THREADS", "2") or 2)
+        # one thread, whatever the cores or the evaluation's workers: torch's results differ
+        # in the last bits with the thread count, and so would the episode (drink serve,
+        # seed 1001: 65.3 simulated seconds on one thread, 65.65 on two)
         torch.set_num_threads(max(1, num_threads))
         decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE))
         self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)

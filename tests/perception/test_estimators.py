@@ -80,6 +80,23 @@ def test_acfnet_missing_checkpoint_says_how_to_train(tmp_path):
         make_estimator("acfnet", checkpoint=tmp_path / "missing.pt")
 
 
+def test_acfnet_infers_on_one_thread_whatever_the_cores(monkeypatch):
+    """torch's results change in the last bits with its thread count, and so would the
+    episode: the estimator takes one thread unless asked, even where OpenMP is given two."""
+    import torch
+
+    before = torch.get_num_threads()
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    try:
+        torch.set_num_threads(2)
+        make_estimator("acfnet")
+        assert torch.get_num_threads() == 1
+        make_estimator("acfnet", num_threads=2)
+        assert torch.get_num_threads() == 2
+    finally:
+        torch.set_num_threads(before)
+
+
 def test_listed_names_are_the_loaded_ones():
     from acfbt.perception import estimators
 
