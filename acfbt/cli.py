@@ -73,13 +73,14 @@ def _click_errors() -> tuple[type[BaseException], ...]:
 
 def main() -> None:
     """Console-script entry: user mistakes print one line and exit 2, never a traceback."""
+    from acfbt.threads import single_threaded_blas
+
+    single_threaded_blas()  # first: the skill registry below already loads numpy
     import click
     from rich.markup import escape
 
     from acfbt.skills.registry import SkillRegistryError
-    from acfbt.threads import single_threaded_blas
 
-    single_threaded_blas()  # before any command loads numpy
     err = Console(stderr=True)
     usage_errors = _click_errors()
     try:
