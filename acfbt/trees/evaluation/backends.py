@@ -276,9 +276,10 @@ class RayBackend:
             raise UserError("--backend ray needs ray: pip install 'acfbt[ray]'") from None
         if ray.is_initialized():
             return False
+        single_threaded_blas()  # the actors get this process's value, before they load numpy
         env = {
             "PYTHONPATH": os.pathsep.join(p for p in sys.path if p and os.path.isdir(p)),
-            BLAS_THREADS: os.environ.get(BLAS_THREADS, "1"),  # before the actors load numpy
+            BLAS_THREADS: os.environ[BLAS_THREADS],
         }
         kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
         try:
