@@ -2,8 +2,9 @@
 
 Both run the same trial function in long-lived workers (each keeps its env across trials
 through its :class:`~acfbt.trees.evaluation.runner.WorkerContext`) and yield records as
-trials finish. A trial that kills its worker (a simulator segfault) is recorded as an ERROR
-with its seed, the worker is replaced, and the run goes on.
+trials finish. A trial that kills its worker (a simulator segfault, the kernel's
+out-of-memory killer) is recorded as a CRASH with its cause and seed, the worker is replaced,
+and the run goes on; ``--resume`` runs crashed trials again.
 
 Local: "spawn" processes, one duplex pipe each. The parent hands a worker one trial at a
 time, so it always knows which trial a dead worker was running; pipe sends are synchronous,
@@ -23,7 +24,7 @@ from typing import Any
 
 from acfbt.errors import UserError
 from acfbt.threads import BLAS_THREADS, single_threaded_blas
-from acfbt.trees.evaluation.results import TrialRecord
+from acfbt.trees.evaluation.results import CRASH, TrialRecord
 from acfbt.trees.evaluation.runner import (
     DEFAULT_PROVIDER_FN,
     DEFAULT_TRIAL_FN,
@@ -58,22 +59,28 @@ def make_backend(
 
 
 def _death(exitcode: int | None) -> str:
+    """The cause of a worker's death from its exit code, in words."""
     if exitcode is None:
         return "unknown exit"
     if exitcode < 0:
         try:
-            return f"killed by signal {-exitcode} ({signal.Signals(-exitcode).name})"
+            name = signal.Signals(-exitcode).name
         except ValueError:
             return f"killed by signal {-exitcode}"
+        hint = "; out of memory?" if -exitcode == signal.SIGKILL else ""
+        return f"killed by signal {-exitcode} ({name}{hint})"
     return f"exit code {exitcode}"
 
 
 def crash_record(trial: Trial, how: str) -> TrialRecord:
-    return error_record(
+    """The record of a trial whose worker died: a CRASH, not a failed task."""
+    record = error_record(
         trial,
         f"worker process died ({how}) while running seed {trial.seed}",
         f"crash: worker died ({how})",
     )
+    record.status = CRASH
+    return record
 
 
 # ---------------------------------------------------------------- local processes

@@ -18,6 +18,7 @@ import typer
 from rich.console import Console
 
 from acfbt.errors import UserError
+from acfbt.seeds import REPORT_SEED
 from acfbt.trees.evaluation.results import TrialRecord
 from acfbt.trees.evaluation.runner import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN
 from acfbt.trees.evaluation.suite import Row
@@ -87,7 +88,12 @@ def eval_command(
     trials: int | None = typer.Option(
         None, "--trials", help="trials per row (default: the paper's counts for --suite, else 10)"
     ),
-    seed: int = typer.Option(0, "--seed", help="trial i of a row uses seed S+i"),
+    seed: int | None = typer.Option(
+        None,
+        "--seed",
+        help="trial i of a row uses seed S+i (default: the report seeds, "
+        f"{REPORT_SEED}, with --suite; else development seed 0)",
+    ),
     perception: str | None = typer.Option(
         None, "--perception", help="estimator name for every row (overrides the trees)"
     ),
@@ -125,6 +131,8 @@ def eval_command(
         if workers < 1:
             raise UserError(f"--workers must be >= 1, got {workers}")
         _check_perception(perception)
+        if seed is None:
+            seed = REPORT_SEED if suite is not None else 0
         rows = suite_rows(suite, list(trees or []), trials, perception)
         plan = plan_trials(rows, seed, max_sim_time, videos_of_failures)
         progress = _Progress(rows, enabled=True)
@@ -155,6 +163,13 @@ def eval_command(
         if errors:
             print(
                 f"{errors} trial(s) ended in an error (see {out or 'the records'})", file=sys.stderr
+            )
+        crashes = sum(1 for r in records if r.crashed)
+        if crashes:
+            again = " (--resume runs them again)" if out else ""
+            print(
+                f"{crashes} trial(s) crashed: their worker died; kept out of the rates{again}",
+                file=sys.stderr,
             )
 
 

@@ -37,6 +37,8 @@ def table(stats: list[RowStats], perception: str | None = None, seed: int = 0) -
     t.add_column("failure reasons", overflow="fold")
     for s in stats:
         trials = str(s.trials) if s.trials == s.planned else f"{s.trials}/{s.planned}"
+        if s.crashes:
+            trials += f" (+{s.crashes} crashed)"
         reasons = sorted(s.failures.items(), key=lambda kv: (-kv[1], kv[0]))
         shown = [f"{n}x {r}" for r, n in reasons[:TOP_REASONS]]
         if len(reasons) > TOP_REASONS:

@@ -16,16 +16,22 @@ from typing import Any
 
 from acfbt.errors import UserError
 
+CRASH = "CRASH"
+"""The status of a trial whose worker process died."""
+
 
 @dataclass
 class TrialRecord:
     """One finished trial.
 
-    ``status``: the tree's SUCCESS / FAILURE / TIMEOUT, or ERROR when the trial raised or
-    killed its worker (``error`` says what). ``reason``: the task evaluator's;
-    ``failure_reason``:
-    why the trial counts as failed (None on success), e.g. ``"root/grasp: no grasp found"``,
-    ``"evaluator: object dropped"``, ``"timeout: root/pour"``, ``"crash: worker died ..."``.
+    ``status``: the tree's SUCCESS / FAILURE / TIMEOUT; ERROR when the trial raised (a
+    fault of the code, counted as a failed trial); CRASH when its worker died (a signal, out
+    of memory): not a task outcome, so it is kept out of the success rate, shown apart, and
+    run again by ``--resume``. ``error`` says what happened. ``reason``: the task
+    evaluator's; ``failure_reason``: why the trial counts as failed (None on success), e.g.
+    ``"root/grasp: no grasp found"``, ``"evaluator: object dropped"``, ``"timeout: root/pour"``,
+    ``"crash: worker died (killed by signal 11 (SIGSEGV))"``. ``commit`` and ``machine``:
+    the code and the machine that produced the record (:mod:`acfbt.provenance`).
     """
 
     row: str
@@ -41,6 +47,13 @@ class TrialRecord:
     ticks: int
     error: str | None = None
     video: str | None = None
+    commit: str | None = None
+    machine: dict[str, Any] | None = None
+
+    @property
+    def crashed(self) -> bool:
+        """The worker died: no task outcome (kept out of rates, rerun by ``--resume``)."""
+        return self.status == CRASH
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -48,8 +61,9 @@ class TrialRecord:
 
     def to_json(self) -> dict[str, Any]:
         out = asdict(self)
-        if out["video"] is None:
-            del out["video"]
+        for optional in ("video", "commit", "machine"):
+            if out[optional] is None:
+                del out[optional]
         return out
 
     @classmethod

@@ -18,6 +18,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
+from acfbt import provenance
 from acfbt.errors import UserError
 from acfbt.trees.evaluation.results import ResultsWriter, TrialRecord, read_results
 from acfbt.trees.evaluation.suite import Trial
@@ -277,7 +278,9 @@ def evaluate(
     the planned trials, old and new. Each finished trial is appended to ``out`` at once.
 
     Without ``resume`` an existing non-empty ``out`` is an error; with it the trials keyed
-    (tree, perception, seed) already there are skipped. ``on_resumed`` gets those old
+    (tree, perception, seed) already there are skipped, unless their latest record is a
+    CRASH (the worker died), which is run again. Every new record is stamped with the
+    commit and the machine (:mod:`acfbt.provenance`). ``on_resumed`` gets those old
     records once before the run, ``on_record`` each new one as it is written.
     """
     from acfbt.trees.evaluation.backends import check_backend, make_backend
@@ -300,7 +303,8 @@ def evaluate(
     elif resume:
         raise UserError("--resume needs --out FILE (the results file to continue)")
     planned = {t.key for t in plan}
-    done: dict[tuple[str, str, int], TrialRecord] = {r.key: r for r in existing if r.key in planned}
+    latest = {r.key: r for r in existing if r.key in planned}  # a rerun's record is later
+    done = {k: r for k, r in latest.items() if not r.crashed}  # crashes are run again
     todo = [t for t in plan if t.key not in done]
     if on_resumed is not None and done:
         on_resumed(list(done.values()))
@@ -314,8 +318,10 @@ def evaluate(
             provider_fn=provider_fn,
         )
         writer = ResultsWriter(out) if out is not None else None
+        code, host = provenance.commit(), provenance.machine()
         try:
             for record in _iterate(runner.run(todo)):
+                record.commit, record.machine = code, host
                 if writer is not None:
                     writer.append(record)
                 new[record.key] = record

@@ -4,6 +4,7 @@ histogram of failure reasons."""
 from __future__ import annotations
 
 import math
+import statistics
 from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -46,6 +47,8 @@ class RowStats:
     mean_sim_time: float = 0.0
     mean_wall_time: float = 0.0
     planned: int = 0
+    crashes: int = 0
+    median_wall_time: float = 0.0
 
     def to_json(self) -> dict:
         return {
@@ -59,17 +62,22 @@ class RowStats:
             "paper_rate": self.paper_rate,
             "mean_sim_time": self.mean_sim_time,
             "mean_wall_time": self.mean_wall_time,
+            "median_wall_time": self.median_wall_time,
+            "crashes": self.crashes,
         }
 
 
 def row_stats(row: Row, records: Iterable[TrialRecord]) -> RowStats:
-    """Statistics of ``row`` over its ``records`` (errors count as failed trials; the mean
-    times are over the trials that ran to an end)."""
-    recs = list(records)
+    """Statistics of ``row`` over its ``records``: errors count as failed trials, crashes
+    (the worker died) are no trial at all and are only counted; the times are over the
+    trials that ran to an end."""
+    every = list(records)
+    recs = [r for r in every if not r.crashed]
     n = len(recs)
     k = sum(1 for r in recs if r.task_success)
     failures = Counter(r.failure_reason or "unknown" for r in recs if not r.task_success)
     ran = [r for r in recs if r.status != "ERROR"]
+    walls = sorted(r.wall_time for r in ran)
     return RowStats(
         name=row.name,
         tree=str(row.tree),
@@ -80,8 +88,10 @@ def row_stats(row: Row, records: Iterable[TrialRecord]) -> RowStats:
         failures=dict(failures.most_common()),
         paper_rate=row.paper_rate,
         mean_sim_time=sum(r.sim_time for r in ran) / len(ran) if ran else 0.0,
-        mean_wall_time=sum(r.wall_time for r in ran) / len(ran) if ran else 0.0,
+        mean_wall_time=sum(walls) / len(walls) if walls else 0.0,
         planned=row.trials,
+        crashes=len(every) - n,
+        median_wall_time=statistics.median(walls) if walls else 0.0,
     )
 
 

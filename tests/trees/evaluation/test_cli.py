@@ -10,6 +10,7 @@ import typer
 from typer.testing import CliRunner
 
 import acfbt.trees.evaluation.suite as suite
+from acfbt.seeds import REPORT_SEED
 from acfbt.trees.evaluation import cli as eval_cli
 
 from ..helpers import write
@@ -47,7 +48,7 @@ def test_json_shape_and_results_file(app, runner, fixtures, tmp_path, calls):
     row = data["rows"][0]
     assert set(row) == {
         "name", "tree", "trials", "successes", "rate", "ci95", "failures", "paper_rate",
-        "mean_sim_time", "mean_wall_time",
+        "mean_sim_time", "mean_wall_time", "median_wall_time", "crashes",
     }  # fmt: skip
     # seeds 5, 6, 7: the fake evaluator fails seed 6 (a multiple of 3)
     assert (row["trials"], row["successes"]) == (3, 2)
@@ -87,8 +88,17 @@ def test_paper_suite(app, runner, fixtures, tmp_path, calls, monkeypatch):
     assert names == ["Grasp Mug", "Grasp Bottle", "Grasp Spoon", "Pour", "Stir", "Drink serve"]
     rates = [r["paper_rate"] for r in data["rows"]]
     assert rates == pytest.approx([0.6265, 0.7099, 0.6381, 0.7846, 0.7143, 0.3706])
-    assert all(r["trials"] == 2 and r["successes"] == 1 for r in data["rows"])  # seeds 0, 1
+    # the suite runs on the report seeds unless --seed says otherwise: 100000 and 100001,
+    # which the fake evaluator both passes (it fails multiples of 3)
+    assert data["seed"] == REPORT_SEED == 100000
+    assert all(r["trials"] == 2 and r["successes"] == 2 for r in data["rows"])
     assert len(invocations(calls)) == 12
+    res = runner.invoke(
+        app, ["eval", "--suite", "paper", "--trials", "2", "--seed", "0", "--json", *FAKES]
+    )
+    data = json.loads(res.stdout)  # --seed overrides: seeds 0 (failed) and 1
+    assert data["seed"] == 0
+    assert all(r["trials"] == 2 and r["successes"] == 1 for r in data["rows"])
 
     res = runner.invoke(app, ["eval", "--suite", "paper", "--trials", "1", *FAKES])
     assert res.exit_code == 0, res.stderr

@@ -7,9 +7,11 @@ from collections import Counter
 
 import pytest
 
+from acfbt import provenance
 from acfbt.errors import UserError
 from acfbt.trees.evaluation.results import read_results
 from acfbt.trees.evaluation.runner import evaluate
+from acfbt.trees.evaluation.stats import summarize
 from acfbt.trees.evaluation.suite import plan_trials, tree_rows
 
 from ..helpers import write
@@ -27,8 +29,11 @@ tree:
 """
 
 
-def test_crashes_are_recorded_and_resume_redoes_nothing(tmp_path, calls, fixtures, monkeypatch):
-    monkeypatch.setenv("ACFBT_EVAL_CRASH", "exit:2,kill:4")
+def test_crashes_are_kept_apart_and_resume_reruns_them(tmp_path, calls, fixtures, monkeypatch):
+    """A worker that dies (exit, SIGKILL as the OOM killer sends, SIGSEGV) leaves a CRASH
+    record with its cause: no task outcome, out of the success rate, and run again by
+    resume, which redoes nothing else."""
+    monkeypatch.setenv("ACFBT_EVAL_CRASH", "exit:2,kill:4,segv:5")
     rows = tree_rows([fixtures / "scoping.yaml"], trials=7)
     plan = plan_trials(rows, seed=0)
     out = tmp_path / "results.jsonl"
@@ -36,14 +41,22 @@ def test_crashes_are_recorded_and_resume_redoes_nothing(tmp_path, calls, fixture
 
     assert [r.seed for r in records] == list(range(7))
     by_seed = {r.seed: r for r in records}
-    assert by_seed[2].status == "ERROR" and "seed 2" in by_seed[2].error
+    for s in (2, 4, 5):
+        assert by_seed[s].status == "CRASH" and by_seed[s].crashed and "seed" in by_seed[s].error
     assert by_seed[2].failure_reason == "crash: worker died (exit code 1)"
-    assert by_seed[4].status == "ERROR" and "seed 4" in by_seed[4].error
-    assert by_seed[4].failure_reason == "crash: worker died (killed by signal 9 (SIGKILL))"
-    for s in (0, 1, 3, 5, 6):
+    assert by_seed[4].failure_reason == (
+        "crash: worker died (killed by signal 9 (SIGKILL; out of memory?))"
+    )
+    assert by_seed[5].failure_reason == "crash: worker died (killed by signal 11 (SIGSEGV))"
+    for s in (0, 1, 3, 6):
         assert by_seed[s].status == "SUCCESS"
         assert by_seed[s].task_success is (s % 3 != 0)
     assert by_seed[0].failure_reason == "evaluator: fake verdict"
+    assert all(r.commit == provenance.commit() and r.machine["cores"] >= 1 for r in records)
+    # crashes are no trials: 4 trials (seeds 0, 3, 6 failed), 3 crashes shown apart
+    (stats,) = summarize(rows, records, 0)
+    assert (stats.trials, stats.successes, stats.crashes) == (4, 1, 3)
+    assert "crash" not in " ".join(stats.failures)
     assert invocations(calls) == [("scoping", s) for s in range(7)]  # each exactly once
     assert sorted(r.seed for r in read_results(out)) == list(range(7))
     # each worker process built its provider (env) once and kept it
@@ -52,15 +65,26 @@ def test_crashes_are_recorded_and_resume_redoes_nothing(tmp_path, calls, fixture
 
     monkeypatch.delenv("ACFBT_EVAL_CRASH")
     again = evaluate(plan, workers=2, out=out, resume=True, **FAKES)
-    assert again == records  # the same records, read back
-    assert len(invocations(calls)) == 7  # nothing redone
-    assert len(out.read_text().splitlines()) == 7
+    assert [r.seed for r in again] == list(range(7))
+    assert not any(r.crashed for r in again)  # the crashed three ran again, and now ended
+    assert [r for r in again if r.seed not in (2, 4, 5)] == [
+        r for r in records if r.seed not in (2, 4, 5)
+    ]  # the others read back as they were
+    assert invocations(calls) == sorted([("scoping", s) for s in range(7)] + [("scoping", 2),
+                                        ("scoping", 4), ("scoping", 5)])  # fmt: skip
+    assert len(out.read_text().splitlines()) == 10  # the crash records stay in the file
+    (stats,) = summarize(rows, again, 0)
+    assert (stats.trials, stats.crashes) == (7, 0)
+
+    before = len(invocations(calls))
+    evaluate(plan, workers=2, out=out, resume=True, **FAKES)
+    assert len(invocations(calls)) == before  # nothing left to redo
 
     more = plan_trials(tree_rows([fixtures / "scoping.yaml"], trials=9), seed=0)
     evaluate(more, workers=1, out=out, resume=True, **FAKES)
-    assert invocations(calls) == sorted(
-        [("scoping", s) for s in range(7)] + [("scoping", 7), ("scoping", 8)]
-    )
+    assert sorted(set(invocations(calls)) - {("scoping", s) for s in range(7)}) == [
+        ("scoping", 7), ("scoping", 8)
+    ]  # fmt: skip
 
 
 def test_existing_results_need_resume(tmp_path, fixtures):

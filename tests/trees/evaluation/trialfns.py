@@ -4,7 +4,7 @@ Workers are fresh "spawn" processes: ``fake_provider`` registers the fake skills
 isolated registry for the process's life) and returns FakeEpisodes; ``counting_trial``
 records every invocation as a file in ``$ACFBT_EVAL_TEST_DIR`` and can crash its process:
 ``$ACFBT_EVAL_CRASH`` is a comma list of ``exit:SEED`` (``os._exit(1)``), ``kill:SEED``
-(SIGKILL itself) or ``parent:SEED`` (SIGKILL the evaluating process).
+(SIGKILL itself), ``segv:SEED`` (SIGSEGV itself) or ``parent:SEED`` (SIGKILL the evaluating process).
 """
 
 from __future__ import annotations
@@ -79,6 +79,9 @@ def counting_trial(trial: Trial, worker: WorkerContext):
                 os._exit(1)
             if how == "kill":
                 os.kill(os.getpid(), signal.SIGKILL)
+            if how == "segv":
+                signal.signal(signal.SIGSEGV, signal.SIG_DFL)
+                os.kill(os.getpid(), signal.SIGSEGV)
             if how == "parent":
                 os.kill(os.getppid(), signal.SIGKILL)
                 os._exit(1)
