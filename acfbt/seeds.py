@@ -29,12 +29,18 @@ def seed_range(seed: int) -> str:
 
 
 def describe(seeds: list[int]) -> str:
-    """``"100000-100099 (report)"``: the span of ``seeds`` and the ranges it falls in."""
+    """``"100000-100099 (report)"``: the span of ``seeds`` in each range they fall in, with
+    their count where the span has gaps; ``"7 (development); 100000-100003 (report)"``."""
     if not seeds:
         return "none"
-    lo, hi = min(seeds), max(seeds)
-    ranges = sorted({seed_range(s) for s in seeds})
-    span = str(lo) if lo == hi else f"{lo}-{hi}"
-    contiguous = len(set(seeds)) == hi - lo + 1
-    gaps = "" if contiguous else f", {len(set(seeds))} of them"
-    return f"{span}{gaps} ({', '.join(ranges)})"
+    groups: dict[str, set[int]] = {}
+    for s in seeds:
+        groups.setdefault(seed_range(s), set()).add(s)
+    parts = []
+    for name, group in sorted(groups.items(), key=lambda kv: min(kv[1])):
+        lo, hi = min(group), max(group)
+        span = str(lo) if lo == hi else f"{lo}-{hi}"
+        if len(group) != hi - lo + 1:
+            span += f", {len(group)} seeds"
+        parts.append(f"{span} ({name})")
+    return "; ".join(parts)

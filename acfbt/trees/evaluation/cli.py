@@ -173,6 +173,37 @@ def eval_command(
             )
 
 
+def report_command(
+    results: list[Path] = typer.Argument(..., help="results files (JSON Lines) of acfbt eval"),
+    out: Path = typer.Option(..., "-o", "--out", help="the page to write (Markdown)"),
+    accuracy: list[Path] = typer.Option(
+        [], "--accuracy", help="an `acfbt perception evaluate --json` output (repeatable)"
+    ),
+    chart: Path | None = typer.Option(
+        None, "--chart", help="the success-rate PNG (default: OUT's folder/OUT's stem/)"
+    ),
+) -> None:
+    """Write the results page from trial records: a table per perception with Wilson
+    intervals, failure classes, commits, seeds and machine, a chart, perception accuracy.
+
+    Problems in the inputs (a missing file, a malformed line) are reported with their file
+    and line, and the page is still written from every complete record (exit 2); a torn
+    last line from a killed run is only a warning."""
+    from acfbt.trees.evaluation.page import write_page
+
+    err = Console(stderr=True)
+    inputs = write_page(results, out, accuracy, chart)
+    for message in inputs.warnings:
+        err.print(f"warning: {message}", highlight=False, soft_wrap=True)
+    for message in inputs.errors:
+        err.print(f"[red]error:[/red] {message}", highlight=False, soft_wrap=True)
+    kept = sum(len(r.records) for r in inputs.rows)
+    print(f"wrote {out} from {kept} records")
+    if inputs.errors:
+        raise typer.Exit(2)
+
+
 def register(app: typer.Typer) -> None:
-    """Add ``eval`` to the ``acfbt`` app."""
+    """Add ``eval`` and ``report`` to the ``acfbt`` app."""
     app.command("eval")(eval_command)
+    app.command("report")(report_command)

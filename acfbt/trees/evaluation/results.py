@@ -84,19 +84,24 @@ class TrialRecord:
         return cls(**kwargs)
 
 
-def read_results(path: str | Path) -> list[TrialRecord]:
-    """The records of a results file ([] when it does not exist)."""
+def scan_results(path: str | Path) -> tuple[list[TrialRecord], list[str], list[str]]:
+    """The complete records of a results file, with what was wrong: ``(records, errors,
+    warnings)``, each message starting ``FILE:LINE:``. A torn last line (a killed run's
+    partial write) is a warning; a missing file or any other malformed line an error. The
+    records are every line that parsed, so a bad line loses nothing else."""
     path = Path(path)
     if not path.exists():
-        return []
+        return [], [f"{path}: no such results file"], []
     try:
         text = path.read_text(encoding="utf-8", errors="replace")
     except OSError as exc:
-        raise UserError(f"{path}: cannot read results: {exc}") from None
+        return [], [f"{path}: cannot read results: {exc}"], []
     lines = text.split("\n")
     # the last element is "" when the file ends in a newline (a complete last record)
     torn_possible = not text.endswith("\n")
     records: list[TrialRecord] = []
+    errors: list[str] = []
+    torn: list[str] = []
     last = max((i for i, line in enumerate(lines) if line.strip()), default=-1)
     for i, line in enumerate(lines):
         if not line.strip():
@@ -108,13 +113,25 @@ def read_results(path: str | Path) -> list[TrialRecord]:
             records.append(TrialRecord.from_json(data))
         except (ValueError, TypeError) as exc:
             if i == last and (torn_possible or isinstance(exc, json.JSONDecodeError)):
-                warnings.warn(
-                    f"{path}:{i + 1}: ignoring a truncated last line (an interrupted write); "
-                    "its trial will be run again",
-                    stacklevel=2,
+                torn.append(
+                    f"{path}:{i + 1}: ignoring a truncated last line (an interrupted write)"
                 )
                 continue
-            raise UserError(f"{path}:{i + 1}: malformed result line: {exc}") from None
+            errors.append(f"{path}:{i + 1}: malformed result line: {exc}")
+    return records, errors, torn
+
+
+def read_results(path: str | Path) -> list[TrialRecord]:
+    """The records of a results file ([] when it does not exist); a torn last line is
+    ignored with a warning (its trial is run again), any other malformed line an error."""
+    path = Path(path)
+    if not path.exists():
+        return []
+    records, errors, torn = scan_results(path)
+    if errors:
+        raise UserError(errors[0])
+    for message in torn:
+        warnings.warn(f"{message}; its trial will be run again", stacklevel=2)
     return records
 
 

@@ -1,0 +1,371 @@
+"""The results page: ``acfbt report`` writes ``docs/results.md`` from trial records.
+
+The page states what acfbt achieves now and how to reproduce it, and nothing else: one table
+per perception (successes/trials, rate, Wilson 95 % interval, mean and median wall time, the
+paper's figure, crashed trials apart), the failure classes per row
+(:mod:`~acfbt.trees.evaluation.taxonomy`), the commits and seeds the records came from, the
+machine, a PNG chart of the rates with their intervals, and the perception accuracy from
+``acfbt perception evaluate --json`` files. Everything on it is computed from its inputs, in a
+fixed order, so the same records give the same page byte for byte.
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from acfbt.seeds import describe
+from acfbt.trees.evaluation.results import TrialRecord, scan_results
+from acfbt.trees.evaluation.stats import wilson
+from acfbt.trees.evaluation.suite import PAPER_SUITE
+from acfbt.trees.evaluation.taxonomy import failure_class
+
+PERCEPTION_ORDER = ("oracle", "acfnet")
+"""Perceptions in the order their tables appear (others follow, alphabetically)."""
+
+METRICS = ("10°|2cm", "15°|2cm", "10°|5cm", "15°|5cm")
+
+
+@dataclass
+class Row:
+    """One row of a table: the records of one task row under one perception."""
+
+    name: str
+    perception: str
+    records: list[TrialRecord] = field(default_factory=list)
+    paper_rate: float | None = None
+
+    @property
+    def trials(self) -> list[TrialRecord]:
+        return [r for r in self.records if not r.crashed]
+
+    @property
+    def crashes(self) -> int:
+        return len(self.records) - len(self.trials)
+
+    @property
+    def successes(self) -> int:
+        return sum(1 for r in self.trials if r.task_success)
+
+
+@dataclass
+class Inputs:
+    """What the page is built from, and what was wrong with it."""
+
+    rows: list[Row]
+    accuracy: list[tuple[str, dict[str, Any]]]
+    errors: list[str]
+    warnings: list[str]
+    files: list[tuple[str, int]]
+
+
+def _paper_rows() -> dict[str, tuple[str, float, int]]:
+    """Library tree file stem -> (paper row name, paper rate in %, paper order)."""
+    return {Path(f).stem: (name, rate, i) for i, (name, f, rate, _) in enumerate(PAPER_SUITE)}
+
+
+def _row_name(record: TrialRecord) -> tuple[str, float | None, int]:
+    paper = _paper_rows().get(Path(record.tree).stem)
+    if paper is not None:
+        return paper[0], paper[1] / 100.0, paper[2]
+    return record.row or Path(record.tree).stem, None, len(PAPER_SUITE)
+
+
+def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = ()) -> Inputs:
+    """Read every results and accuracy file, keeping what parsed. Of several records of one
+    (row, perception, seed) the last read wins: a crash that ``--resume`` ran again."""
+    errors: list[str] = []
+    warns: list[str] = []
+    latest: dict[tuple[str, str, int], TrialRecord] = {}
+    meta: dict[tuple[str, str], tuple[float | None, int]] = {}
+    files = []
+    for path in results:
+        records, errs, torn = scan_results(path)
+        errors += errs
+        warns += torn
+        files.append((str(path), len(records) if Path(path).exists() else -1))
+        for r in records:
+            name, paper, order = _row_name(r)
+            latest[(name, r.perception, r.seed)] = r
+            meta[(name, r.perception)] = (paper, order)
+    grouped: dict[tuple[str, str], Row] = {}
+    for (name, perception, _), record in sorted(latest.items(), key=lambda kv: kv[0][2]):
+        row = grouped.setdefault(
+            (name, perception), Row(name, perception, paper_rate=meta[(name, perception)][0])
+        )
+        row.records.append(record)
+    rows = sorted(grouped.values(), key=lambda r: (meta[(r.name, r.perception)][1], r.name))
+    acc = []
+    for path in accuracy:
+        try:
+            data = json.loads(Path(path).read_text(encoding="utf-8"))
+            if not isinstance(data, dict) or "map" not in data:
+                raise ValueError("not the output of `acfbt perception evaluate --json`")
+        except FileNotFoundError:
+            errors.append(f"{path}: no such accuracy file")
+            continue
+        except (OSError, ValueError) as exc:
+            line = getattr(exc, "lineno", None)
+            errors.append(f"{path}:{line or 1}: {exc}")
+            continue
+        acc.append((Path(path).stem, data))
+    return Inputs(rows, acc, errors, warns, files)
+
+
+def _pct(x: float | None, digits: int = 1) -> str:
+    return "-" if x is None else f"{100 * x:.{digits}f} %"
+
+
+def _median(values: list[float]) -> float:
+    v = sorted(values)
+    n = len(v)
+    if not n:
+        return 0.0
+    return v[n // 2] if n % 2 else (v[n // 2 - 1] + v[n // 2]) / 2
+
+
+def _short(commit: str | None) -> str:
+    if not commit:
+        return "unknown"
+    sha, _, dirty = commit.partition("-")
+    return f"`{sha[:7]}`" + (" (uncommitted changes)" if dirty else "")
+
+
+def _perceptions(rows: list[Row]) -> list[str]:
+    names = {r.perception for r in rows}
+    known = [p for p in PERCEPTION_ORDER if p in names]
+    return known + sorted(names - set(known))
+
+
+def _table(rows: list[Row]) -> list[str]:
+    out = [
+        "| task | successes / trials | rate | 95 % Wilson | mean wall s | median wall s "
+        "| mean sim s | paper | crashed | seeds | commit |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        trials = row.trials
+        n, k = len(trials), row.successes
+        lo, hi = wilson(k, n)
+        ran = [r for r in trials if r.status != "ERROR"]
+        walls = [r.wall_time for r in ran]
+        sims = [r.sim_time for r in ran]
+        commits = sorted({_short(r.commit) for r in row.records})
+        out.append(
+            f"| {row.name} | {k}/{n} | {_pct(k / n if n else None)} "
+            f"| {100 * lo:.1f}-{100 * hi:.1f} % "
+            f"| {sum(walls) / len(walls) if walls else 0:.1f} | {_median(walls):.1f} "
+            f"| {sum(sims) / len(sims) if sims else 0:.1f} | {_pct(row.paper_rate, 2)} "
+            f"| {row.crashes} | {describe([r.seed for r in row.records])} "
+            f"| {', '.join(commits)} |"
+        )
+    return out
+
+
+def _failures(rows: list[Row]) -> list[str]:
+    out = []
+    for row in rows:
+        classes = Counter(failure_class(r.failure_reason) for r in row.trials if not r.task_success)
+        crashes = Counter(r.failure_reason or "crash" for r in row.records if r.crashed)
+        if not classes and not crashes:
+            continue
+        items = sorted(classes.items(), key=lambda kv: (-kv[1], kv[0]))
+        parts = [f"{cls} {n}" for cls, n in items]
+        line = f"- **{row.name}** ({len(row.trials) - row.successes} failed): " + (
+            "; ".join(parts) if parts else "none"
+        )
+        if crashes:
+            crashed = "; ".join(f"{why} {n}" for why, n in sorted(crashes.items()))
+            line += f". Crashed, not counted: {crashed}"
+        out.append(line)
+    return out or ["- none"]
+
+
+def _machines(rows: list[Row]) -> list[str]:
+    seen = Counter()
+    for row in rows:
+        for r in row.records:
+            m = r.machine or {}
+            key = (
+                f"{m.get('cores', '?')} cores, {m.get('cpu', 'unknown CPU')}, "
+                f"{m.get('system', 'unknown system')}"
+                if m
+                else "not recorded"
+            )
+            seen[key] += 1
+    return [f"- {key} ({n} trials)" for key, n in sorted(seen.items())]
+
+
+def _accuracy(acc: list[tuple[str, dict[str, Any]]]) -> list[str]:
+    if not acc:
+        return []
+    out = ["## Perception accuracy", ""]
+    out.append(
+        "AP of each part class at the paper's thresholds (angle | keypoint distance), from "
+        "`acfbt perception evaluate --json`; mug detection AP; latency per camera view."
+    )
+    for label, data in acc:
+        out += ["", f"### {label}", ""]
+        out.append("| part | " + " | ".join(m.replace("|", "\\|") for m in METRICS) + " |")
+        out.append("|---|" + "---|" * len(METRICS))
+        for part, values in data["map"].items():
+            cells = ["-" if values.get(m) is None else f"{values[m]:.3f}" for m in METRICS]
+            out.append(f"| {part} | " + " | ".join(cells) + " |")
+        det = data.get("detection_ap") or {}
+        dets = ", ".join(
+            f"{k.replace('mug_', '')} {'-' if v is None else f'{v:.3f}'}"
+            for k, v in sorted(det.items())
+        )
+        facts = [f"{data.get('images', '?')} views"]
+        if dets:
+            facts.append(f"mug detection AP: {dets}")
+        if data.get("latency_ms") is not None:
+            facts.append(f"latency {data['latency_ms']:.1f} ms per view")
+        out += ["", "; ".join(facts) + "."]
+    return out + [""]
+
+
+def render(inputs: Inputs, command: str, chart: str | None) -> str:
+    """The page's Markdown."""
+    rows = inputs.rows
+    seeds = [r.seed for row in rows for r in row.records]
+    commits = sorted({_short(r.commit) for row in rows for r in row.records})
+    lines = [
+        "# Results",
+        "",
+        "What acfbt achieves, measured by its own commands in ManiSkill 3 / SAPIEN 3 (CPU "
+        "PhysX, lavapipe rendering) with a Panda arm. The task rows are the paper's (arXiv "
+        "2010.08202, its table of task success: CoppeliaSim, its own objects and perception) "
+        "run on acfbt's objects.",
+        "",
+        f"- Seeds: {describe(seeds)}. Report seeds (100000 and up) are held out: nobody opens "
+        "a report-seed episode to tune or fix it; development seeds (0-4999) are for that.",
+        f"- Code: {', '.join(commits) if commits else 'none'}.",
+        "- Machine:",
+        *[f"  {m}" for m in _machines(rows)],
+        "- Wall times are per episode, start-up excluded; a crashed trial (its worker died) "
+        "is no task outcome: it is counted apart and left out of the rate.",
+        "",
+        "This page is written by `acfbt report` from the records it cites; regenerate it with",
+        "",
+        "```sh",
+        command,
+        "```",
+        "",
+    ]
+    for perception in _perceptions(rows):
+        mine = [r for r in rows if r.perception == perception]
+        lines += [f"## Task success: {perception} perception", ""]
+        lines += _table(mine)
+        lines += ["", "Failure classes per row:", ""]
+        lines += _failures(mine)
+        lines.append("")
+    if chart:
+        lines += [f"![success rates with 95 % Wilson intervals]({chart})", ""]
+    lines += _accuracy(inputs.accuracy)
+    lines += ["## Records", ""]
+    lines += [
+        f"- `{path}`: " + (f"{n} records" if n >= 0 else "missing") for path, n in inputs.files
+    ]
+    lines.append("")
+    return "\n".join(lines)
+
+
+def chart_png(rows: list[Row], path: Path) -> None:
+    """Bars of each row's rate per perception, Wilson whiskers, the paper's rate as a tick."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(dict.fromkeys(r.name for r in rows))
+    perceptions = _perceptions(rows)
+    width = 0.8 / max(1, len(perceptions) + 1)
+    fig, ax = plt.subplots(figsize=(max(6.0, 1.3 * len(names)), 3.6), dpi=100)
+    by = {(r.name, r.perception): r for r in rows}
+    for j, perception in enumerate(perceptions):
+        xs, ys, err = [], [], [[], []]
+        for i, name in enumerate(names):
+            row = by.get((name, perception))
+            if row is None or not row.trials:
+                continue
+            n, k = len(row.trials), row.successes
+            lo, hi = wilson(k, n)
+            xs.append(i + (j - len(perceptions) / 2 + 0.5) * width)
+            ys.append(100 * k / n)
+            err[0].append(100 * (k / n - lo))
+            err[1].append(100 * (hi - k / n))
+        ax.bar(xs, ys, width, yerr=err, capsize=3, label=perception)
+    paper = {r.name: r.paper_rate for r in rows if r.paper_rate is not None}
+    if paper:
+        px = [i for i, name in enumerate(names) if name in paper]
+        ax.scatter(
+            px, [100 * paper[names[i]] for i in px], marker="_", s=600, color="black",
+            label="paper", zorder=3,
+        )  # fmt: skip
+    ax.set_xticks(range(len(names)), names, rotation=20, ha="right")
+    ax.set_ylabel("task success %")
+    ax.set_ylim(0, 105)
+    ax.legend(loc="lower left", fontsize=8)
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format="png", metadata={"Software": None})
+    plt.close(fig)
+
+
+def command_line(results: Sequence[str], accuracy: Sequence[str], out: str) -> str:
+    """The ``acfbt report`` command that rebuilds the page from the same files."""
+    parts = ["acfbt", "report", *results]
+    for a in accuracy:
+        parts += ["--accuracy", a]
+    parts += ["-o", out]
+    return " ".join(shlex.quote(str(p)) for p in parts)
+
+
+def chart_path_for(out: str | Path, chart: str | Path | None = None) -> Path:
+    """Where the chart goes: ``chart``, else ``<out dir>/<out stem>/success_rates.png``."""
+    out = Path(out)
+    return Path(chart) if chart is not None else out.parent / out.stem / "success_rates.png"
+
+
+def build_page(
+    results: Sequence[str | Path],
+    out: str | Path,
+    accuracy: Sequence[str | Path] = (),
+    chart: str | Path | None = None,
+) -> tuple[str, Inputs]:
+    """The page's text for these inputs (the chart is linked, not drawn)."""
+    out = Path(out)
+    inputs = load_inputs(results, accuracy)
+    link = None
+    if any(r.trials for r in inputs.rows):
+        where = chart_path_for(out, chart).resolve()
+        try:
+            link = where.relative_to(out.resolve().parent).as_posix()
+        except ValueError:
+            link = where.as_posix()
+    command = command_line([str(p) for p in results], [str(a) for a in accuracy], str(out))
+    return render(inputs, command, link), inputs
+
+
+def write_page(
+    results: Sequence[str | Path],
+    out: str | Path,
+    accuracy: Sequence[str | Path] = (),
+    chart: str | Path | None = None,
+) -> Inputs:
+    """Write the page and its chart from the complete records; returns the inputs with the
+    problems found in them."""
+    out = Path(out)
+    text, inputs = build_page(results, out, accuracy, chart)
+    if any(r.trials for r in inputs.rows):
+        chart_png(inputs.rows, chart_path_for(out, chart))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding="utf-8")
+    return inputs

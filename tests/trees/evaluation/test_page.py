@@ -1,0 +1,111 @@
+"""``acfbt report``: the results page is a function of the records it cites."""
+
+from __future__ import annotations
+
+import re
+import shlex
+import shutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from acfbt.trees.evaluation.page import build_page
+
+FIXTURES = Path(__file__).parent / "fixtures"
+ROOT = Path(__file__).resolve().parents[3]
+INPUTS = ["oracle.jsonl", "acfnet.jsonl", "novel_cluttered.json"]
+
+
+@pytest.fixture
+def app():
+    import typer
+
+    from acfbt.trees.evaluation.cli import register
+
+    app = typer.Typer()
+    register(app)
+    return app
+
+
+@pytest.fixture
+def records(tmp_path, monkeypatch):
+    for name in INPUTS:
+        shutil.copy(FIXTURES / name, tmp_path / name)
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def _report(app, *args):
+    return CliRunner().invoke(app, ["report", *args])
+
+
+def test_page_is_rebuilt_exactly_from_the_fixture(app, records):
+    """Two tables (oracle, acfnet), Wilson intervals, failure classes, a crash kept apart,
+    the crash that --resume ran again counted once, the accuracy section, the chart."""
+    args = [
+        "oracle.jsonl",
+        "acfnet.jsonl",
+        "--accuracy",
+        "novel_cluttered.json",
+        "-o",
+        "results.md",
+    ]
+    res = _report(app, *args)
+    assert res.exit_code == 0, res.output
+    page = (records / "results.md").read_text()
+    assert page == (FIXTURES / "results.md").read_text()
+    png = records / "results" / "success_rates.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the torn last line of a killed run: located, the other records kept
+    assert "acfnet.jsonl:5: ignoring a truncated last line" in res.stderr
+    assert "| Grasp Mug | 3/4 | 75.0 % | 30.1-95.4 % |" in page  # the crash is no trial
+    assert "| Pour | 2/2 |" in page and "| 0 |" in page  # its crash was run again
+    assert "Crashed, not counted: crash: worker died (killed by signal 11 (SIGSEGV)) 1" in page
+    again = _report(app, *args)
+    assert again.exit_code == 0 and (records / "results.md").read_text() == page
+
+
+def test_missing_and_malformed_inputs_are_located_and_the_page_still_written(app, records):
+    lines = (records / "oracle.jsonl").read_text().splitlines()
+    lines[1] = "{not json"
+    (records / "oracle.jsonl").write_text("\n".join(lines) + "\n")
+    res = _report(app, "oracle.jsonl", "gone.jsonl", "acfnet.jsonl", "-o", "out/page.md")
+    assert res.exit_code == 2
+    assert "oracle.jsonl:2: malformed result line" in res.stderr
+    assert "gone.jsonl: no such results file" in res.stderr
+    page = (records / "out" / "page.md").read_text()
+    assert "| Grasp Mug | 2/3 |" in page  # oracle's other records kept
+    assert "- `gone.jsonl`: missing" in page
+    assert (records / "out" / "page" / "success_rates.png").is_file()
+    res = _report(app, "oracle.jsonl", "--accuracy", "nope.json", "-o", "p.md")
+    assert res.exit_code == 2 and "nope.json: no such accuracy file" in res.stderr
+
+
+def test_docs_results_is_what_acfbt_report_builds_from_its_records(monkeypatch):
+    """The published page is regenerated from the records it cites, byte for byte."""
+    page = (ROOT / "docs" / "results.md").read_text()
+    m = re.search(r"```sh\n(acfbt report .*?)\n```", page)
+    assert m, "docs/results.md names the acfbt report command that built it"
+    argv = shlex.split(m.group(1))[2:]
+    results, accuracy, out, chart = [], [], None, None
+    it = iter(argv)
+    for a in it:
+        if a == "--accuracy":
+            accuracy.append(next(it))
+        elif a in ("-o", "--out"):
+            out = next(it)
+        elif a == "--chart":
+            chart = next(it)
+        else:
+            results.append(a)
+    assert out == "docs/results.md"
+    monkeypatch.chdir(ROOT)
+    text, inputs = build_page(results, out, accuracy, chart)
+    assert not inputs.errors and not inputs.warnings
+    assert text == page
+    cited = {Path(p).name for p in results + accuracy}
+    kept = {
+        p.name for p in (ROOT / "docs" / "results").iterdir() if p.suffix in (".jsonl", ".json")
+    }
+    assert kept == cited, "docs/results/ holds only the records the page cites"

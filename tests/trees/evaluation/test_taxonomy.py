@@ -1,0 +1,37 @@
+"""Failure classes and seed ranges, as the results page shows them."""
+
+from __future__ import annotations
+
+import pytest
+
+from acfbt.seeds import REPORT_SEED, describe, seed_range
+from acfbt.trees.evaluation.taxonomy import failure_class
+
+
+@pytest.mark.parametrize(
+    "reason, cls",
+    [
+        ("stir/select[0]: no bowl in the world model (run detect first?)", "perception: no bowl detected"),
+        ("drink_serve/pour_into[0]/sequence/retry/sequence/grasp: object mug_3 (mug) has no handle part; it has: container", "perception: handle part not seen"),
+        ("grasp_mug/retry/sequence/grasp: no reachable grasp among 30 candidates (17x pre-grasp in collision)", "grasp: no reachable candidate"),
+        ("grasp_mug/lift: object slipped during lift", "lift: object slipped"),
+        ("evaluator: the bowl received 27 of 40 particles poured from the mug (ratio 0.68 <= 0.7)", "pour: ratio below target"),
+        ("drink_serve/home: planner found no path home: Goal in collision: panda_link4-point_cloud", "home: no path (home)"),
+        ("crash: worker died (killed by signal 11 (SIGSEGV))", "crash (worker died)"),
+        ("timeout: root/pour", "timeout"),
+        ("root/wiggle[2]: joint 4 stuck at 0.31 rad; gave up", "wiggle: joint N stuck at N rad"),
+        (None, "unknown"),
+    ],
+)  # fmt: skip
+def test_failure_classes(reason, cls):
+    assert failure_class(reason) == cls
+
+
+def test_seed_ranges():
+    assert REPORT_SEED == 100000
+    assert [seed_range(s) for s in (0, 4999, 5000, 100000, 100099)] == [
+        "development", "development", "other", "report", "report"
+    ]  # fmt: skip
+    assert describe(list(range(100000, 100100))) == "100000-100099 (report)"
+    assert describe([7, 100000, 100002]) == "7 (development); 100000-100002, 2 seeds (report)"
+    assert describe([]) == "none"
