@@ -15,8 +15,30 @@ app = typer.Typer(
     help="acfbt: affordance coordinate frames and behaviour trees for manipulation.",
     no_args_is_help=True,
     add_completion=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
 console = Console()
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        from acfbt import __version__
+
+        print(f"acfbt {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _options(
+    version: bool = typer.Option(
+        False,
+        "--version",
+        help="print acfbt's version and exit",
+        callback=_print_version,
+        is_eager=True,
+    ),
+) -> None:
+    """acfbt: affordance coordinate frames and behaviour trees for manipulation."""
 
 
 @app.command("tasks")
@@ -85,7 +107,7 @@ def main() -> None:
     usage_errors = _click_errors()
     try:
         _register_subcommands()
-        rc = app(standalone_mode=False)
+        rc = app(prog_name="acfbt", standalone_mode=False)
     except (UserError, SkillRegistryError) as exc:
         err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
         sys.exit(getattr(exc, "exit_code", 2))
