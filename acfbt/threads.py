@@ -2,7 +2,7 @@
 
 acfbt's arrays are small (poses, joint vectors, point clouds of a few thousand points), so a
 second OpenBLAS thread does no useful work: between calls it spins in ``sched_yield``. In a
-drink-serving episode (``acfbt run``, seed 0) that thread burnt 44 s of CPU, 36 s of it in the
+drink-serving episode (the demo's, ``make demo``) that thread burnt 44 s of CPU, 36 s of it in the
 kernel, beside a 61 s episode: a core that rendering, torch and a second evaluation worker
 then lack. One thread took the episode's CPU time from 118 s to 74 s.
 """

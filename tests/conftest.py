@@ -21,3 +21,13 @@ def env_cache():
     yield get
     for env in cache.values():
         env.close()
+
+
+@pytest.fixture(scope="module")
+def pool():
+    """One ``EpisodePool`` (one env per task) for a module's simulated episodes."""
+    from acfbt.trees.episode_factory import EpisodePool
+
+    p = EpisodePool()
+    yield p
+    p.close()

@@ -79,8 +79,9 @@ class ACFNetEstimator:
         min_keypoint_z: float | None = -0.02,
     ) -> None:
         # one thread, whatever the cores or the evaluation's workers: torch's results differ
-        # in the last bits with the thread count, and so would the episode (drink serve,
-        # seed 1001: 65.3 simulated seconds on one thread, 65.65 on two)
+        # in the last bits with the thread count, and so would the episode (one drink serve
+        # took 65.3 simulated seconds on one thread, 65.65 on two): `acfbt run` and an
+        # evaluation worker give the same episode for a seed
         torch.set_num_threads(max(1, num_threads))
         decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE))
         self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)

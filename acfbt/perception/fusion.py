@@ -24,9 +24,9 @@ MIN_CONTAINER_SEPARATION_M = {
 """Least distance (m) between the container keypoints of two containers of a category that
 stand side by side: twice the thinnest body radius at the keypoint's height over the
 families' train and novel ranges (bowl 0.048, mug 0.033, bottle 0.025; ``tasks.objects
-.families``) less 1 cm for keypoint error. Drink serve, acfnet seeds 1026 and 1039: a
-second, less confident bowl 3.3 and 7.7 cm from the real one (its keypoint under the table
-top) was the nearest bowl, so the pours and the stir aimed at it."""
+.families``) less 1 cm for keypoint error (scenario "second bowl ghost beside a real one": a
+less confident bowl a few cm from the real one, its keypoint under the table top, would be
+the nearest bowl, and the pours and the stir would aim at it)."""
 
 
 def _fuse_part(acfs: list[ACF]) -> ACF:

@@ -37,8 +37,8 @@ GRIPPER_CLEAR_RADIUS = 0.06
 DEBRIS_HEIGHT = 0.02
 """Camera points lower than this (m above the table) under a held object's footprint where
 it is put down are spilled particles (9 mm across) or crumbs it will stand on, not obstacles
-(drink serve, oracle seeds 1009 and 1036: a bottle's put-down found no IK, every solution
-put its box into particles spilled beside the spot)."""
+(scenario "bottle put-down among spilled particles": without this every IK solution puts
+the held bottle's box into them)."""
 
 TABLE_FILTER_Z = 0.005
 """Camera points lower than this (m above the table) are the table's own; the obstacle cloud

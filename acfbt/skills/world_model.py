@@ -18,9 +18,9 @@ MATCH_GATE_M = 0.08
 
 STILL_GATE_M = 0.03
 """A re-detection this close (m, anchors) to a known object is the object not moved: it
-replaces the known frames only when at least as confident. Drink serve, acfnet seed 1024:
-after both pours the bowl, full of particles the network never saw in training, was
-re-detected 2 cm off (confidence 0.81, first 0.94 and 0.2 cm off), and the stir missed."""
+replaces the known frames only when at least as confident (scenario "a full bowl
+re-detected off its place": after the pours, a bowl full of particles the network never saw
+in training is seen 2 cm off, less confidently, and the stir would aim there)."""
 
 
 @dataclass(frozen=True)

@@ -204,7 +204,8 @@ def _container(object_id: str, category, keypoint, confidence: float):
 
 
 def test_a_less_confident_container_inside_another_of_its_category_is_dropped():
-    """Drink serve, acfnet seed 1039: a second bowl 7.7 cm from the real one."""
+    """A second bowl 7.7 cm from the real one (scenario "second bowl ghost beside a real
+    one" shows what it costs downstream)."""
     from acfbt.perception.fusion import MIN_CONTAINER_SEPARATION_M, suppress_interpenetrating
     from acfbt.perception.vocabulary import Category
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.skills.builtin.arm import LIFT_MAX_TRAVEL, lift_target
+from acfbt.skills.builtin.arm import lift_target
 from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
 from acfbt.skills.motion.cartesian import rotation_about
 from acfbt.skills.motion.collision import build_obstacle_cloud
@@ -77,8 +77,8 @@ def test_straight_move_reaches_the_target(planner):
 
 def test_a_failed_screw_takes_the_joint_line_only_where_it_keeps_to_the_line(planner, monkeypatch):
     # the screw's steps can drift through the null space onto obstacle points although
-    # both ends are clear (drink serve 1072: the forearm over the mug, 0.9 cm short of a
-    # spoon); the joint line to the nearest IK solution is the second way
+    # both ends are clear (the forearm over a mug passing 0.9 cm short of a spoon); the
+    # joint line to the nearest IK solution is the second way
     monkeypatch.setattr(
         planner, "_screw_path", lambda target, q: ("screw plan failed: collision (x-y)", None)
     )
@@ -280,48 +280,6 @@ def test_plan_upright_keeps_the_axis_within_its_lean_where_the_joint_line_tips(p
     assert not refused.success and "goal leans" in refused.status
 
 
-def test_plan_upright_never_returns_a_path_through_the_point_cloud(planner):
-    """mplib 0.1.1's constrained RRT ignored the point cloud (drink serve, seed 1015: the
-    hand carrying a mug swept a bottle over); its paths are now checked."""
-    start = planner.fk(PANDA_REST_QPOS)
-    axis_in_tcp = np.linalg.inv(start)[:3, :3] @ np.array([0.0, 0.0, 1.0])
-    goal = start.copy()
-    goal[:3, :3] = rotation_about(np.array([0.0, 0, 1]), -np.pi / 2) @ start[:3, :3]
-    goal[:3, 3] += [-0.1, 0.35, 0.05]
-    q_goal = planner.ik(goal, PANDA_REST_QPOS, n_seeds=40)[0]
-    middle = (start[:3, 3] + goal[:3, 3]) / 2
-    grid = np.stack(
-        np.meshgrid(
-            np.linspace(-0.1, 0.1, 11), np.linspace(-0.05, 0.05, 6), np.linspace(-0.1, 0.1, 11)
-        ),
-        axis=-1,
-    ).reshape(-1, 3)
-    planner.set_obstacle_points(middle + grid)  # a block of points across the way
-    assert not planner.collisions(PANDA_REST_QPOS) and not planner.collisions(q_goal)
-    for seed in range(3):
-        seed_planning(seed)
-        result = planner.plan_upright(q_goal, PANDA_REST_QPOS, axis_in_tcp, max_lean_deg=5.0)
-        if result.success:
-            assert not any(planner.collisions(q) for q in result.trajectory.positions)
-        else:
-            assert "collides" in result.status or "RRT Failed" in result.status
-
-
-def test_points_low_beside_the_fixed_base_are_not_obstacles(planner):
-    """Drink serve, seed 1034: particles spilled around the base put the ready pose in
-    collision with panda_link0, so `home` had no goal."""
-    from acfbt.tasks.envs.base import PANDA_READY_QPOS
-
-    base = planner.base_pose[:3, 3]
-    ring = np.array(
-        [[base[0] + 0.09 * np.cos(a), base[1] + 0.09 * np.sin(a), 0.008] for a in range(6)]
-    )
-    away = np.array([[base[0] + 0.5, 0.0, 0.01], [base[0], base[1] + 0.5, 0.05]])
-    planner.set_obstacle_points(np.vstack([ring, away]))
-    np.testing.assert_allclose(planner.obstacle_points, away)
-    assert not planner.collisions(PANDA_READY_QPOS)
-
-
 def test_ik_chain_bisects_a_large_but_continuous_step(planner):
     from acfbt.skills.motion.cartesian import ik_chain
 
@@ -359,8 +317,8 @@ def test_lift_draws_an_object_at_the_edge_of_the_workspace_toward_the_robot(plan
 
 
 def test_lift_goes_as_high_as_the_wrist_allows_when_no_draw_in_reaches_the_height(planner):
-    """Drink serve, seed 1002: a side grasp of a far bottle with the hand's x axis down;
-    0.15 m up no IK exists even drawn in (joint limits of the wrist), 0.10 m up one does."""
+    """A side grasp of a far bottle with the hand's x axis down: 0.15 m up no IK exists even
+    drawn in (joint limits of the wrist), 0.10 m up one does."""
     q = np.array([0.517, 1.098, -0.866, -1.848, -2.841, 2.174, 1.386])
     grasp = planner.fk(q)
     pose, rise, drawn, _ = lift_target(planner, grasp, q, 0.15, 0.12)
@@ -369,25 +327,6 @@ def test_lift_goes_as_high_as_the_wrist_allows_when_no_draw_in_reaches_the_heigh
     assert 0.08 <= rise < 0.15 and q_lift is not None
     assert pose_error(planner.fk(q_lift), pose)[0] < POS_TOL
     assert pose[2, 3] == pytest.approx(grasp[2, 3] + rise)
-
-
-def test_lift_passes_over_an_ik_solution_on_another_branch():
-    """Drink serve, seed 1002: the only IK 0.15 m up turned the wrist 5.8 rad, and the RRT
-    there swung the full bottle over. A lift's goal stays within LIFT_MAX_TRAVEL."""
-
-    class Planner:  # IK on another branch above 0.10 m, near the start below
-        base_pose = np.eye(4)
-
-        def ik(self, pose, q, nearest=False):
-            far = pose[2, 3] > 0.5 + 0.10 + 1e-9
-            return [np.asarray(q)[:7] + (5.8 if far else 0.2)]
-
-    tcp = np.eye(4)
-    tcp[:3, 3] = [0.5, 0.0, 0.5]
-    q = np.zeros(9)
-    pose, rise, drawn, q_goal = lift_target(Planner(), tcp, q, 0.15, 0.0, min_height=0.08)
-    assert rise == pytest.approx(0.09) and drawn == 0.0
-    assert np.abs(q_goal - q[:7]).max() <= LIFT_MAX_TRAVEL
 
 
 def test_plans_after_a_constrained_plan_are_unconstrained(planner):

@@ -16,7 +16,7 @@ def test_a_spot_in_nobodys_way_is_kept():
 
 
 def test_a_mug_in_front_of_the_bottle_moves_out_of_its_corridor():
-    # drink serve, seed 1002: the mug stands between the robot and the bottle
+    # a drink-serve table where the mug stands between the robot and the bottle
     mug, bottle, bowl, spoon = (-0.092, -0.222), (0.095, -0.229), (-0.013, -0.015), (-0.013, 0.185)
     others = [bottle, bowl, spoon]
     assert blocks(mug, bottle, BASE)

@@ -6,8 +6,6 @@ tiny dict-backed ``Ports``; one ``EpisodePool`` (one env per task) serves the wh
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import py_trees
 import pytest
@@ -15,73 +13,9 @@ from py_trees.common import Status
 from pydantic import ValidationError
 
 from acfbt.skills.registry import get_skill
-from acfbt.trees.spec import PerceptionSpec, TaskSpec
+from acfbt.trees.spec import TaskSpec
 
-BOTTLE = "ACF-GraspBottle-v1"
-MUG = "ACF-GraspMug-v1"
-ORACLE = PerceptionSpec("oracle")
-
-
-class DictPorts:
-    """The ``Ports`` protocol over a plain dict (no subtree scoping)."""
-
-    def __init__(self, **values: Any) -> None:
-        self.values = dict(values)
-
-    def read(self, key: str) -> Any:
-        try:
-            return self.values[key]
-        except KeyError:
-            raise KeyError(f"blackboard entry {key!r} was read before anything wrote it") from None
-
-    def write(self, key: str, value: Any) -> None:
-        self.values[key] = value
-
-
-@pytest.fixture(scope="module")
-def pool():
-    from acfbt.trees.episode_factory import EpisodePool
-
-    p = EpisodePool()
-    yield p
-    p.close()
-
-
-def make(name: str, episode, ports: DictPorts | None = None, **params):
-    return get_skill(name).cls(
-        name=name, params=params, context=episode.context, ports=ports or DictPorts()
-    )
-
-
-def tick(skill, episode) -> Status:
-    """One executor-style tick: a tick that sent no control step is followed by an idle step."""
-    before = episode.sim_time()
-    skill.tick_once()
-    if skill.status == Status.RUNNING:
-        assert isinstance(skill.feedback_message, str) and skill.feedback_message.strip(), (
-            f"{skill.name} RUNNING without feedback"
-        )
-        if episode.sim_time() == before:
-            episode.idle_step()
-    return skill.status
-
-
-def run(skill, episode, max_ticks: int = 2000) -> Status:
-    for _ in range(max_ticks):
-        status = tick(skill, episode)
-        if status != Status.RUNNING:
-            assert skill.feedback_message.strip()
-            return status
-    raise AssertionError(f"{skill.name} still running after {max_ticks} ticks")
-
-
-def perceive(episode, category: str) -> DictPorts:
-    """detect + select ``category`` into a fresh ``DictPorts`` under the key ``obj``."""
-    ports = DictPorts()
-    assert run(make("detect", episode, ports), episode) == Status.SUCCESS
-    select = make("select", episode, ports, category=category, **{"as": "obj"})
-    assert run(select, episode) == Status.SUCCESS, select.feedback_message
-    return ports
+from .drive import BOTTLE, MUG, ORACLE, DictPorts, make, perceive, run, tick
 
 
 def qvel(episode) -> np.ndarray:
@@ -272,8 +206,9 @@ def test_grasp_hold_end_takes_the_spoon_toward_its_handle_end(pool):
 
 
 def test_a_spoon_between_two_containers_is_pinched_turned_and_its_frames_follow(pool, monkeypatch):
-    # drink serve 1060: the bowl and the mug stand 12-15 cm to either side of the handle,
-    # across it, where the 20 cm wide hand of every straight pinch goes
+    # a spoon between two containers: the bowl and the mug stand 12-15 cm to either side of
+    # the handle, across it, where the 20 cm wide hand of every straight pinch goes
+    # (development seed 1060 of the drink serve lays the table out so)
     import acfbt.skills.builtin.grasp as grasp_module
 
     episode = pool.get(TaskSpec("ACF-DrinkServe-v1"), ORACLE, 1060)
@@ -312,9 +247,9 @@ def test_grasp_hold_end_of_a_bottle_says_it_needs_a_utensil(pool):
 
 # --- planning from a start in collision ----------------------------------------------------------
 def test_a_plan_that_starts_touching_stale_points_clears_them_beyond_the_first_radius(pool):
-    """Drink serve, seed 1015: after a failed close the hand stood in stale points of the
-    bottle 8-10 cm from its link origins and the TCP, out of the first 6 cm sphere; every
-    later candidate's plan started in collision. The cleared sphere now grows."""
+    """After a failed close the hand stands in stale points of the bottle 8-10 cm from its
+    link origins and the TCP, out of the first 6 cm sphere, so every later candidate's plan
+    would start in collision: the cleared sphere grows."""
     episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
     robot = episode.context.robot
     hand = robot.planner.link_pose(robot.q(), "panda_hand")
@@ -332,8 +267,8 @@ def test_a_plan_that_starts_touching_stale_points_clears_them_beyond_the_first_r
 
 
 def test_a_released_object_is_back_in_the_collision_world(pool):
-    """Drink serve, seed 1015: `home` after a release swept the just-placed mug over; its
-    points had left the collision world at the grasp and never came back."""
+    """`home` after a release must not sweep the just-placed object over: its points left
+    the collision world at the grasp and come back after the release."""
     episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
     robot = episode.context.robot
     ports = perceive(episode, "bottle")
@@ -356,7 +291,7 @@ def test_a_released_object_is_back_in_the_collision_world(pool):
 def blocked_pour(pool, **params):
     """Pour seed 0 with the pourer grasped and lifted, and a seen ring of points around the
     receiver at the height the pourer would sit at with H = 0.15 (as a bottle standing
-    between the robot and the bowl blocked the wrist in drink serve, seed 1015)."""
+    between the robot and the bowl blocks the wrist)."""
     episode = pool.get(TaskSpec("ACF-Pour-v1"), ORACLE, 0)
     robot = episode.context.robot
     ports = perceive(episode, "bowl")
@@ -401,60 +336,7 @@ def test_pour_goes_higher_when_no_pouring_pose_at_h_is_reachable(pool):
     assert success, reason
 
 
-# --- putting down among spilled particles -------------------------------------------------------
-def spilled_around(centre: np.ndarray, table_z: float) -> np.ndarray:
-    """Camera points as particles spilled on the table around ``centre``: a disc 30 cm
-    across, one point per centimetre, 11 mm up (the tops of 9 mm particles, some resting
-    on others; in seed 1009 the highest under the bottle's footprint was 10.3 mm up)."""
-    grid = np.arange(-0.15, 0.1501, 0.01)
-    return np.array(
-        [
-            [centre[0] + dx, centre[1] + dy, table_z + 0.011]
-            for dx in grid
-            for dy in grid
-            if dx * dx + dy * dy <= 0.15**2
-        ]
-    )
-
-
-def test_place_puts_a_bottle_down_among_spilled_particles(pool, monkeypatch):
-    """Drink serve, oracle seeds 1009 and 1036: after the pours, every IK solution for the
-    bottle's put-down pose put its box into particles spilled beside its spot; the place
-    failed. Particles under the held object's footprint are debris it stands on."""
-    import acfbt.skills.robot as robot_module
-
-    debris = robot_module.DEBRIS_HEIGHT
-
-    def place_among_particles(debris_height: float):
-        monkeypatch.setattr(robot_module, "DEBRIS_HEIGHT", debris_height)
-        episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
-        robot = episode.context.robot
-        ports = perceive(episode, "bottle")
-        assert run(make("grasp", episode, ports, object="{obj}"), episode) == Status.SUCCESS
-        assert run(make("lift", episode, ports, height=0.1), episode) == Status.SUCCESS
-        spot = robot.held.object_at_grasp.part("container").keypoint
-        particles = spilled_around(spot, robot.planner.table_top_z)
-        see = type(robot).refresh_cloud
-
-        def see_the_particles() -> None:  # the cameras see them on every fresh picture
-            see(robot)
-            robot.camera_points.append(particles)
-
-        monkeypatch.setattr(robot, "refresh_cloud", see_the_particles)
-        place = make("place", episode, ports)
-        return episode, spot, run(place, episode), place
-
-    _, _, status, place = place_among_particles(0.0)
-    assert status == Status.FAILURE
-    assert "IK failed" in place.feedback_message, place.feedback_message
-    episode, spot, status, place = place_among_particles(debris)
-    assert status == Status.SUCCESS, place.feedback_message
-    assert run(make("release", episode, DictPorts()), episode) == Status.SUCCESS
-    bottle = episode.u.object_pose(episode.u.object("target").name)
-    assert np.linalg.norm(bottle[:2, 3] - spot[:2]) < 0.03  # down where it was grasped
-    assert bottle[2, 2] > np.cos(np.radians(10))  # standing upright
-
-
+# --- putting down among spilled particles: tests/scenarios/test_bottle_put_down_among_spilled_particles.py
 def test_clearing_debris_keeps_what_is_tall_or_beside_the_footprint(pool):
     episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
     robot = episode.context.robot

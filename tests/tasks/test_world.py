@@ -235,7 +235,7 @@ def test_catalog_matches_the_registered_envs():
 
 
 def test_the_arm_starts_clear_of_a_tall_bottle_at_the_tables_centre(env_cache):
-    """Seed 1005 puts a 0.20 m bottle 4 cm from the table's centre, under where ManiSkill's
+    """Development seed 1005 puts a 0.20 m bottle 4 cm from the table's centre, under where ManiSkill's
     rest pose holds the fingertips (0.17 m up): the episode must not start by knocking it
     over."""
     env = env_cache("ACF-GraspBottle-v1")

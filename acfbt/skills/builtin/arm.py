@@ -22,7 +22,8 @@ def _translated(pose: np.ndarray, delta) -> np.ndarray:
 
 LIFT_MAX_TRAVEL = 1.0
 """Most a joint may turn (rad) on the way to a lift's goal: further is another IK branch,
-and an arm swinging between branches with a full bottle spills it (drink serve 1002)."""
+and an arm swinging between branches with a full bottle spills it (scenario "a lift's only
+goal on another IK branch")."""
 
 
 def lift_target(
@@ -60,6 +61,37 @@ def lift_target(
     return _translated(tcp, [0, 0, height]), float(height), 0.0, None
 
 
+LIFT_FREE_RRT_LAST = True
+"""Where the straight lift and, for a held container, the upright paths to the found goal
+all fail, a free RRT to that goal is the last resort: from a start touching seen points the
+upright planners refuse to start, while the free planner's start clears them (scenario
+"lift from a start touching seen points", ``tests/scenarios``)."""
+
+
+def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None):
+    """The lift's motion to ``pose`` (goal joints ``q_goal`` where :func:`lift_target` found
+    them): the straight line; else, to ``q_goal``, a held container upright (joint line,
+    then the upright RRT) and, last, a free RRT (``LIFT_FREE_RRT_LAST``). A held container
+    never gets a free RRT to a fresh IK goal: that may swing it over."""
+    held = robot.held.acfs_in_tcp if robot.held is not None else None
+    container = held is not None and held.has("container")
+    fallback = q_goal is None and not container
+    result = robot.plan_pose(pose, "lift", straight=True, fallback=fallback)
+    why = ""
+    if not result.success and q_goal is not None:
+        # near a joint limit a fresh IK may miss the solution just found: go to it
+        if container:
+            path, why = robot.upright_path(q_goal, held.part("container").axis)
+            if path is not None:
+                return robot.stream_path(path, robot.planner.speed_scale)
+            why = f"upright: {why}; "
+        if LIFT_FREE_RRT_LAST or not container:
+            result = robot.plan_qpos(q_goal, "lift")
+    if not result.success:
+        raise SkillFailure(f"planner found no path to lift: {why}{result.status}")
+    return robot.stream(result)
+
+
 class LiftParams(SkillParams):
     height: float = Field(default=0.15, gt=0.0, le=0.4, description="metres straight up")
     draw_in: float = Field(
@@ -94,25 +126,7 @@ class Lift(ScriptedSkill):
             pose, self._height, self._drawn_in, q_goal = lift_target(
                 robot.planner, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
             )
-            held = robot.held.acfs_in_tcp if robot.held is not None else None
-            container = held is not None and held.has("container")
-            # no free RRT to a fresh IK goal with a held container: it may swing it over
-            fallback = q_goal is None and not container
-            result = robot.plan_pose(pose, "lift", straight=True, fallback=fallback)
-            why = ""
-            if not result.success and q_goal is not None:
-                # near a joint limit a fresh IK may miss the solution just found: go to
-                # it, a held container upright where it can (the free RRT last: from a
-                # start beside the points only it found a way out, acfnet 1017, 1024)
-                if container:
-                    path, why = robot.upright_path(q_goal, held.part("container").axis)
-                    if path is not None:
-                        return robot.stream_path(path, robot.planner.speed_scale)
-                    why = f"upright: {why}; "
-                result = robot.plan_qpos(q_goal, "lift")
-            if not result.success:
-                raise SkillFailure(f"planner found no path to lift: {why}{result.status}")
-            return robot.stream(result)
+            return plan_lift(robot, pose, q_goal)
 
         def still_holding():
             if robot.held is not None and not robot.holds_something():

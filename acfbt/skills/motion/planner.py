@@ -331,8 +331,8 @@ class MotionPlanner:
 
         Points low beside the base (within ``BASE_CLEAR_RADIUS`` of its axis and
         ``BASE_CLEAR_HEIGHT`` of its foot) are dropped: the base cannot move out of their
-        way, and no moving link reaches there (drink serve, seed 1034: spilled particles
-        around the base put the home pose in collision with ``panda_link0``)."""
+        way, and no moving link reaches there (scenario "particles spilled around the
+        robot's base": they put the ready pose in collision with ``panda_link0``)."""
         pts = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
         base = self.base_pose[:3, 3]
         beside = np.linalg.norm(pts[:, :2] - base[:2], axis=1) < BASE_CLEAR_RADIUS
@@ -686,8 +686,8 @@ class MotionPlanner:
         if status != "Exact solution":
             attempts.append(f"constrained rrt: {status}")
             return PlanResult(f"RRT Failed. {status}", "constrained rrt", attempts=attempts)
-        # mplib 0.1.1's constrained planner returned paths through the point cloud (drink
-        # serve, seed 1015: the hand swept a bottle over), so its path is checked here
+        # mplib 0.1.1's constrained planner returns paths through the point cloud (scenario
+        # "constrained RRT through a block of seen points"), so its path is checked here
         path = np.asarray(path, dtype=np.float64)
         hit = self._first_collision(path, finger)
         if hit is not None:

@@ -1,0 +1,72 @@
+"""Driving skills directly on real simulated episodes, the way the executor ticks them.
+
+Shared by the skill tests and the scenario tests: a dict-backed ``Ports`` and ``make`` /
+``tick`` / ``run`` / ``perceive`` (the ``pool`` fixture, one ``EpisodePool`` per module, is
+in ``tests/conftest.py``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from py_trees.common import Status
+
+from acfbt.skills.registry import get_skill
+from acfbt.trees.spec import PerceptionSpec
+
+BOTTLE = "ACF-GraspBottle-v1"
+MUG = "ACF-GraspMug-v1"
+ORACLE = PerceptionSpec("oracle")
+
+
+class DictPorts:
+    """The ``Ports`` protocol over a plain dict (no subtree scoping)."""
+
+    def __init__(self, **values: Any) -> None:
+        self.values = dict(values)
+
+    def read(self, key: str) -> Any:
+        try:
+            return self.values[key]
+        except KeyError:
+            raise KeyError(f"blackboard entry {key!r} was read before anything wrote it") from None
+
+    def write(self, key: str, value: Any) -> None:
+        self.values[key] = value
+
+
+def make(name: str, episode, ports: DictPorts | None = None, **params):
+    return get_skill(name).cls(
+        name=name, params=params, context=episode.context, ports=ports or DictPorts()
+    )
+
+
+def tick(skill, episode) -> Status:
+    """One executor-style tick: a tick that sent no control step is followed by an idle step."""
+    before = episode.sim_time()
+    skill.tick_once()
+    if skill.status == Status.RUNNING:
+        assert isinstance(skill.feedback_message, str) and skill.feedback_message.strip(), (
+            f"{skill.name} RUNNING without feedback"
+        )
+        if episode.sim_time() == before:
+            episode.idle_step()
+    return skill.status
+
+
+def run(skill, episode, max_ticks: int = 2000) -> Status:
+    for _ in range(max_ticks):
+        status = tick(skill, episode)
+        if status != Status.RUNNING:
+            assert skill.feedback_message.strip()
+            return status
+    raise AssertionError(f"{skill.name} still running after {max_ticks} ticks")
+
+
+def perceive(episode, category: str) -> DictPorts:
+    """detect + select ``category`` into a fresh ``DictPorts`` under the key ``obj``."""
+    ports = DictPorts()
+    assert run(make("detect", episode, ports), episode) == Status.SUCCESS
+    select = make("select", episode, ports, category=category, **{"as": "obj"})
+    assert run(select, episode) == Status.SUCCESS, select.feedback_message
+    return ports
