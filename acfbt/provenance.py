@@ -19,6 +19,15 @@ def commit() -> str | None:
     to tracked files), or None outside a git checkout."""
     root = Path(__file__).resolve().parent.parent
     try:
+        top = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "--show-toplevel"],
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        ).stdout.strip()
+        if Path(top).resolve() != root:
+            return None  # installed inside another repository's tree: not its commit
         sha = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],
             capture_output=True,

@@ -43,6 +43,7 @@ class RobotAmongPoints:
         self.planner = SimpleNamespace(speed_scale=1.0)
 
     def plan_pose(self, pose, label, *, straight=False, fallback=True):
+        assert straight and not fallback  # never a free RRT to a fresh IK goal with a container
         self.tried.append("straight")
         return Failed("screw plan failed: collision")
 

@@ -25,18 +25,16 @@ class BranchyPlanner:
         return [np.asarray(q)[:7] + (5.8 if far else 0.2)]
 
 
-def lift_goal(max_travel: float):
+def lift_goal(**rule):
     tcp = np.eye(4)
     tcp[:3, 3] = [0.5, 0.0, 0.5]
     q = np.zeros(9)
-    _, rise, _, q_goal = lift_target(
-        BranchyPlanner(), tcp, q, 0.15, 0.0, min_height=0.08, max_travel=max_travel
-    )
+    _, rise, _, q_goal = lift_target(BranchyPlanner(), tcp, q, 0.15, 0.0, min_height=0.08, **rule)
     return rise, float(np.abs(q_goal - q[:7]).max())
 
 
 def test_the_lift_stays_on_the_arms_own_branch():
     rise, travel = lift_goal(max_travel=np.inf)  # the rule off
     assert rise == pytest.approx(0.15) and travel == pytest.approx(5.8)
-    rise, travel = lift_goal(max_travel=LIFT_MAX_TRAVEL)
+    rise, travel = lift_goal()  # the lift's default: LIFT_MAX_TRAVEL
     assert rise == pytest.approx(0.09) and travel <= LIFT_MAX_TRAVEL

@@ -23,9 +23,11 @@ def test_no_code_comment_cites_an_episode_seed():
     for path in sorted((ROOT / "acfbt").rglob("*.py")):
         for i, line in enumerate(path.read_text().splitlines(), 1):
             assert not SEED_ANECDOTE.search(line), f"{path.relative_to(ROOT)}:{i}: {line.strip()}"
+    wrapped = SEED_ANECDOTE.search(_code_text())  # "seed" and its number on two lines
+    assert wrapped is None, wrapped
 
 
-def test_every_scenario_is_named_where_its_rule_is():
+def test_every_scenario_is_named_in_the_code():
     code = _code_text()
     names = []
     for path in sorted(Path(__file__).parent.glob("test_*.py")):

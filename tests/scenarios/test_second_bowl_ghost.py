@@ -9,14 +9,12 @@ every pour and the stir aim at it; with it the ghost is dropped
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
-from acfbt.perception.acf import ACF, WORLD, ObjectACFs
-from acfbt.perception.fusion import (
-    MIN_CONTAINER_SEPARATION_M,
-    fuse_objects,
-    suppress_interpenetrating,
-)
+from acfbt.perception import acfnet
+from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.perception.vocabulary import Category, PartClass
 from acfbt.skills.world_model import WorldModel, anchor
 from acfbt.tasks.envs.base import ROBOT_BASE
@@ -25,22 +23,34 @@ REAL = [0.03, -0.14, 0.03]
 GHOST = [-0.02, -0.12, -0.005]  # 5.4 cm off, under the table top, nearer the robot
 
 
-def _bowl(object_id: str, keypoint, confidence: float) -> ObjectACFs:
+def _bowl(camera: str, keypoint, confidence: float) -> ObjectACFs:
     part = ACF.from_unnormalised(
-        PartClass.CONTAINER,
-        np.asarray(keypoint, float),
-        [0, 0, 1.0],
-        confidence=confidence,
-        frame=WORLD,
-    )
-    return ObjectACFs(object_id, Category.BOWL, {PartClass.CONTAINER: part}, confidence=confidence)
+        PartClass.CONTAINER, np.asarray(keypoint, float), [0, 0, 1.0],
+        confidence=confidence, frame=camera,
+    )  # fmt: skip
+    return ObjectACFs("det_0", Category.BOWL, {PartClass.CONTAINER: part}, confidence=confidence)
 
 
-def nearest_bowl(rule_on: bool) -> np.ndarray:
+class TwoViews:
+    """The network's decoded objects per camera (camera frames at the world origin)."""
+
+    views = {"left": [_bowl("left", REAL, 0.94)], "right": [_bowl("right", GHOST, 0.44)]}
+
+    def predict(self, frame):
+        return [], self.views[frame.name]
+
+
+def seen_by_acfnet() -> list[ObjectACFs]:
+    """The shipped estimator's fusion of the two views (its network replaced by them)."""
+    estimator = acfnet.ACFNetEstimator.__new__(acfnet.ACFNetEstimator)
+    estimator.predictor = TwoViews()
+    estimator.merge_radius_m, estimator.min_keypoint_z = 0.03, -0.02
+    frames = {n: SimpleNamespace(name=n, cam2world=np.eye(4)) for n in TwoViews.views}
+    return estimator.estimate(frames)
+
+
+def nearest_bowl(seen: list[ObjectACFs]) -> np.ndarray:
     """The keypoint of the bowl ``select: {category: bowl}`` (rule nearest) would pick."""
-    views = [_bowl("view0", REAL, 0.94), _bowl("view1", GHOST, 0.44)]
-    fused = fuse_objects(views)
-    seen = suppress_interpenetrating(fused, MIN_CONTAINER_SEPARATION_M if rule_on else {})
     world = WorldModel()
     world.update(seen)
     base = np.asarray(ROBOT_BASE)
@@ -49,6 +59,9 @@ def nearest_bowl(rule_on: bool) -> np.ndarray:
     return best.part(PartClass.CONTAINER).keypoint
 
 
-def test_the_ghost_bowl_is_dropped_so_the_real_bowl_is_the_receiver():
-    assert np.allclose(nearest_bowl(rule_on=False), GHOST)  # without the rule: the ghost
-    assert np.allclose(nearest_bowl(rule_on=True), REAL)
+def test_the_ghost_bowl_is_dropped_so_the_real_bowl_is_the_receiver(monkeypatch):
+    with monkeypatch.context() as m:
+        m.setattr(acfnet, "suppress_interpenetrating", lambda objects: objects)  # the rule off
+        assert np.allclose(nearest_bowl(seen_by_acfnet()), GHOST)
+    seen = seen_by_acfnet()
+    assert len(seen) == 1 and np.allclose(nearest_bowl(seen), REAL)

@@ -70,15 +70,20 @@ def _paper_rows() -> dict[str, tuple[str, float, int]]:
 
 
 def _row_name(record: TrialRecord) -> tuple[str, float | None, int]:
-    paper = _paper_rows().get(Path(record.tree).stem)
+    """(row name, paper rate, order): a library tree of the paper's table by its row there
+    (wherever the checkout that ran it lay), any other tree by its own row name."""
+    tree = Path(record.tree)
+    library = tree.parent.name == "library" and tree.parent.parent.name == "trees"
+    paper = _paper_rows().get(tree.stem) if library else None
     if paper is not None:
         return paper[0], paper[1] / 100.0, paper[2]
-    return record.row or Path(record.tree).stem, None, len(PAPER_SUITE)
+    return record.row or tree.stem, None, len(PAPER_SUITE)
 
 
 def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = ()) -> Inputs:
     """Read every results and accuracy file, keeping what parsed. Of several records of one
-    (row, perception, seed) the last read wins: a crash that ``--resume`` ran again."""
+    (row, perception, seed) the last read wins (a crash that ``--resume`` ran again), except
+    that a crash never hides an outcome; two outcomes of one trial are warned about."""
     errors: list[str] = []
     warns: list[str] = []
     latest: dict[tuple[str, str, int], TrialRecord] = {}
@@ -91,7 +96,16 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
         files.append((str(path), len(records) if Path(path).exists() else -1))
         for r in records:
             name, paper, order = _row_name(r)
-            latest[(name, r.perception, r.seed)] = r
+            key = (name, r.perception, r.seed)
+            before = latest.get(key)
+            if before is not None and not before.crashed:
+                if r.crashed:
+                    continue
+                warns.append(
+                    f"{path}: {name} ({r.perception}) seed {r.seed} has a second outcome; "
+                    "the later one is used"
+                )
+            latest[key] = r
             meta[(name, r.perception)] = (paper, order)
     grouped: dict[tuple[str, str], Row] = {}
     for (name, perception, _), record in sorted(latest.items(), key=lambda kv: kv[0][2]):
@@ -104,8 +118,7 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
     for path in accuracy:
         try:
             data = json.loads(Path(path).read_text(encoding="utf-8"))
-            if not isinstance(data, dict) or "map" not in data:
-                raise ValueError("not the output of `acfbt perception evaluate --json`")
+            _check_accuracy(data)
         except FileNotFoundError:
             errors.append(f"{path}: no such accuracy file")
             continue
@@ -115,6 +128,26 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
             continue
         acc.append((Path(path).stem, data))
     return Inputs(rows, acc, errors, warns, files)
+
+
+def _check_accuracy(data: Any) -> None:
+    """Refuse what is not the output of ``acfbt perception evaluate --json``."""
+    what = "not the output of `acfbt perception evaluate --json`"
+    if not isinstance(data, dict) or not isinstance(data.get("map"), dict):
+        raise ValueError(f"{what}: no 'map' of part classes")
+    for part, values in data["map"].items():
+        if not isinstance(values, dict) or not all(
+            v is None or isinstance(v, (int, float)) for v in values.values()
+        ):
+            raise ValueError(f"{what}: 'map.{part}' is not a table of numbers")
+    det = data.get("detection_ap", {})
+    if not isinstance(det, dict) or not all(
+        v is None or isinstance(v, (int, float)) for v in det.values()
+    ):
+        raise ValueError(f"{what}: 'detection_ap' is not a table of numbers")
+    for key in ("latency_ms", "images"):
+        if data.get(key) is not None and not isinstance(data[key], (int, float)):
+            raise ValueError(f"{what}: '{key}' is not a number")
 
 
 def _pct(x: float | None, digits: int = 1) -> str:
@@ -156,11 +189,14 @@ def _table(rows: list[Row]) -> list[str]:
         walls = [r.wall_time for r in ran]
         sims = [r.sim_time for r in ran]
         commits = sorted({_short(r.commit) for r in row.records})
+        interval = f"{100 * lo:.1f}-{100 * hi:.1f} %" if n else "-"
+        mean_wall = f"{sum(walls) / len(walls):.1f}" if walls else "-"
+        median_wall = f"{_median(walls):.1f}" if walls else "-"
+        mean_sim = f"{sum(sims) / len(sims):.1f}" if sims else "-"
         out.append(
-            f"| {row.name} | {k}/{n} | {_pct(k / n if n else None)} "
-            f"| {100 * lo:.1f}-{100 * hi:.1f} % "
-            f"| {sum(walls) / len(walls) if walls else 0:.1f} | {_median(walls):.1f} "
-            f"| {sum(sims) / len(sims) if sims else 0:.1f} | {_pct(row.paper_rate, 2)} "
+            f"| {row.name.replace('|', '/')} | {k}/{n} | {_pct(k / n if n else None)} "
+            f"| {interval} | {mean_wall} | {median_wall} "
+            f"| {mean_sim} | {_pct(row.paper_rate, 2)} "
             f"| {row.crashes} | {describe([r.seed for r in row.records])} "
             f"| {', '.join(commits)} |"
         )
@@ -198,7 +234,7 @@ def _machines(rows: list[Row]) -> list[str]:
                 else "not recorded"
             )
             seen[key] += 1
-    return [f"- {key} ({n} trials)" for key, n in sorted(seen.items())]
+    return [f"- {key} ({n} records)" for key, n in sorted(seen.items())]
 
 
 def _accuracy(acc: list[tuple[str, dict[str, Any]]]) -> list[str]:

@@ -112,7 +112,7 @@ def scan_results(path: str | Path) -> tuple[list[TrialRecord], list[str], list[s
                 raise ValueError("not a JSON object")
             records.append(TrialRecord.from_json(data))
         except (ValueError, TypeError) as exc:
-            if i == last and (torn_possible or isinstance(exc, json.JSONDecodeError)):
+            if i == last and torn_possible and isinstance(exc, json.JSONDecodeError):
                 torn.append(
                     f"{path}:{i + 1}: ignoring a truncated last line (an interrupted write)"
                 )

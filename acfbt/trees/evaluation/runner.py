@@ -247,17 +247,30 @@ def error_record(trial: Trial, error: str, failure: str) -> TrialRecord:
     )
 
 
+def stamp(record: TrialRecord) -> TrialRecord:
+    """Fill in the commit and the machine of this process where the record has none."""
+    if record.commit is None:
+        record.commit = provenance.commit()
+    if record.machine is None:
+        record.machine = dict(provenance.machine())
+    return record
+
+
 def execute(trial_fn: str | TrialFn, trial: Trial, worker: WorkerContext) -> TrialRecord:
-    """Run ``trial`` with ``trial_fn`` in this process; an exception becomes an ERROR record."""
+    """Run ``trial`` with ``trial_fn`` in this process (a worker: a Ray actor may run on
+    another machine, whose commit and CPU the record then carries); an exception becomes
+    an ERROR record."""
     try:
         fn = resolve(trial_fn) if isinstance(trial_fn, str) else trial_fn
-        return fn(trial, worker)
+        return stamp(fn(trial, worker))
     except Exception as exc:  # one bad trial must not stop the run
         tb = traceback.format_exc(limit=8)
-        return error_record(
-            trial,
-            f"{type(exc).__name__}: {exc} (seed {trial.seed})\n{tb}",
-            f"error: {type(exc).__name__}: {exc}",
+        return stamp(
+            error_record(
+                trial,
+                f"{type(exc).__name__}: {exc} (seed {trial.seed})\n{tb}",
+                f"error: {type(exc).__name__}: {exc}",
+            )
         )
 
 
@@ -279,8 +292,8 @@ def evaluate(
 
     Without ``resume`` an existing non-empty ``out`` is an error; with it the trials keyed
     (tree, perception, seed) already there are skipped, unless their latest record is a
-    CRASH (the worker died), which is run again. Every new record is stamped with the
-    commit and the machine (:mod:`acfbt.provenance`). ``on_resumed`` gets those old
+    CRASH (the worker died), which is run again. Every new record carries the commit and
+    the machine that ran it (:mod:`acfbt.provenance`). ``on_resumed`` gets those old
     records once before the run, ``on_record`` each new one as it is written.
     """
     from acfbt.trees.evaluation.backends import check_backend, make_backend
@@ -303,7 +316,10 @@ def evaluate(
     elif resume:
         raise UserError("--resume needs --out FILE (the results file to continue)")
     planned = {t.key for t in plan}
-    latest = {r.key: r for r in existing if r.key in planned}  # a rerun's record is later
+    latest: dict[tuple[str, str, int], TrialRecord] = {}
+    for r in existing:  # a rerun's record is later; a crash never hides an outcome
+        if r.key in planned and not (r.crashed and r.key in latest):
+            latest[r.key] = r
     done = {k: r for k, r in latest.items() if not r.crashed}  # crashes are run again
     todo = [t for t in plan if t.key not in done]
     if on_resumed is not None and done:
@@ -318,10 +334,9 @@ def evaluate(
             provider_fn=provider_fn,
         )
         writer = ResultsWriter(out) if out is not None else None
-        code, host = provenance.commit(), provenance.machine()
         try:
             for record in _iterate(runner.run(todo)):
-                record.commit, record.machine = code, host
+                stamp(record)  # a crash's record is made here, not in the worker
                 if writer is not None:
                     writer.append(record)
                 new[record.key] = record

@@ -109,3 +109,22 @@ def test_docs_results_is_what_acfbt_report_builds_from_its_records(monkeypatch):
         p.name for p in (ROOT / "docs" / "results").iterdir() if p.suffix in (".jsonl", ".json")
     }
     assert kept == cited, "docs/results/ holds only the records the page cites"
+
+
+def test_a_crash_never_hides_an_outcome_and_user_trees_keep_their_names(app, records):
+    import json
+
+    first = json.loads((records / "oracle.jsonl").read_text().splitlines()[0])  # a success
+    crashed = dict(first, status="CRASH", task_success=False, failure_reason="crash: x")
+    mine = dict(first, tree="/home/me/trees/grasp_mug.yaml", row="my grasp")
+    (records / "later.jsonl").write_text(json.dumps(crashed) + "\n" + json.dumps(mine) + "\n")
+    (records / "bad.json").write_text('{"map": {"container": "high"}}')
+    res = _report(app, "oracle.jsonl", "later.jsonl", "--accuracy", "bad.json", "-o", "p.md")
+    assert res.exit_code == 2
+    assert "bad.json:1: not the output of `acfbt perception evaluate --json`" in res.stderr
+    page = (records / "p.md").read_text()
+    assert "| Grasp Mug | 3/4 |" in page  # the later crash did not replace the success
+    assert (
+        "| my grasp | 1/1 | 100.0 % |" in page
+        and "| my grasp | 1/1 | 100.0 % | 20.7-100.0 % | 1.0 | 1.0 | 5.0 | - |" in page
+    )

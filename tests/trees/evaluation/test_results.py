@@ -55,3 +55,17 @@ def test_malformed_middle_line_names_file_and_line(tmp_path):
     path.write_text(f'{good}\n{{"seed": 1}}\n')
     with pytest.raises(UserError, match=r"r.jsonl:2: malformed result line: missing"):
         read_results(path)
+
+
+def test_a_bad_last_line_that_no_interrupted_write_explains_is_an_error(tmp_path):
+    """Only an undecodable line without its newline is a torn write (``ResultsWriter``
+    repairs exactly that one); a complete bad last line must not vanish, or it would become
+    a middle line after the next append."""
+    path = tmp_path / "r.jsonl"
+    good = json.dumps(_rec(0).to_json())
+    path.write_text(f"{good}\nnot json\n")
+    with pytest.raises(UserError, match=r"r.jsonl:2: malformed result line"):
+        read_results(path)
+    path.write_text(f'{good}\n{{"seed": 1}}')  # valid JSON, no newline: not torn, not a record
+    with pytest.raises(UserError, match=r"r.jsonl:2: malformed result line: missing"):
+        read_results(path)
