@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from acfbt.core.robot import PANDA_REST_QPOS
 from acfbt.skills.motion.cartesian import rotation_about
-from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.seeding import seed_planning
 
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from acfbt.core.robot import PANDA_READY_QPOS
 from acfbt.skills.motion import planner as planner_module
-from acfbt.tasks.envs.base import PANDA_READY_QPOS
 
 
 def ready_pose_collides(planner, rule_on: bool, monkeypatch) -> bool:

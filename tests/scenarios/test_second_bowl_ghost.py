@@ -13,11 +13,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from acfbt.core.robot import ROBOT_BASE
 from acfbt.perception import acfnet
 from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.perception.vocabulary import Category, PartClass
 from acfbt.skills.world_model import WorldModel, anchor
-from acfbt.tasks.envs.base import ROBOT_BASE
 
 REAL = [0.03, -0.14, 0.03]
 GHOST = [-0.02, -0.12, -0.005]  # 5.4 cm off, under the table top, nearer the robot

@@ -250,8 +250,8 @@ def test_the_arm_starts_clear_of_a_tall_bottle_at_the_tables_centre(env_cache):
 
 
 def test_the_ready_pose_holds_the_hand_above_the_tallest_object():
+    from acfbt.core.robot import PANDA_READY_QPOS
     from acfbt.skills.motion.planner import MotionPlanner
-    from acfbt.tasks.envs.base import PANDA_READY_QPOS
 
     tallest = max(
         hi

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from acfbt.core.robot import PANDA_READY_QPOS
 from acfbt.skills.api import SkillParams
 from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.placement import clear_spots
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
 from acfbt.skills.world_model import anchor
-from acfbt.tasks.envs.base import PANDA_READY_QPOS
 
 
 def _translated(pose: np.ndarray, delta) -> np.ndarray:

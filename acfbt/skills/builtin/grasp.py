@@ -16,6 +16,7 @@ from typing import Literal
 
 from pydantic import Field
 
+from acfbt.core.robot import PANDA_REST_QPOS
 from acfbt.perception.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.grasping import (
@@ -24,7 +25,6 @@ from acfbt.skills.grasping import (
     grasp_candidates,
     rank_candidates,
 )
-from acfbt.skills.motion.planner import PANDA_REST_QPOS
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (

@@ -6,7 +6,8 @@ import time
 
 import numpy as np
 
-from acfbt.skills.motion.planner import PANDA_REST_QPOS, MotionPlanner
+from acfbt.core.robot import PANDA_REST_QPOS
+from acfbt.skills.motion.planner import MotionPlanner
 
 
 def _random_reachable_goal(planner: MotionPlanner, rng: np.random.Generator, tries: int = 200):

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from acfbt.core.robot import ROBOT_BASE
 from acfbt.skills.motion.timing import (
     PANDA_ACC_LIMITS,
     PANDA_VEL_LIMITS,
@@ -34,13 +35,11 @@ from acfbt.skills.motion.timing import (
 )
 
 TCP_LINK = "panda_hand_tcp"
-PANDA_BASE_POSITION = (-0.615, 0.0, 0.0)
+PANDA_BASE_POSITION = ROBOT_BASE
 """Where ManiSkill's table scenes put the Panda base (identity rotation)."""
 ARM_DOF = 7
 FINGER_OPEN = 0.04
 """Finger joint value (m, per finger) of the open gripper."""
-PANDA_REST_QPOS = np.array([0.0, np.pi / 8, 0.0, -np.pi * 5 / 8, 0.0, np.pi * 3 / 4, np.pi / 4])
-"""The ``rest`` keyframe of ManiSkill's Panda (arm joints)."""
 SUCCESS = "Success"
 
 BASE_CLEAR_RADIUS = 0.15

@@ -17,6 +17,7 @@ from mani_skill.envs.sapien_env import BaseEnv
 from mani_skill.utils.scene_builder.table import TableSceneBuilder
 from mani_skill.utils.structs.types import SimConfig
 
+from acfbt.core.robot import PANDA_READY_QPOS, ROBOT_BASE
 from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.perception.observation import CameraFrame, PartLabel
 from acfbt.tasks.cameras import GL_TO_CV, HUMAN_CAMERA, RGBD_CAMERAS, CameraRig
@@ -31,12 +32,6 @@ from acfbt.tasks.liquid import (
 )
 from acfbt.tasks.objects import FAMILIES, ObjectModel, get_family
 
-ROBOT_BASE = (-0.615, 0.0, 0.0)
-PANDA_READY_QPOS = np.array([0.0, -0.2, 0.0, -2.2, 0.0, 2.0, np.pi / 4])
-"""Where each episode starts the arm (and where ``home`` returns it): the hand top-down,
-its fingertips 0.36 m above the table and 12 cm toward the base from the table's centre.
-ManiSkill's ``rest`` pose puts the fingertips 0.17 m above the middle of the task region,
-inside a tall bottle placed there (the bottle starts the episode knocked over)."""
 OBJECT_FRICTION = 1.0
 WALL_FRICTION = 0.05
 """Container walls: PhysX averages frictions, so low-friction particles flow only off
