@@ -46,6 +46,9 @@ SUBTREE_KEYS = ("params", "tree", "description")
 KEY_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 NODE_HINT = "a node is a mapping with one key, its type (such as 'sequence: [...]' or 'detect: {}')"
 
+MAX_FILE_BYTES = 1_000_000
+"""Largest tree file read (bytes); checked before the file is read or parsed."""
+
 
 def load_tree(path: str | os.PathLike[str]) -> TreeSpec:
     """Load and validate a tree file; ``TreeValidationError`` (exit code 2) lists every error."""
@@ -125,6 +128,16 @@ class _Validator:
 
     def _parse_file(self, path: str, display: str) -> YNode | None:
         try:
+            size = Path(path).stat().st_size
+            if size > MAX_FILE_BYTES:  # refused before reading: no parse of a huge file
+                self.errors.append(
+                    TreeError(
+                        display, 1, 1,
+                        f"file too large: {size / 1e6:.1f} MB (a tree file may be at most "
+                        f"{MAX_FILE_BYTES / 1e6:.0f} MB; split it with `include:`)",
+                    )
+                )  # fmt: skip
+                return None
             text = Path(path).read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as exc:
             self.errors.append(TreeError(display, 1, 1, f"cannot read file: {exc}"))

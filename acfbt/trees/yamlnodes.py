@@ -62,11 +62,35 @@ def _mark(file: str, mark: yaml.Mark | None) -> tuple[int, int]:
     return mark.line + 1, mark.column + 1
 
 
+MAX_DEPTH = 200
+"""Deepest nesting of YAML mappings and lists a tree file may have (a behaviour tree 100
+nodes deep); deeper is a located error before anything recursive reads the document."""
+
+
+def check_depth(text: str, file: str, max_depth: int = MAX_DEPTH) -> None:
+    """``YamlLoadError`` at the first collection nested deeper than ``max_depth``. PyYAML's
+    event parser is iterative, so this never exhausts the stack the composer would."""
+    depth = 0
+    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > max_depth:
+                line, col = _mark(file, event.start_mark)
+                raise YamlLoadError(
+                    [TreeError(file, line, col, f"nested deeper than {max_depth} levels; "
+                               "split the tree into subtrees (`subtrees:` and `call:`)")]
+                )  # fmt: skip
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+
+
 def parse_yaml(text: str, file: str) -> YNode:
     """Parse one YAML document into ``YNode`` s; ``YamlLoadError`` on syntax errors,
-    duplicate keys or non-string keys. An empty document is an empty mapping."""
+    duplicate keys, non-string keys or nesting deeper than ``MAX_DEPTH``. An empty
+    document is an empty mapping."""
     loader = yaml.SafeLoader(text)
     try:
+        check_depth(text, file)
         root = loader.get_single_node()
         if root is None:
             return YNode({}, file, 1, 1)

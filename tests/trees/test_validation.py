@@ -370,3 +370,32 @@ def test_library_file_without_tree(tmp_path):
             - lift: {height: "{h}"}
     """
     assert errors(tmp_path, text) == []
+
+
+def test_an_oversized_file_is_refused_before_it_is_read(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    big = tmp_path / "big.yaml"
+    big.write_text("name: big\n# " + "x" * 5_000_000 + "\ntree: {wait: {}}\n")
+    read = []
+    real_read = Path.read_text
+    monkeypatch.setattr(
+        Path, "read_text", lambda self, *a, **k: read.append(self) or real_read(self, *a, **k)
+    )
+    (err,) = validate_file(big)
+    assert (err.line, err.col) == (1, 1)
+    assert "file too large: 5.0 MB (a tree file may be at most 1 MB" in err.message
+    assert big not in read
+
+
+def test_a_tree_nested_300_levels_deep_is_a_located_error(tmp_path):
+    tree = "{wait: {}}"
+    for _ in range(300):
+        tree = "{inverter: {child: " + tree + "}}"
+    deep = write(tmp_path, f"name: deep\ntree: {tree}\n")
+    (err,) = validate_file(deep)
+    assert err.line == 2 and "nested deeper than 200 levels" in err.message
+    tree = "{wait: {}}"
+    for _ in range(95):  # 190 levels: fine
+        tree = "{inverter: {child: " + tree + "}}"
+    assert validate_file(write(tmp_path, f"name: ok\ntree: {tree}\n", "ok.yaml")) == []
