@@ -28,7 +28,9 @@ from acfbt.trees.evaluation.taxonomy import failure_class
 PERCEPTION_ORDER = ("oracle", "acfnet")
 """Perceptions in the order their tables appear (others follow, alphabetically)."""
 
-METRICS = ("10°|2cm", "15°|2cm", "10°|5cm", "15°|5cm")
+METRICS = {"10deg_2cm": "10°\\|2cm", "15deg_2cm": "15°\\|2cm", "10deg_5cm": "10°\\|5cm",
+           "15deg_5cm": "15°\\|5cm"}  # fmt: skip
+"""The paper's thresholds: ``acfbt perception evaluate --json`` keys, their column heads."""
 
 
 @dataclass
@@ -247,7 +249,7 @@ def _accuracy(acc: list[tuple[str, dict[str, Any]]]) -> list[str]:
     )
     for label, data in acc:
         out += ["", f"### {label}", ""]
-        out.append("| part | " + " | ".join(m.replace("|", "\\|") for m in METRICS) + " |")
+        out.append("| part | " + " | ".join(METRICS.values()) + " |")
         out.append("|---|" + "---|" * len(METRICS))
         for part, values in data["map"].items():
             cells = ["-" if values.get(m) is None else f"{values[m]:.3f}" for m in METRICS]
