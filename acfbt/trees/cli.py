@@ -16,6 +16,7 @@ from typing import Any
 import typer
 from rich.console import Console
 
+from acfbt.clock import process_age_s
 from acfbt.errors import UserError
 from acfbt.trees.episode import EpisodeFactory, default_factory
 
@@ -100,6 +101,7 @@ def run_command(
         try:
             if live is not None:
                 live.start()
+            startup_s = process_age_s()  # the command's start to its first tick
             result = run_tree(spec, episode, max_sim_time, seed=seed, trace=trace, on_tick=on_tick)
         finally:
             if live is not None:
@@ -109,6 +111,7 @@ def run_command(
     finally:
         episode.close()
     out = result.to_json()
+    out["startup_s"] = round(startup_s, 3)
     if result.error is None:
         del out["error"]
     if as_json:
@@ -118,6 +121,7 @@ def run_command(
         print(
             f"{spec.name}: tree {result.status}, task {verdict} ({result.reason}); "
             f"{result.sim_time:.2f} s simulated, {result.ticks} ticks, {result.wall_time:.2f} s wall"
+            f" after {startup_s:.1f} s of start-up"
         )
         if result.error:
             print(f"error: {result.error}", file=sys.stderr)

@@ -64,7 +64,10 @@ def test_run_json(app, runner, episodes, fixtures, tmp_path):
         "sim_time",
         "wall_time",
         "ticks",
+        "startup_s",
     }
+    # start-up: this test process's age when the tree started, beside the episode's wall time
+    assert out["startup_s"] > 0
     assert out["tree"] == "drink_serve" and out["task"] == "ACF-DrinkServe-v1" and out["seed"] == 7
     assert out["status"] == "SUCCESS" and out["task_success"] is True and out["ticks"] == 8
     task, perception, seed = made[0].args
