@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from acfbt.trees.bench import HEAVY_MODULES, run_command_probe
+from acfbt.bench.validate import HEAVY_MODULES, run_command_probe
 
 LIBRARY = Path(__file__).resolve().parents[1] / "acfbt" / "trees" / "library"
 

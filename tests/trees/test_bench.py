@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from acfbt.trees.bench import bench_tree_overhead, bench_validate_library
+from acfbt.bench.tree import bench_tree_overhead
+from acfbt.bench.validate import bench_validate_library
 
 
 def test_bench_tree_overhead():

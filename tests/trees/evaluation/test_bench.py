@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from acfbt.trees.evaluation.bench import _spin, bench_eval_workers, cpu_scaling_reference
+from acfbt.bench.eval import _spin, bench_eval_workers, cpu_scaling_reference
 
 from .trialfns import PROVIDER_FN, TRIAL_FN
 

@@ -1,5 +1,7 @@
 """``acfbt bench [NAME...] [--json]``: measured figures of each part, ratios side by side.
 
+The benchmarks live here, one module each, beside nothing they measure.
+
 Each benchmark is a function returning a flat dict of figures, measured in this run.
 """
 
@@ -18,31 +20,31 @@ from acfbt.errors import UserError
 
 BENCHMARKS: dict[str, tuple[str, str]] = {
     "sim": (
-        "acfbt.tasks.bench:bench_sim",
+        "acfbt.bench.sim:bench_sim",
         "physics steps/s with 0 and 100 particles, render ms, cluttered reset ms",
     ),
     "tree": (
-        "acfbt.trees.bench:bench_tree_overhead",
+        "acfbt.bench.tree:bench_tree_overhead",
         "tree machinery overhead per tick vs a hand-built py_trees tree",
     ),
     "validate": (
-        "acfbt.trees.bench:bench_validate_library",
+        "acfbt.bench.validate:bench_validate_library",
         "validation time of the whole tree library",
     ),
     "planning": (
-        "acfbt.skills.motion.bench:bench_planning",
+        "acfbt.bench.planning:bench_planning",
         "planning and toppra milliseconds per motion",
     ),
     "perception": (
-        "acfbt.perception.bench:bench_perception",
+        "acfbt.bench.perception:bench_perception",
         "ACF network inference milliseconds per frame",
     ),
     "episode": (
-        "acfbt.trees.bench:bench_episodes",
+        "acfbt.bench.episode:bench_episodes",
         "simulated and wall seconds per episode of each paper task",
     ),
     "eval": (
-        "acfbt.trees.evaluation.bench:bench_eval_workers",
+        "acfbt.bench.eval:bench_eval_workers",
         "evaluation trials per minute with 1 and 2 workers",
     ),
 }

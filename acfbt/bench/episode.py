@@ -1,0 +1,46 @@
+"""``acfbt bench episode``: simulated and wall seconds per episode of each paper task."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import acfbt.trees
+
+LIBRARY = Path(acfbt.trees.__file__).parent / "library"
+"""The shipped tree library."""
+
+
+PAPER_TREES = ("grasp_mug", "grasp_bottle", "grasp_spoon", "pour", "stir", "drink_serve")
+
+
+def bench_episodes(
+    seeds: tuple[int, ...] = (0, 1), trees: tuple[str, ...] = PAPER_TREES
+) -> dict[str, Any]:
+    """Simulated and wall seconds per episode of each paper task (oracle perception, env
+    reused across seeds as in batch evaluation; the first render's shader compile excluded)."""
+    from acfbt.trees.episode_factory import EpisodePool
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import load_tree
+
+    pool = EpisodePool()
+    out: dict[str, Any] = {}
+    try:
+        for name in trees:
+            spec = load_tree(LIBRARY / f"{name}.yaml")
+            sims, walls, wins = [], [], 0
+            for seed in seeds:
+                episode = pool.get(spec.task, spec.perception, seed)  # renderer warmed
+                start = time.perf_counter()
+                result = run_tree(spec, episode, max_sim_time=150.0, seed=seed)
+                walls.append(time.perf_counter() - start)
+                sims.append(result.sim_time)
+                wins += bool(result.task_success)
+            out[f"{name}_sim_s"] = round(sum(sims) / len(sims), 2)
+            out[f"{name}_wall_s"] = round(sum(walls) / len(walls), 2)
+            out[f"{name}_real_time_factor"] = round(sum(sims) / sum(walls), 2)
+            out[f"{name}_successes"] = f"{wins}/{len(seeds)}"
+    finally:
+        pool.close()
+    return out

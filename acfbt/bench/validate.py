@@ -1,0 +1,79 @@
+"""``acfbt bench validate``: ``acfbt validate`` of the tree library in a fresh process (wall
+time, peak memory, heavy modules loaded) beside a process that only loads numpy."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+from acfbt.bench.episode import LIBRARY
+from acfbt.trees.loader import validate_file
+
+HEAVY_MODULES = ("sapien", "mani_skill", "torch", "mplib")
+"""What a YAML check must not load: the simulator, the network, the planner."""
+
+_COMMAND_PROBE = """
+import json, resource, sys, time
+start = time.perf_counter()
+sys.argv = ["acfbt", *sys.argv[1:]]
+if sys.argv[1:] == ["--numpy-only"]:
+    import numpy  # the reference: a Python process that loads numpy and nothing of acfbt
+    code = 0
+else:
+    from acfbt.cli import main
+    try:
+        main()
+    except SystemExit as exc:
+        code = exc.code
+wall = time.perf_counter() - start
+rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+heavy = [m for m in HEAVY_MODULES if m in sys.modules]
+print(json.dumps({"wall_s": wall, "rss_mb": rss, "exit": code, "heavy": heavy}), file=sys.stderr)
+""".replace("HEAVY_MODULES", repr(HEAVY_MODULES))
+
+
+def run_command_probe(*args: str) -> dict[str, Any]:
+    """Run ``acfbt ARGS`` in a fresh Python process; its wall time from interpreter start
+    to exit (imports included), peak RSS (MB), exit code and the heavy modules it loaded."""
+    import json
+    import subprocess
+    import sys
+
+    res = subprocess.run(
+        [sys.executable, "-c", _COMMAND_PROBE, *args], capture_output=True, text=True,
+        timeout=600,
+    )  # fmt: skip
+    return json.loads(res.stderr.strip().splitlines()[-1])
+
+
+def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, Any]:
+    """``acfbt validate`` of the whole tree library in a fresh process (wall time with the
+    imports, peak memory, which heavy modules it loaded) beside a process that only loads
+    numpy, measured in the same run; then each file's validation time in this process."""
+    paths = sorted(LIBRARY.glob("*.yaml")) if paths is None else paths
+    command = run_command_probe("validate", *map(str, paths))
+    reference = run_command_probe("--numpy-only")
+    per_file: dict[str, float] = {}
+    invalid = 0
+    start_all = time.perf_counter()
+    for p in paths:
+        start = time.perf_counter()
+        errors = validate_file(p)
+        per_file[str(p)] = round((time.perf_counter() - start) * 1e3, 3)
+        invalid += bool(errors)
+    total = (time.perf_counter() - start_all) * 1e3
+    return {
+        "wall_s": round(command["wall_s"], 3),
+        "rss_mb": round(command["rss_mb"], 1),
+        "heavy_modules_loaded": command["heavy"],
+        "numpy_process_wall_s": round(reference["wall_s"], 3),
+        "numpy_process_rss_mb": round(reference["rss_mb"], 1),
+        "wall_ratio_to_numpy_process": round(command["wall_s"] / reference["wall_s"], 2),
+        "rss_ratio_to_numpy_process": round(command["rss_mb"] / reference["rss_mb"], 2),
+        "files": len(per_file),
+        "invalid": invalid,
+        "total_ms": round(total, 3),
+        "mean_ms": round(total / len(per_file), 3) if per_file else 0.0,
+        "per_file_ms": per_file,
+    }
