@@ -65,8 +65,9 @@ def _register_subcommands() -> None:
     )(bench)
     for module in (
         "acfbt.trees.cli",
-        "acfbt.trees.evaluation.cli",
+        "acfbt.run.cli",
         "acfbt.perception.cli",
+        "acfbt.datasets.cli",
         "acfbt.skills.cli",
     ):
         try:

@@ -26,7 +26,7 @@ def env_cache():
 @pytest.fixture(scope="module")
 def pool():
     """One ``EpisodePool`` (one env per task) for a module's simulated episodes."""
-    from acfbt.trees.episode_factory import EpisodePool
+    from acfbt.run.episode_factory import EpisodePool
 
     p = EpisodePool()
     yield p

@@ -18,8 +18,9 @@ from pathlib import Path
 from typing import Any
 
 from acfbt.errors import UserError
-from acfbt.trees.evaluation.runner import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN, evaluate
-from acfbt.trees.evaluation.suite import library_dir, plan_trials, tree_rows
+from acfbt.run.runner import evaluate
+from acfbt.run.suite import library_dir, plan_trials, tree_rows
+from acfbt.run.trial import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN
 
 BENCH_TREE = "grasp_bottle.yaml"
 
@@ -38,8 +39,8 @@ def bench_eval_workers(
     path = Path(tree) if tree is not None else library_dir() / BENCH_TREE
     if not path.is_file():
         return {"skipped": f"no tree {path}"}
-    if tree is None and importlib.util.find_spec("acfbt.trees.episode_factory") is None:
-        return {"skipped": "no episode factory (acfbt.trees.episode_factory)"}
+    if tree is None and importlib.util.find_spec("acfbt.run.episode_factory") is None:
+        return {"skipped": "no episode factory (acfbt.run.episode_factory)"}
     try:
         rows = tree_rows([path], trials=trials)
     except UserError as exc:

@@ -1,6 +1,8 @@
-"""Perception: the ACF vocabulary, estimators, datasets, the ACF network and metrics."""
+"""Perception: estimators (oracle, the learned ACF network), datasets, training, metrics.
 
-from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.perception.vocabulary import Category, PartClass
+The ACF types they produce live in :mod:`acfbt.core` (re-exported here)."""
+
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
 
 __all__ = ["ACF", "ObjectACFs", "Category", "PartClass"]

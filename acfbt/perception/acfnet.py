@@ -8,8 +8,9 @@ from typing import Any
 
 import torch
 
+from acfbt.core.acf import ObjectACFs, camera_to_world
+from acfbt.core.observation import CameraFrame
 from acfbt.errors import UserError
-from acfbt.perception.acf import ObjectACFs, camera_to_world
 from acfbt.perception.dense import seed_grid
 from acfbt.perception.estimators import register_estimator
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
@@ -20,7 +21,6 @@ from acfbt.perception.inference import (
     decode_frame,
 )
 from acfbt.perception.network import ACFNet, NetworkConfig, network_input, to_prediction
-from acfbt.perception.observation import CameraFrame
 
 DEFAULT_CHECKPOINT = Path(__file__).parent / "checkpoints" / "acfnet.pt"
 TRAIN_HINT = (

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from acfbt.perception.observation import CameraFrame
+from acfbt.core.observation import CameraFrame
+from acfbt.core.vocabulary import LINKED_PART, PartClass, parse_part
 from acfbt.perception.sample import GTPart
-from acfbt.perception.vocabulary import LINKED_PART, PartClass, parse_part
 
 PART_CLASSES: tuple[PartClass, ...] = tuple(PartClass)
 """Part classes in channel order; segmentation class ``i + 1`` is ``PART_CLASSES[i]`` (0: background)."""

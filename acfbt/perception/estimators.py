@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from importlib.metadata import entry_points
 from typing import Any, Protocol, runtime_checkable
 
-from acfbt.perception.acf import ObjectACFs
-from acfbt.perception.observation import CameraFrame
+from acfbt.core.acf import ObjectACFs
+from acfbt.core.observation import CameraFrame
 
 ENTRY_POINT_GROUP = "acfbt.perception"
 BUILTIN = "built-in"

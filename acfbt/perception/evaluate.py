@@ -13,13 +13,13 @@ from pathlib import Path
 
 import numpy as np
 
-from acfbt.perception.acf import ObjectACFs
+from acfbt.core.acf import ObjectACFs
+from acfbt.core.observation import CameraFrame
+from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception.dataset import ACFDataset
 from acfbt.perception.inference import PartDetection
 from acfbt.perception.metrics import THRESHOLDS, ObjectAP, PartAP
-from acfbt.perception.observation import CameraFrame
 from acfbt.perception.sample import Sample
-from acfbt.perception.vocabulary import Category, PartClass
 
 Predict = Callable[[CameraFrame], tuple[list[PartDetection], list[ObjectACFs]]]
 MIN_GT_PIXELS = 10

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, WORLD, ObjectACFs
-from acfbt.perception.vocabulary import Category, PartClass, category_from_parts
+from acfbt.core.acf import ACF, WORLD, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass, category_from_parts
 
 MIN_CONTAINER_SEPARATION_M = {
     Category.BOWL: 0.085,

@@ -24,11 +24,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception.dense import PART_CLASSES, DensePrediction, SeedGrid, project
 from acfbt.perception.fusion import suppress_interpenetrating
 from acfbt.perception.meanshift import dominant_mode, mean_shift
-from acfbt.perception.vocabulary import Category, PartClass
 
 
 @dataclass

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acfbt.perception.vocabulary import PartClass
+from acfbt.core.vocabulary import PartClass
 
 THRESHOLDS: dict[str, tuple[float, float]] = {
     "10deg_2cm": (10.0, 0.02),

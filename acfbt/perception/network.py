@@ -16,8 +16,8 @@ import numpy as np
 import torch
 from torch import nn
 
+from acfbt.core.observation import CameraFrame
 from acfbt.perception.dense import NUM_CLASSES, PART_CLASSES, VARIANTS, DensePrediction, SeedGrid
-from acfbt.perception.observation import CameraFrame
 
 RGB_MEAN = (0.485, 0.456, 0.406)
 RGB_STD = (0.229, 0.224, 0.225)

@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.observation import CameraFrame
 from acfbt.perception.estimators import register_estimator
-from acfbt.perception.observation import CameraFrame
 
 
 def rotate_about(v: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:

@@ -10,9 +10,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from acfbt.perception.acf import check_transform
-from acfbt.perception.observation import CameraFrame
-from acfbt.perception.vocabulary import PartClass, parse_part
+from acfbt.core.acf import check_transform
+from acfbt.core.observation import CameraFrame
+from acfbt.core.vocabulary import PartClass, parse_part
 
 
 @dataclass(frozen=True)

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from acfbt.core.observation import CameraFrame, PartLabel
 from acfbt.errors import UserError
-from acfbt.perception.observation import CameraFrame, PartLabel
 from acfbt.perception.sample import Sample, attach_seg_ids
 
 MANIFEST = "manifest.jsonl"

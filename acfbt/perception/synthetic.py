@@ -10,12 +10,11 @@ discs) on a table plane, rendered with a z-buffer by two cameras.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.perception.observation import CameraFrame, PartLabel
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.observation import CameraFrame, PartLabel
 
 CATEGORIES = ("mug", "bottle", "bowl", "spoon", "spatula", "hammer")
 
@@ -301,22 +300,6 @@ class SyntheticSceneEnv:
             )
             cats[d["object_id"]] = d["category"]
         return [ObjectACFs(k, cats[k], v) for k, v in objs.items()]
-
-
-def write_synthetic_dataset(
-    out: Path, scenes: int, split: str = "train", seed: int = 0, **env_options
-) -> Path:
-    """Generate ``scenes`` synthetic scenes (two views each) into ``out/split`` with the real generator."""
-    from acfbt.perception.generate import generate_dataset
-
-    return generate_dataset(
-        out,
-        scenes=scenes,
-        split=split,
-        seed=seed,
-        env_factory=lambda **kw: SyntheticSceneEnv(**{**kw, **env_options}),
-        progress=False,
-    )
 
 
 def synthetic_env(**kwargs) -> SyntheticSceneEnv:

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from acfbt.perception.acf import ObjectACFs
+from acfbt.core.acf import ObjectACFs
 from acfbt.skills.motion.collision import (
     build_obstacle_cloud,
     remove_box_points,

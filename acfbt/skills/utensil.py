@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.skills.scripted import SkillFailure
 
 

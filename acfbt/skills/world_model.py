@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from acfbt.perception.acf import ObjectACFs
+from acfbt.core.acf import ObjectACFs
 
 MATCH_GATE_M = 0.08
 

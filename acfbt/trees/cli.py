@@ -21,7 +21,7 @@ from acfbt.errors import UserError
 from acfbt.trees.episode import EpisodeFactory, default_factory
 
 EPISODE_FACTORY: EpisodeFactory | None = None
-"""Override of ``make_episode`` (tests set it); None uses ``acfbt.trees.episode_factory``."""
+"""Override of ``make_episode`` (tests set it); None uses ``acfbt.run.episode_factory``."""
 
 VIDEO_EVERY = 5
 """Ticks between video frames."""

@@ -1,6 +1,7 @@
 """The ``Episode`` protocol the executor runs a tree against, and the factory hook.
 
-The real factory (``acfbt.trees.episode_factory.make_episode``) builds the ManiSkill task
+The real factory (``acfbt.run.episode_factory.make_episode``, the run layer, found by name
+so the tree layer never imports it) builds the ManiSkill task
 env, the motion layer and the estimator; tests hand in fakes.
 """
 
@@ -17,7 +18,7 @@ from acfbt.trees.spec import PerceptionSpec, TaskSpec
 if TYPE_CHECKING:
     import numpy as np
 
-FACTORY_MODULE = "acfbt.trees.episode_factory"
+FACTORY_MODULE = "acfbt.run.episode_factory"
 
 
 class Episode(Protocol):
@@ -47,7 +48,7 @@ EpisodeFactory = Callable[[TaskSpec, PerceptionSpec, int], Episode]
 
 
 def default_factory() -> EpisodeFactory:
-    """``make_episode`` of ``acfbt.trees.episode_factory``, imported lazily."""
+    """``make_episode`` of ``acfbt.run.episode_factory``, imported lazily."""
     try:
         module = importlib.import_module(FACTORY_MODULE)
     except ModuleNotFoundError as exc:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from acfbt.datasets.generate import write_synthetic_dataset
 from acfbt.perception.network import NetworkConfig
-from acfbt.perception.synthetic import write_synthetic_dataset
 
 SMALL = NetworkConfig(base_channels=8, input_width=64, input_height=48)
 

@@ -1,14 +1,14 @@
 import numpy as np
 import pytest
 
-from acfbt.perception.acf import camera_to_world
+from acfbt.core.acf import camera_to_world
+from acfbt.core.vocabulary import PartClass
 from acfbt.perception.dense import build_targets, prediction_from_targets, seed_grid
 from acfbt.perception.evaluate import evaluate_samples
 from acfbt.perception.fusion import fuse_objects
 from acfbt.perception.inference import DecodeConfig, PartDetection, decode_frame, decode_objects
 from acfbt.perception.sample import Sample, attach_seg_ids
 from acfbt.perception.synthetic import SyntheticSceneEnv
-from acfbt.perception.vocabulary import PartClass
 
 
 def _scene(seed, categories=("mug", "bottle", "bowl", "spoon", "spatula", "hammer"), n=4):
@@ -191,7 +191,7 @@ def test_object_confidence_is_the_noisy_or_of_its_parts():
 
 
 def _container(object_id: str, category, keypoint, confidence: float):
-    from acfbt.perception.acf import ACF, WORLD, ObjectACFs
+    from acfbt.core.acf import ACF, WORLD, ObjectACFs
 
     part = ACF.from_unnormalised(
         PartClass.CONTAINER,
@@ -206,8 +206,8 @@ def _container(object_id: str, category, keypoint, confidence: float):
 def test_a_less_confident_container_inside_another_of_its_category_is_dropped():
     """A second bowl 7.7 cm from the real one (scenario "second bowl ghost beside a real
     one" shows what it costs downstream)."""
+    from acfbt.core.vocabulary import Category
     from acfbt.perception.fusion import MIN_CONTAINER_SEPARATION_M, suppress_interpenetrating
-    from acfbt.perception.vocabulary import Category
 
     gap = MIN_CONTAINER_SEPARATION_M[Category.BOWL]
     real = _container("real", Category.BOWL, [0.03, -0.14, 0.03], 0.94)

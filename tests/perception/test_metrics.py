@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
+from acfbt.core.vocabulary import PartClass
 from acfbt.perception.metrics import Detection, ObjectAP, PartAP, Truth, match, voc_ap
 from acfbt.perception.sample import GTPart
-from acfbt.perception.vocabulary import PartClass
 
 
 def test_voc_ap_hand_computed():

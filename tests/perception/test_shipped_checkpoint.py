@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import pytest
 
+from acfbt.datasets.generate import generate_dataset
 from acfbt.perception.acfnet import DEFAULT_CHECKPOINT, FramePredictor, load_model
 from acfbt.perception.evaluate import evaluate_dataset
-from acfbt.perception.generate import generate_dataset
 
 
 def test_checkpoint_ships_within_the_size_limit():

@@ -3,8 +3,8 @@ import json
 import numpy as np
 import pytest
 
+from acfbt.datasets.generate import generate_dataset
 from acfbt.perception.dataset import ACFDataset
-from acfbt.perception.generate import generate_dataset
 from acfbt.perception.storage import DatasetError, read_manifest, read_sample, write_sample
 from acfbt.perception.synthetic import SyntheticSceneEnv
 
@@ -115,8 +115,8 @@ def test_generate_with_worker_processes(tmp_path):
 def test_a_part_made_of_several_shapes_is_labelled_whole():
     """A container's wall is dozens of render shapes, each with its own segmentation id: the
     part's mask, its visibility and its dense targets take all of them."""
+    from acfbt.core.observation import CameraFrame, PartLabel
     from acfbt.perception.dense import build_targets, class_index, seed_grid
-    from acfbt.perception.observation import CameraFrame, PartLabel
     from acfbt.perception.sample import Sample, attach_seg_ids
 
     h, w = 24, 32

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from acfbt.perception.acf import ACF, WORLD, ObjectACFs
-from acfbt.perception.vocabulary import Category, PartClass
+from acfbt.core.acf import ACF, WORLD, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
 from acfbt.skills import world_model
 from acfbt.skills.world_model import WorldModel
 

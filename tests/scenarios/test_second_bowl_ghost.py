@@ -13,10 +13,10 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.robot import ROBOT_BASE
+from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception import acfnet
-from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.perception.vocabulary import Category, PartClass
 from acfbt.skills.world_model import WorldModel, anchor
 
 REAL = [0.03, -0.14, 0.03]

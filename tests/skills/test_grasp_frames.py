@@ -7,7 +7,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.skills.grasping.candidates import (
     approach_side_cost,
     bottle_candidates,

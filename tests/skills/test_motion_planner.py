@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.robot import PANDA_REST_QPOS
-from acfbt.perception.acf import ACF, ObjectACFs
 from acfbt.skills.builtin.arm import lift_target
 from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
 from acfbt.skills.motion.cartesian import rotation_about

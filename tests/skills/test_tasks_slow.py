@@ -30,7 +30,7 @@ def failure_reasons(trace_text: str) -> list[str]:
 
 
 def run_seeds(tree: str, seeds, max_sim_time: float) -> tuple[int, list[str]]:
-    from acfbt.trees.episode_factory import EpisodePool
+    from acfbt.run.episode_factory import EpisodePool
     from acfbt.trees.executor import run_tree
     from acfbt.trees.loader import load_tree
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, ObjectACFs
+from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.skills.world_model import WorldModel
 
 

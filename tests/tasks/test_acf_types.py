@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from acfbt.perception.acf import ACF, ObjectACFs, camera_to_world, check_transform, world_to_camera
-from acfbt.perception.vocabulary import (
+from acfbt.core.acf import ACF, ObjectACFs, camera_to_world, check_transform, world_to_camera
+from acfbt.core.vocabulary import (
     OBJECT_PARTS,
     PART_ACTIONS,
     Action,

@@ -222,7 +222,7 @@ def test_main_exit_codes(monkeypatch, episodes, fixtures, tmp_path, capsys):
 def test_acfs_are_drawn_where_they_project():
     import numpy as np
 
-    from acfbt.perception.acf import ACF, ObjectACFs
+    from acfbt.core.acf import ACF, ObjectACFs
     from acfbt.trees.video import draw_acfs
 
     frame = np.zeros((120, 160, 3), np.uint8)

@@ -17,7 +17,7 @@ from typing import Literal
 from pydantic import Field
 
 from acfbt.core.robot import PANDA_REST_QPOS
-from acfbt.perception.vocabulary import PartClass
+from acfbt.core.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.grasping import (
     above_table,

@@ -9,7 +9,7 @@ import numpy as np
 import py_trees
 from pydantic import Field, model_validator
 
-from acfbt.perception.vocabulary import PART_ACTIONS, Action, Category, PartClass
+from acfbt.core.vocabulary import PART_ACTIONS, Action, Category, PartClass
 from acfbt.skills.api import Skill, SkillParams
 from acfbt.skills.registry import register_skill
 from acfbt.skills.robot import camera_points

@@ -27,8 +27,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.perception.vocabulary import Category, PartClass
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
 from acfbt.skills.grasping.frames import (
     PANDA_BASE_POSITION,
     GraspGeometryError,

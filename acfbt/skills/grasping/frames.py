@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from acfbt.core.acf import ACF
 from acfbt.core.robot import ROBOT_BASE
-from acfbt.perception.acf import ACF
-from acfbt.perception.vocabulary import PartClass
+from acfbt.core.vocabulary import PartClass
 
 WORLD_UP = np.array([0.0, 0.0, 1.0])
 PANDA_BASE_POSITION = np.array(ROBOT_BASE)

@@ -17,9 +17,9 @@ from mani_skill.envs.sapien_env import BaseEnv
 from mani_skill.utils.scene_builder.table import TableSceneBuilder
 from mani_skill.utils.structs.types import SimConfig
 
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.observation import CameraFrame, PartLabel
 from acfbt.core.robot import PANDA_READY_QPOS, ROBOT_BASE
-from acfbt.perception.acf import ACF, ObjectACFs
-from acfbt.perception.observation import CameraFrame, PartLabel
 from acfbt.tasks.cameras import GL_TO_CV, HUMAN_CAMERA, RGBD_CAMERAS, CameraRig
 from acfbt.tasks.geometry import pose_matrix, yaw_quat
 from acfbt.tasks.layout import Footprint, PlacementError, Workspace, clutter_spec, place_footprints

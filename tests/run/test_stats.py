@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from acfbt.trees.evaluation.results import TrialRecord
-from acfbt.trees.evaluation.stats import summarize, wilson
-from acfbt.trees.evaluation.suite import Row
+from acfbt.run.results import TrialRecord
+from acfbt.run.stats import summarize, wilson
+from acfbt.run.suite import Row
 
 
 @pytest.mark.parametrize(

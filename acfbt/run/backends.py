@@ -1,7 +1,7 @@
 """Where trials run: ``local`` worker processes or ``ray`` actors.
 
 Both run the same trial function in long-lived workers (each keeps its env across trials
-through its :class:`~acfbt.trees.evaluation.runner.WorkerContext`) and yield records as
+through its :class:`~acfbt.run.trial.WorkerContext`) and yield records as
 trials finish. A trial that kills its worker (a simulator segfault, the kernel's
 out-of-memory killer) is recorded as a CRASH with its cause and seed, the worker is replaced,
 and the run goes on; ``--resume`` runs crashed trials again.
@@ -23,16 +23,16 @@ from multiprocessing.connection import Connection, wait
 from typing import Any
 
 from acfbt.errors import UserError
-from acfbt.threads import BLAS_THREADS, single_threaded_blas
-from acfbt.trees.evaluation.results import CRASH, TrialRecord
-from acfbt.trees.evaluation.runner import (
+from acfbt.run.results import CRASH, TrialRecord
+from acfbt.run.suite import Trial
+from acfbt.run.trial import (
     DEFAULT_PROVIDER_FN,
     DEFAULT_TRIAL_FN,
     WorkerContext,
     error_record,
     execute,
 )
-from acfbt.trees.evaluation.suite import Trial
+from acfbt.threads import BLAS_THREADS, single_threaded_blas
 
 BACKENDS = ("local", "ray")
 STOP_TIMEOUT = 10.0

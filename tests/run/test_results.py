@@ -7,7 +7,7 @@ import json
 import pytest
 
 from acfbt.errors import UserError
-from acfbt.trees.evaluation.results import ResultsWriter, TrialRecord, read_results
+from acfbt.run.results import ResultsWriter, TrialRecord, read_results
 
 
 def _rec(seed):

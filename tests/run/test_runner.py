@@ -9,12 +9,12 @@ import pytest
 
 from acfbt import provenance
 from acfbt.errors import UserError
-from acfbt.trees.evaluation.results import read_results
-from acfbt.trees.evaluation.runner import evaluate
-from acfbt.trees.evaluation.stats import summarize
-from acfbt.trees.evaluation.suite import plan_trials, tree_rows
+from acfbt.run.results import read_results
+from acfbt.run.runner import evaluate
+from acfbt.run.stats import summarize
+from acfbt.run.suite import plan_trials, tree_rows
 
-from ..helpers import write
+from ..trees.helpers import write
 from .trialfns import PROVIDER_FN, TRIAL_FN, invocations, workers_and_providers
 
 FAKES = {"trial_fn": TRIAL_FN, "provider_fn": PROVIDER_FN}
@@ -113,7 +113,7 @@ def test_failure_reasons(tmp_path, calls, fixtures):
 def test_failure_reason_names_the_failed_skill_inside_a_retry():
     import json
 
-    from acfbt.trees.evaluation.runner import failure_reason
+    from acfbt.run.trial import failure_reason
     from acfbt.trees.executor import RunResult
 
     def rec(*nodes):
@@ -132,7 +132,7 @@ def test_failure_reason_names_the_failed_skill_inside_a_retry():
 
 
 def test_workers_share_the_cores_without_oversubscription(tmp_path, calls, fixtures, monkeypatch):
-    from acfbt.trees.evaluation.backends import THREAD_VARIABLES, worker_threads
+    from acfbt.run.backends import THREAD_VARIABLES, worker_threads
 
     assert worker_threads(1, cores=2) == 2
     assert worker_threads(2, cores=2) == 1

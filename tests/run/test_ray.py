@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from acfbt.trees.evaluation.runner import evaluate
-from acfbt.trees.evaluation.suite import plan_trials, tree_rows
+from acfbt.run.runner import evaluate
+from acfbt.run.suite import plan_trials, tree_rows
 
 from .trialfns import PROVIDER_FN, TRIAL_FN
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from acfbt.run.taxonomy import failure_class
 from acfbt.seeds import REPORT_SEED, describe, seed_range
-from acfbt.trees.evaluation.taxonomy import failure_class
 
 
 @pytest.mark.parametrize(

@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from acfbt.trees.evaluation.page import build_page
+from acfbt.run.page import build_page
 
 FIXTURES = Path(__file__).parent / "fixtures"
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = Path(__file__).resolve().parents[2]
 INPUTS = ["oracle.jsonl", "acfnet.jsonl", "novel_cluttered.json"]
 
 
@@ -21,7 +21,7 @@ INPUTS = ["oracle.jsonl", "acfnet.jsonl", "novel_cluttered.json"]
 def app():
     import typer
 
-    from acfbt.trees.evaluation.cli import register
+    from acfbt.run.cli import register
 
     app = typer.Typer()
     register(app)

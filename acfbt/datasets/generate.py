@@ -188,3 +188,19 @@ def _progress(enabled: bool):
         TimeRemainingColumn(),
         disable=not enabled,
     )
+
+
+def write_synthetic_dataset(
+    out: Path, scenes: int, split: str = "train", seed: int = 0, **env_options
+) -> Path:
+    """Generate ``scenes`` synthetic scenes (two views each) into ``out/split`` with the real generator."""
+    from acfbt.perception.synthetic import SyntheticSceneEnv
+
+    return generate_dataset(
+        out,
+        scenes=scenes,
+        split=split,
+        seed=seed,
+        env_factory=lambda **kw: SyntheticSceneEnv(**{**kw, **env_options}),
+        progress=False,
+    )

@@ -14,10 +14,10 @@ import signal
 import uuid
 from pathlib import Path
 
-from acfbt.trees.evaluation.runner import WorkerContext, run_trial
-from acfbt.trees.evaluation.suite import Trial
+from acfbt.run.suite import Trial
+from acfbt.run.trial import WorkerContext, run_trial
 
-from ..fakes import FakeEpisode, register_fakes
+from ..trees.fakes import FakeEpisode, register_fakes
 
 _ready = False
 _isolation = None  # kept referenced: a collected context manager would restore the registry

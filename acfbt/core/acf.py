@@ -10,7 +10,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from acfbt.perception.vocabulary import Category, PartClass, parse_category, parse_part
+from acfbt.core.vocabulary import Category, PartClass, parse_category, parse_part
 
 AXIS_NORM_TOLERANCE = 1e-3
 WORLD = "world"

@@ -3,7 +3,7 @@
 The page states what acfbt achieves now and how to reproduce it, and nothing else: one table
 per perception (successes/trials, rate, Wilson 95 % interval, mean and median wall time, the
 paper's figure, crashed trials apart), the failure classes per row
-(:mod:`~acfbt.trees.evaluation.taxonomy`), the commits and seeds the records came from, the
+(:mod:`~acfbt.run.taxonomy`), the commits and seeds the records came from, the
 machine, a PNG chart of the rates with their intervals, and the perception accuracy from
 ``acfbt perception evaluate --json`` files. Everything on it is computed from its inputs, in a
 fixed order, so the same records give the same page byte for byte.
@@ -19,11 +19,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from acfbt.run.results import TrialRecord, scan_results
+from acfbt.run.stats import wilson
+from acfbt.run.suite import PAPER_SUITE
+from acfbt.run.taxonomy import failure_class
 from acfbt.seeds import describe
-from acfbt.trees.evaluation.results import TrialRecord, scan_results
-from acfbt.trees.evaluation.stats import wilson
-from acfbt.trees.evaluation.suite import PAPER_SUITE
-from acfbt.trees.evaluation.taxonomy import failure_class
 
 PERCEPTION_ORDER = ("oracle", "acfnet")
 """Perceptions in the order their tables appear (others follow, alphabetically)."""

@@ -9,9 +9,9 @@ import time
 from collections import Counter
 from pathlib import Path
 
-from acfbt.trees.evaluation.results import read_results
-from acfbt.trees.evaluation.runner import evaluate
-from acfbt.trees.evaluation.suite import plan_trials, tree_rows
+from acfbt.run.results import read_results
+from acfbt.run.runner import evaluate
+from acfbt.run.suite import plan_trials, tree_rows
 
 from . import trialfns
 from .trialfns import PROVIDER_FN, TRIAL_FN, invocations
@@ -22,8 +22,8 @@ import sys
 sys.path.insert(0, {str(TESTS)!r})
 from {trialfns.__name__} import ensure_fakes, TRIAL_FN, PROVIDER_FN
 ensure_fakes()
-from acfbt.trees.evaluation.runner import evaluate
-from acfbt.trees.evaluation.suite import plan_trials, tree_rows
+from acfbt.run.runner import evaluate
+from acfbt.run.suite import plan_trials, tree_rows
 plan = plan_trials(tree_rows([sys.argv[1]], trials=int(sys.argv[3])))
 evaluate(plan, workers=2, out=sys.argv[2], trial_fn=TRIAL_FN, provider_fn=PROVIDER_FN)
 """

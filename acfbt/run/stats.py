@@ -9,8 +9,8 @@ from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from acfbt.trees.evaluation.results import TrialRecord
-from acfbt.trees.evaluation.suite import Row
+from acfbt.run.results import TrialRecord
+from acfbt.run.suite import Row
 
 Z95 = 1.959963984540054
 """The two-sided 95 % normal quantile."""

@@ -1,8 +1,11 @@
-"""Evaluation tests: worker processes use the fakes of ``trialfns`` by name."""
+"""Evaluation tests: worker processes use the fakes of ``trialfns`` by name; in this
+process the tree tests' fakes and fixtures apply."""
 
 from __future__ import annotations
 
 import pytest
+
+from ..trees.conftest import fake_skills, fixtures, no_registries  # noqa: F401
 
 
 @pytest.fixture

@@ -7,7 +7,7 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
-from acfbt.trees.evaluation.stats import RowStats
+from acfbt.run.stats import RowStats
 
 TOP_REASONS = 3
 WIDE = 160

@@ -18,10 +18,10 @@ import typer
 from rich.console import Console
 
 from acfbt.errors import UserError
+from acfbt.run.results import TrialRecord
+from acfbt.run.suite import Row
+from acfbt.run.trial import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN
 from acfbt.seeds import REPORT_SEED
-from acfbt.trees.evaluation.results import TrialRecord
-from acfbt.trees.evaluation.runner import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN
-from acfbt.trees.evaluation.suite import Row
 
 
 def _check_perception(name: str | None) -> None:
@@ -117,12 +117,12 @@ def eval_command(
     provider_fn: str = typer.Option(DEFAULT_PROVIDER_FN, "--provider-fn", hidden=True),
 ) -> None:
     """Run many seeded trials of trees and print success rates with 95 % Wilson intervals."""
+    from acfbt.run import report
+    from acfbt.run.backends import check_backend
+    from acfbt.run.runner import evaluate
+    from acfbt.run.stats import summarize
+    from acfbt.run.suite import plan_trials, suite_rows
     from acfbt.trees.cli import _user_errors
-    from acfbt.trees.evaluation import report
-    from acfbt.trees.evaluation.backends import check_backend
-    from acfbt.trees.evaluation.runner import evaluate
-    from acfbt.trees.evaluation.stats import summarize
-    from acfbt.trees.evaluation.suite import plan_trials, suite_rows
 
     with _user_errors():
         check_backend(backend)
@@ -189,7 +189,7 @@ def report_command(
     Problems in the inputs (a missing file, a malformed line) are reported with their file
     and line, and the page is still written from every complete record (exit 2); a torn
     last line from a killed run is only a warning."""
-    from acfbt.trees.evaluation.page import write_page
+    from acfbt.run.page import write_page
 
     err = Console(stderr=True)
     inputs = write_page(results, out, accuracy, chart)

@@ -9,11 +9,11 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-import acfbt.trees.evaluation.suite as suite
+import acfbt.run.suite as suite
+from acfbt.run import cli as eval_cli
 from acfbt.seeds import REPORT_SEED
-from acfbt.trees.evaluation import cli as eval_cli
 
-from ..helpers import write
+from ..trees.helpers import write
 from .trialfns import PROVIDER_FN, TRIAL_FN, invocations
 
 FAKES = ["--trial-fn", TRIAL_FN, "--provider-fn", PROVIDER_FN]
