@@ -8,16 +8,14 @@ group (``name = "package.module:EstimatorClass"``) and are loaded lazily on firs
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
-from importlib.metadata import entry_points
 from typing import Any, Protocol, runtime_checkable
 
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.observation import CameraFrame
+from acfbt.core.registry import BUILTIN, Registry, RegistryError
 
 ENTRY_POINT_GROUP = "acfbt.perception"
-BUILTIN = "built-in"
 BUILTIN_MODULES = ("acfbt.perception.oracle", "acfbt.perception.acfnet")
 
 
@@ -30,7 +28,7 @@ class Estimator(Protocol):
     ) -> list[ObjectACFs]: ...
 
 
-class EstimatorRegistryError(RuntimeError):
+class EstimatorRegistryError(RegistryError):
     """An estimator could not be registered or loaded (duplicate name, broken plugin)."""
 
 
@@ -41,54 +39,20 @@ class EstimatorEntry:
     source: str
 
 
-_REGISTRY: dict[str, EstimatorEntry] = {}
-_loaded = False
+REGISTRY: Registry[Any] = Registry(
+    "estimator",
+    ENTRY_POINT_GROUP,
+    BUILTIN_MODULES,
+    check=lambda factory: None if callable(factory) else "is not callable",
+    make_entry=EstimatorEntry,
+    error=EstimatorRegistryError,
+)
+"""Every estimator (a class or factory called with the tree's options), built-in and plugin."""
 
 
 def register_estimator(name: str, *, source: str = BUILTIN):
     """Class (or factory) decorator registering an estimator under ``name``."""
-
-    def decorate(factory):
-        _add(EstimatorEntry(name=name, factory=factory, source=source))
-        return factory
-
-    return decorate
-
-
-def _describe(entry: EstimatorEntry) -> str:
-    f = entry.factory
-    return f"{entry.source} ({getattr(f, '__module__', '?')}.{getattr(f, '__qualname__', repr(f))})"
-
-
-def _add(entry: EstimatorEntry) -> None:
-    existing = _REGISTRY.get(entry.name)
-    if existing is not None and existing.factory is not entry.factory:
-        raise EstimatorRegistryError(
-            f"estimator name {entry.name!r} is registered twice: by {_describe(existing)} and by {_describe(entry)}"
-        )
-    _REGISTRY[entry.name] = entry
-
-
-def _load() -> None:
-    global _loaded
-    if _loaded:
-        return
-    _loaded = True
-    for module in BUILTIN_MODULES:
-        importlib.import_module(module)
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
-        source = ep.dist.name if ep.dist is not None else ep.value
-        try:
-            factory = ep.load()
-        except Exception as exc:  # a broken plugin must say which one
-            raise EstimatorRegistryError(
-                f"plugin estimator {ep.name!r} from {source} failed to load: {exc}"
-            ) from exc
-        if not callable(factory):
-            raise EstimatorRegistryError(
-                f"plugin estimator {ep.name!r} from {source} is not callable"
-            )
-        _add(EstimatorEntry(name=ep.name, factory=factory, source=source))
+    return REGISTRY.decorator(name, source=source)
 
 
 BUILTIN_NAMES = ("oracle", "acfnet")
@@ -97,16 +61,13 @@ BUILTIN_NAMES = ("oracle", "acfnet")
 
 def estimator_names() -> list[str]:
     """Every estimator name, built-in and plugin, sorted, without loading any of them."""
-    names = set(BUILTIN_NAMES) | set(_REGISTRY)
-    names |= {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)}
-    return sorted(names)
+    return sorted(set(BUILTIN_NAMES) | set(REGISTRY.entries) | REGISTRY.plugin_names())
 
 
 def make_estimator(name: str, **options) -> Estimator:
     """Build the estimator registered as ``name`` with ``options``; ValueError listing known names."""
-    _load()
-    if name not in _REGISTRY:
-        raise ValueError(
-            f"unknown estimator {name!r}; known estimators: {', '.join(sorted(_REGISTRY))}"
-        )
-    return _REGISTRY[name].factory(**options)
+    try:
+        entry = REGISTRY.get(name)
+    except KeyError as exc:
+        raise ValueError(exc.args[0]) from None
+    return entry.factory(**options)

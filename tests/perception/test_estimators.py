@@ -40,7 +40,7 @@ def test_duplicate_names_name_both_sources():
         with pytest.raises(EstimatorRegistryError, match="pkg-a.*pkg-b"):
             register_estimator("dup_test", source="pkg-b")(B)
     finally:
-        estimators._REGISTRY.pop("dup_test", None)
+        estimators.REGISTRY.entries.pop("dup_test", None)
 
 
 def test_oracle_without_noise_is_ground_truth(env):
@@ -101,5 +101,5 @@ def test_listed_names_are_the_loaded_ones():
     from acfbt.perception import estimators
 
     listed = estimators.estimator_names()
-    estimators._load()
-    assert set(listed) == set(estimators._REGISTRY)
+    estimators.REGISTRY.load()
+    assert set(listed) == set(estimators.REGISTRY.entries)
