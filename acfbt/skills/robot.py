@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from acfbt.core.acf import ObjectACFs
+from acfbt.core.sizes import size_prior
 from acfbt.skills.motion.collision import (
     build_obstacle_cloud,
     remove_box_points,
@@ -49,16 +50,6 @@ DEBRIS_FOOTPRINT_MARGIN = 0.02
 
 HELD_FILTER_MARGIN = 0.015
 """Camera points this close to the held object's box are taken as the object itself."""
-
-CATEGORY_SIZE = {
-    "bottle": (0.075, 0.075, 0.20),
-    "mug": (0.11, 0.11, 0.11),
-    "bowl": (0.16, 0.16, 0.08),
-    "spoon": (0.21, 0.04, 0.024),
-    "spatula": (0.22, 0.056, 0.024),
-    "hammer": (0.19, 0.10, 0.03),
-}
-"""Category size priors (m) for the box that stands in for a held object while planning."""
 
 
 def camera_points(frame) -> np.ndarray:
@@ -351,7 +342,7 @@ class RobotSession:
     def object_exclusion(self, obj: ObjectACFs) -> list[tuple[np.ndarray, float]]:
         """Spheres covering an object (from its ACFs and its category's size prior), to take
         its points out of the collision world while the gripper closes on it."""
-        size = np.asarray(CATEGORY_SIZE.get(obj.category.value, (0.1, 0.1, 0.1)))
+        size = np.asarray(size_prior(obj.category.value))
         centre = np.mean([a.keypoint for a in obj.parts.values()], axis=0)
         if obj.has("stir"):  # a long utensil: spheres along its stir axis
             axis = obj.part("stir").axis
@@ -366,9 +357,7 @@ class RobotSession:
         The box takes the category's size prior; a container standing on the table is as
         tall as twice its keypoint's height (the keypoint is its geometric centre)."""
         tcp = self.tcp_pose()
-        size = np.asarray(
-            CATEGORY_SIZE.get(acfs_world.category.value, (0.1, 0.1, 0.1)), dtype=np.float64
-        )
+        size = np.asarray(size_prior(acfs_world.category.value), dtype=np.float64)
         if acfs_world.has("container"):
             half_height = acfs_world.part("container").keypoint[2] - table_z
             if 0.01 < half_height < size[2]:
