@@ -5,14 +5,13 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass, field
 
-import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.blackboard import Blackboard
 
 from acfbt.skills.api import ref_key
 from acfbt.skills.context import SkillContext
+from acfbt.trees.nodes import NODE_KINDS
 from acfbt.trees.ports import BlackboardPorts
-from acfbt.trees.sim_timeout import SimTimeout
 from acfbt.trees.spec import NodeSpec, Scope, TreeSpec
 
 
@@ -76,37 +75,9 @@ class _Builder:
             return node.skill.cls(
                 name=name, params=node.params, context=self.context, ports=self.ports(node.scope)
             )
-        if kind == "sequence":
-            return py_trees.composites.Sequence(name=name, memory=opts["memory"], children=children)
-        if kind == "selector":
-            return py_trees.composites.Selector(name=name, memory=opts["memory"], children=children)
-        if kind == "parallel":
-            policy = (
-                py_trees.common.ParallelPolicy.SuccessOnOne()
-                if opts["policy"] == "one"
-                else py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=True)
-            )
-            return py_trees.composites.Parallel(name=name, policy=policy, children=children)
-        (child,) = children
         if kind == "call":
             self._seed_call(node)
-            return py_trees.decorators.PassThrough(name=name, child=child)
-        if kind == "retry":
-            return py_trees.decorators.Retry(name=name, child=child, num_failures=opts["times"])
-        if kind == "repeat":
-            return py_trees.decorators.Repeat(name=name, child=child, num_success=opts["times"])
-        if kind == "inverter":
-            return py_trees.decorators.Inverter(name=name, child=child)
-        if kind == "force_success":
-            return py_trees.decorators.FailureIsSuccess(name=name, child=child)
-        if kind == "force_failure":
-            return py_trees.decorators.SuccessIsFailure(name=name, child=child)
-        if kind == "timeout":
-            context = self.context
-            return SimTimeout(
-                name=name, child=child, seconds=opts["seconds"], clock=lambda: context.sim_time
-            )
-        raise ValueError(f"unknown node kind {kind!r}")  # the loader never produces one
+        return NODE_KINDS[kind].build(name, opts, children, self.context)
 
     def _seed_call(self, node: NodeSpec) -> None:
         """Write a call's literal parameters into the subtree's scope."""

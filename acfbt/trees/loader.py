@@ -20,6 +20,7 @@ from acfbt.skills.api import REF_PATTERN, ref_key
 from acfbt.skills.registry import SkillEntry, skills
 from acfbt.trees.errors import TreeError, TreeValidationError, suggest
 from acfbt.trees.nodes import (
+    ALIASES,
     BUILTIN_NODES,
     COMPOSITE_OPTIONS,
     COMPOSITES,
@@ -418,7 +419,7 @@ class _Validator:
     def _composite(
         self, kind: str, key_node: YNode, value: YNode, ctx: _Ctx, display: str
     ) -> NodeSpec | None:
-        canonical = "selector" if kind == "fallback" else kind
+        canonical = ALIASES.get(kind, kind)
         options: dict[str, Any] = {}
         if value.is_list:
             children_node = value

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from acfbt.errors import UserError
 from acfbt.trees.builder import build_tree, child_paths
+from acfbt.trees.nodes import NODE_KINDS
 from acfbt.trees.spec import NodeSpec, TreeSpec
 
 STATUS_COLOURS = {
@@ -16,13 +17,8 @@ STATUS_COLOURS = {
     "RUNNING": "#f5d76e",
     "INVALID": "#dddddd",
 }
-SHAPES = {
-    "sequence": ("box", "→"),
-    "selector": ("box", "?"),
-    "parallel": ("box", "⇉"),
-    "call": ("component", "⤷"),
-    "skill": ("box", ""),
-}
+SHAPES = {name: (k.shape, k.mark) for name, k in NODE_KINDS.items()} | {"skill": ("box", "")}
+"""Graphviz shape and glyph of each node type (from its declaration; a skill is a box)."""
 
 
 def to_dot(spec: TreeSpec, statuses: dict[str, str] | None = None) -> str:

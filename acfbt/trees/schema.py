@@ -7,7 +7,14 @@ from typing import Any
 
 from acfbt.skills.registry import skills
 from acfbt.trees.loader import TOP_KEYS
-from acfbt.trees.nodes import COMPOSITE_OPTIONS, DECORATOR_OPTIONS, PARAM_TYPES, Option
+from acfbt.trees.nodes import (
+    ALIASES,
+    COMPOSITE_OPTIONS,
+    COMPOSITES,
+    DECORATOR_OPTIONS,
+    PARAM_TYPES,
+    Option,
+)
 
 NODE = {"$ref": "#/$defs/node"}
 _JSON_TYPES = {bool: "boolean", int: "integer", float: "number", str: "string"}
@@ -74,11 +81,8 @@ def tree_schema() -> dict[str, Any]:
     defs: dict[str, Any] = {}
     variants: list[dict[str, Any]] = []
     children = {"type": "array", "items": NODE, "minItems": 1}
-    for kind in ("sequence", "selector", "fallback", "parallel"):
-        opts = {
-            o.name: _option(o)
-            for o in COMPOSITE_OPTIONS["selector" if kind == "fallback" else kind]
-        }
+    for kind in COMPOSITES:
+        opts = {o.name: _option(o) for o in COMPOSITE_OPTIONS[ALIASES.get(kind, kind)]}
         if kind == "parallel":
             opts["policy"] = {"enum": ["all", "one"], "default": "all"}
         form = {
