@@ -12,30 +12,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from acfbt.core.acf import ACF, WORLD, ObjectACFs
-from acfbt.core.vocabulary import Category, PartClass
+from acfbt.core.vocabulary import PartClass
 from acfbt.skills import world_model
 from acfbt.skills.world_model import WorldModel
+
+from .objects import bowl
 
 FIRST = np.array([0.03, -0.14, 0.03])
 
 
-def _bowl(keypoint, confidence: float) -> ObjectACFs:
-    part = ACF.from_unnormalised(
-        PartClass.CONTAINER,
-        np.asarray(keypoint, float),
-        [0, 0, 1.0],
-        confidence=confidence,
-        frame=WORLD,
-    )
-    return ObjectACFs("det_0", Category.BOWL, {PartClass.CONTAINER: part}, confidence=confidence)
-
-
 def bowl_after_redetection(shift_m: float, confidence: float) -> np.ndarray:
     world = WorldModel()
-    (bowl,) = world.update([_bowl(FIRST, 0.94)])
-    world.update([_bowl(FIRST + [shift_m, 0.0, 0.0], confidence)])
-    return world.get(bowl).part(PartClass.CONTAINER).keypoint
+    (known,) = world.update([bowl(FIRST, 0.94)])
+    world.update([bowl(FIRST + [shift_m, 0.0, 0.0], confidence)])
+    return world.get(known).part(PartClass.CONTAINER).keypoint
 
 
 def test_an_unmoved_bowl_keeps_its_surer_frames(monkeypatch):

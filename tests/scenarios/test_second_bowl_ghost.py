@@ -13,28 +13,22 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import ROBOT_BASE
 from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception import acfnet
 from acfbt.skills.world_model import WorldModel, anchor
 
+from .objects import bowl
+
 REAL = [0.03, -0.14, 0.03]
 GHOST = [-0.02, -0.12, -0.005]  # 5.4 cm off, under the table top, nearer the robot
-
-
-def _bowl(camera: str, keypoint, confidence: float) -> ObjectACFs:
-    part = ACF.from_unnormalised(
-        PartClass.CONTAINER, np.asarray(keypoint, float), [0, 0, 1.0],
-        confidence=confidence, frame=camera,
-    )  # fmt: skip
-    return ObjectACFs("det_0", Category.BOWL, {PartClass.CONTAINER: part}, confidence=confidence)
 
 
 class TwoViews:
     """The network's decoded objects per camera (camera frames at the world origin)."""
 
-    views = {"left": [_bowl("left", REAL, 0.94)], "right": [_bowl("right", GHOST, 0.44)]}
+    views = {"left": [bowl(REAL, 0.94, "left")], "right": [bowl(GHOST, 0.44, "right")]}
 
     def predict(self, frame):
         return [], self.views[frame.name]
