@@ -5,10 +5,64 @@ Handed in at tree construction; skills never use globals.
 
 from __future__ import annotations
 
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from acfbt.skills.world_model import WorldModel
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from acfbt.core.acf import ObjectACFs
+    from acfbt.perception.estimators import Estimator
+    from acfbt.skills.motion.planner import MotionPlanner, PlanResult
+    from acfbt.skills.motion.stream import TrajectoryStream
+    from acfbt.skills.robot import HeldObject
+
+
+class Robot(Protocol):
+    """The robot session as skills see it (``acfbt.skills.robot.RobotSession``): its state,
+    its planning requests, what the cameras see and what it holds. Fakes in tests provide
+    the part a skill uses."""
+
+    planner: MotionPlanner
+    """The motion layer, for its planning functions (``ik_chain``, ``lift_target``)."""
+    held: HeldObject | None
+    gripper: float
+    hold_q: np.ndarray | None
+    camera_points: list[np.ndarray]
+    control_timestep: float
+    base_position: np.ndarray
+    table_top_z: float | None
+    speed_scale: float
+    obstacle_points: np.ndarray
+
+    def q(self) -> np.ndarray: ...
+    def qpos(self) -> np.ndarray: ...
+    def tcp_pose(self) -> np.ndarray: ...
+    def holds_something(self) -> bool: ...
+    def step(self, action: np.ndarray) -> None: ...
+    def hold_here(self) -> None: ...
+    def stream(self, result: PlanResult, gripper: float | None = None) -> TrajectoryStream: ...
+    def stream_path(self, joint_path: np.ndarray, speed_scale: float) -> TrajectoryStream: ...
+    def plan_pose(
+        self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True
+    ) -> PlanResult: ...
+    def plan_qpos(self, q_goal: np.ndarray, label: str) -> PlanResult: ...
+    def upright_path(
+        self, q_goal: np.ndarray, axis_in_tcp: np.ndarray, max_lean_deg: float = 15.0
+    ) -> tuple[np.ndarray | None, str]: ...
+    def ik_from_here(self, pose: np.ndarray) -> list[np.ndarray]: ...
+    def point_buffer(self, radius: float) -> AbstractContextManager[None]: ...
+    def see(self, points: list[np.ndarray]) -> None: ...
+    def refresh_cloud(self) -> None: ...
+    def set_obstacles(self, exclude: list[tuple[np.ndarray, float]] = ()) -> int: ...
+    def clear_debris_under(self, tcp_pose: np.ndarray) -> int: ...
+    def object_exclusion(self, obj: ObjectACFs) -> list[tuple[np.ndarray, float]]: ...
+    def take_hold(self, object_id: str, acfs_world: ObjectACFs, table_z: float = 0.0) -> None: ...
+    def release_hold(self) -> None: ...
+    def held_acfs_world(self) -> ObjectACFs | None: ...
 
 
 @dataclass
@@ -16,15 +70,16 @@ class SkillContext:
     """Everything a skill may touch during an episode.
 
     ``env``: the ManiSkill task env (``acfbt.tasks`` ACF env, unwrapped);
-    ``robot``: the motion layer (planning, timing, streaming; ``acfbt.skills.motion``);
+    ``robot``: the robot session (:class:`Robot`: state, planning, streaming, what it sees
+    and holds);
     ``estimator``: the configured ACF estimator (``acfbt.perception.estimators``);
     ``world``: detected objects and their ACFs;
     ``steps_per_tick``: the most control steps a skill sends per ``update()``.
     """
 
     env: Any
-    robot: Any = None
-    estimator: Any = None
+    robot: Robot | None = None
+    estimator: Estimator | None = None
     world: WorldModel = field(default_factory=WorldModel)
     steps_per_tick: int = 5
     seed: int = 0

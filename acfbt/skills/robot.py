@@ -116,6 +116,44 @@ class RobotSession:
         self.hold_q = self.q()
 
     # --- state -----------------------------------------------------------------------------
+    # --- what skills may read of the planning scene, and the camera points they hand in
+    @property
+    def control_timestep(self) -> float:
+        """Simulated seconds of one control step."""
+        return self.u.control_timestep
+
+    @property
+    def base_position(self) -> np.ndarray:
+        """The robot base's position (world, m)."""
+        return self.planner.base_pose[:3, 3]
+
+    @property
+    def table_top_z(self) -> float | None:
+        """The table top's height (m) in the planning scene, None without a table."""
+        return self.planner.table_top_z
+
+    @property
+    def speed_scale(self) -> float:
+        """The fraction of the joint limits planned motions are timed at."""
+        return self.planner.speed_scale
+
+    @property
+    def obstacle_points(self) -> np.ndarray:
+        """The obstacle cloud the planner avoids (world, N x 3)."""
+        return self.planner.obstacle_points
+
+    def point_buffer(self, radius: float):
+        """Plan inside the block with ``radius`` (m) around every obstacle point."""
+        return self.planner.point_buffer(radius)
+
+    def ik_from_here(self, pose: np.ndarray) -> list[np.ndarray]:
+        """IK solutions of ``pose``, nearest the arm's joints first."""
+        return self.planner.ik(pose, self.q(), nearest=True)
+
+    def see(self, points: list[np.ndarray]) -> None:
+        """Take ``points`` (world, one array per camera) as what the cameras see now."""
+        self.camera_points = points
+
     def qpos(self) -> np.ndarray:
         return self.u.agent.robot.get_qpos()[0].numpy().astype(np.float64)
 

@@ -179,7 +179,7 @@ def gripping(robot, gripper: float, seconds: float = 0.5):
     """A phase start function: hold the arm and move the gripper for ``seconds``."""
 
     def start():
-        steps = max(1, int(round(seconds / robot.u.control_timestep)))
+        steps = max(1, int(round(seconds / robot.control_timestep)))
         return HoldStream(robot.hold_q if robot.hold_q is not None else robot.q(), gripper, steps)
 
     return start

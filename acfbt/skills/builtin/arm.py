@@ -83,7 +83,7 @@ def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None):
         if container:
             path, why = robot.upright_path(q_goal, held.part("container").axis)
             if path is not None:
-                return robot.stream_path(path, robot.planner.speed_scale)
+                return robot.stream_path(path, robot.speed_scale)
             why = f"upright: {why}; "
         if LIFT_FREE_RRT_LAST or not container:
             result = robot.plan_qpos(q_goal, "lift")
@@ -211,7 +211,7 @@ class Wait(ScriptedSkill):
 
     def script(self):
         robot = self.robot
-        steps = int(round(self.params.seconds / robot.u.control_timestep))
+        steps = int(round(self.params.seconds / robot.control_timestep))
         return [
             Phase(
                 f"wait {self.params.seconds:.1f} s",
@@ -333,7 +333,7 @@ class Place(ScriptedSkill):
             return down, _translated(down, [0, 0, 0.08])
 
         origin = anchor(robot.held.object_at_grasp)
-        base = robot.planner.base_pose[:3, 3]
+        base = robot.base_position
         if self.params.at is not None:
             spots = [np.asarray(self.params.at, dtype=np.float64)]
         elif self.params.keep_clear:
@@ -357,14 +357,14 @@ class Place(ScriptedSkill):
             def cleared_at(spot) -> tuple[np.ndarray, np.ndarray]:
                 down, above = put_down(spot - origin[:2])
                 if robot.camera_points is not seen:  # the last spot's clearing undone
-                    robot.camera_points = seen
+                    robot.see(seen)
                     robot.set_obstacles()
                 robot.clear_debris_under(down)
                 return down, above
 
             for spot in spots:
                 down, above = cleared_at(spot)
-                if all(robot.planner.ik(pose, robot.q(), nearest=True) for pose in (down, above)):
+                if all(robot.ik_from_here(pose) for pose in (down, above)):
                     break
             else:
                 spot = fallback
@@ -384,7 +384,7 @@ class Place(ScriptedSkill):
             try:
                 return planned(robot, above, "above place")()
             except SkillFailure:
-                robot.camera_points = before
+                robot.see(before)
                 robot.set_obstacles()
                 robot.clear_debris_under(chosen["down"])
                 return planned(robot, above, "above place")()

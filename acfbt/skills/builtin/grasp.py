@@ -74,9 +74,9 @@ class Grasp(ScriptedSkill):
         fallback = fallback_grasp_candidates(
             obj, self.params.part, pre_distance=self.params.pre_distance
         )
-        if robot.planner.table_top_z is not None:
-            candidates = above_table(candidates, robot.planner.table_top_z)
-            fallback = [above_table(f, robot.planner.table_top_z) for f in fallback]
+        if robot.table_top_z is not None:
+            candidates = above_table(candidates, robot.table_top_z)
+            fallback = [above_table(f, robot.table_top_z) for f in fallback]
         robot.refresh_cloud()
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
@@ -165,7 +165,7 @@ class Grasp(ScriptedSkill):
         planner's 1 cm a finger brushing past a tall bottle's unseen far side knocked it
         over. Falls back to the usual buffer when the wide one blocks the start or goal."""
         robot = self.robot
-        with robot.planner.point_buffer(FREE_MOVE_CLEARANCE):
+        with robot.point_buffer(FREE_MOVE_CLEARANCE):
             result = robot.plan_qpos(q_goal, "pre-grasp")
         if not result.success:
             result = robot.plan_qpos(q_goal, "pre-grasp")

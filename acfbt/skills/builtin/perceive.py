@@ -38,7 +38,7 @@ class Detect(Skill):
         robot = ctx.robot
         keep = set()
         if robot is not None:
-            robot.camera_points = [camera_points(f) for f in frames.values()]
+            robot.see([camera_points(f) for f in frames.values()])
             if robot.held is not None:
                 keep = {robot.held.object_id}
                 ctx.world.set(robot.held_acfs_world())
@@ -110,7 +110,7 @@ class Select(Skill):
         want = p.category.value if p.category is not None else f"object affording {p.affordance}"
         if not matches:
             return self.fail(f"no {want} in the world model (run detect first?)")
-        base = robot.planner.base_pose[:3, 3] if robot is not None else np.zeros(3)
+        base = robot.base_position if robot is not None else np.zeros(3)
         key = {
             "nearest": lambda o: np.linalg.norm(anchor(o)[:2] - base[:2]),
             "farthest": lambda o: -np.linalg.norm(anchor(o)[:2] - base[:2]),

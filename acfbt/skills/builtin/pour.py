@@ -273,9 +273,7 @@ class Pour(ScriptedSkill):
             ]
             over = []
             for target_kp, beside in targets:
-                carry_z = carry_height(
-                    robot.planner.obstacle_points, src.keypoint, target_kp, half_height
-                )
+                carry_z = carry_height(robot.obstacle_points, src.keypoint, target_kp, half_height)
                 if carry_z > max(src.keypoint[2], target_kp[2]) + 0.01:
                     route = over_transport(tcp, src.keypoint, target_kp, 0.0, carry_z)
                     over.append((target_kp, beside, route))
@@ -332,7 +330,7 @@ class Pour(ScriptedSkill):
             lines, over = routes_at(height)
             for clearance in (TRANSPORT_CLEARANCE, None):
                 reasons.clear()
-                berth = robot.planner.point_buffer(clearance) if clearance else nullcontext()
+                berth = robot.point_buffer(clearance) if clearance else nullcontext()
                 with berth:
                     self._plan = straight_lines(lines, True) or straight_lines(over, False)
                 if self._plan is not None:
@@ -359,7 +357,7 @@ class Pour(ScriptedSkill):
             Phase(
                 f"hold the pour {p.hold_s:.1f} s",
                 lambda: HoldStream(
-                    robot.hold_q, robot.gripper, int(round(p.hold_s / robot.u.control_timestep))
+                    robot.hold_q, robot.gripper, int(round(p.hold_s / robot.control_timestep))
                 ),
             ),
             Phase(

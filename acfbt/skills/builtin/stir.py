@@ -74,7 +74,7 @@ class Stir(ScriptedSkill):
             strokes.append(bottom)
             poses = [tcp_for(above), tcp_for(bottom)] + [tcp_for(s) for s in strokes]
             robot.set_obstacles()
-            seeds = robot.planner.ik(poses[0], robot.q(), nearest=True)
+            seeds = robot.ik_from_here(poses[0])
             if not seeds:
                 reasons.append("pose above the container unreachable")
                 continue
