@@ -43,10 +43,10 @@ def _options(
 
 @app.command("tasks")
 def tasks_command(as_json: bool = typer.Option(False, "--json", help="print a JSON list")) -> None:
-    """List the registered ACF task ids with a one-line summary."""
-    from acfbt.tasks.registry import task_summaries
+    """List the registered ACF task ids with a one-line summary (without the simulator)."""
+    from acfbt.tasks.catalog import TASKS
 
-    rows = task_summaries()
+    rows = dict(sorted(TASKS.items()))
     if as_json:
         print(json.dumps([{"id": k, "summary": v} for k, v in rows.items()], indent=2))
         return

@@ -18,8 +18,9 @@ LIBRARY = Path(__file__).resolve().parents[1] / "acfbt" / "trees" / "library"
         ["schema"],
         ["skills"],
         ["skills", "--json"],
+        ["tasks", "--json"],
     ],
-    ids=["validate", "schema", "skills", "skills-json"],
+    ids=["validate", "schema", "skills", "skills-json", "tasks"],
 )
 def test_no_simulator_or_network_is_imported(args):
     probe = run_command_probe(*args)
