@@ -186,32 +186,50 @@ def render_command(
     ),
     ascii_: bool = typer.Option(False, "--ascii", help="print py_trees' ascii tree"),
     trace: Path | None = typer.Option(
-        None, "--trace", help="colour nodes by their last status in a trace"
+        None,
+        "--trace",
+        help="colour nodes by the status a run ended them with (failures red, with reasons)",
     ),
 ) -> None:
     """Draw a tree (graphviz dot), optionally coloured by a run's trace."""
     from acfbt.trees.loader import load_tree
-    from acfbt.trees.render import ascii_tree, to_dot, write_graph
+    from acfbt.trees.render import (
+        ascii_statuses,
+        ascii_tree,
+        check_trace_matches,
+        legend,
+        shown_statuses,
+        to_dot,
+        write_graph,
+    )
 
     with _user_errors():
         spec = load_tree(tree)
         statuses = None
         if trace is not None:
-            from acfbt.trees.trace import last_statuses, read_trace
+            from acfbt.trees.trace import read_trace
 
             try:
-                statuses = last_statuses(read_trace(str(trace)))
+                records = read_trace(str(trace))
+                check_trace_matches(spec, records, str(trace))
+                statuses = shown_statuses(records)
             except (OSError, ValueError, KeyError, TypeError) as exc:
                 raise UserError(f"{trace}: not a readable trace: {exc}") from None
         if ascii_:
-            print(ascii_tree(spec))
+            print(ascii_tree(spec) if statuses is None else ascii_statuses(spec, statuses))
+            if statuses is not None:
+                print(legend(colours=False))
             return
         dot = to_dot(spec, statuses)
         if output is None:
             print(dot)
+            if statuses is not None:
+                print(legend(), file=sys.stderr)  # stdout stays DOT for a pipe into dot
             return
         write_graph(dot, output)
         print(f"wrote {output}")
+        if statuses is not None:
+            print(legend())
 
 
 def schema_command() -> None:

@@ -233,3 +233,62 @@ def test_acfs_are_drawn_where_they_project():
     assert out[60, 80].any()  # the keypoint projects to the principal point
     assert out[60, 84].any()  # the axis goes toward +u (6 cm at 1 m = 6 px)
     assert not out[10, 10].any() and not frame.any()
+
+
+RECOVERING = """\
+name: recovering
+task: Fake-v1
+tree:
+  sequence:
+    - selector:
+        - fail: {times: 5}
+        - detect: {}
+    - select: {category: bowl, as: target}
+"""
+
+
+def _run_traced(app, runner, tmp_path, text: str, name: str):
+    tree = write(tmp_path, text, f"{name}.yaml")
+    trace = tmp_path / f"{name}.jsonl"
+    res = runner.invoke(app, ["run", str(tree), "--trace", str(trace)])
+    assert res.exit_code == 0, res.output
+    return tree, trace
+
+
+def _dot_line(dot: str, name: str) -> str:
+    return next(line for line in dot.splitlines() if f'label="{name}' in line)
+
+
+def test_render_trace_keeps_a_reset_failure_red_with_its_reason(app, runner, episodes, tmp_path):
+    tree, trace = _run_traced(app, runner, tmp_path, RECOVERING, "recovering")
+    failed = "recovering/selector/fail"
+    records = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert any(
+        n["path"] == failed and n["status"] == "FAILURE" for r in records for n in r["nodes"]
+    )
+    # py_trees resets a stopped branch to INVALID (a halt, a composite stopping its
+    # children): the trace's last word on the failed node is then INVALID
+    reset = {"tick": records[-1]["tick"] + 1, "sim_time": records[-1]["sim_time"], "event": "halt",
+             "nodes": [{"path": failed, "status": "INVALID", "feedback": ""}], "blackboard": {}}  # fmt: skip
+    with trace.open("a") as f:
+        f.write(json.dumps(reset) + "\n")
+    res = runner.invoke(app, ["render", str(tree), "--trace", str(trace)])
+    assert res.exit_code == 0, res.output
+    node = _dot_line(res.stdout, "fail")
+    assert 'fillcolor="#f08a8a"' in node and "✗ " in node  # red, with its reason
+    assert 'fillcolor="#8fd18f"' in _dot_line(res.stdout, "detect")
+    assert "cluster_legend" in res.stdout and "legend: green SUCCESS, red FAILURE" in res.stderr
+    res = runner.invoke(app, ["render", str(tree), "--trace", str(trace), "--ascii"])
+    assert res.exit_code == 0, res.output
+    lines = res.stdout.splitlines()
+    assert any(line.strip().startswith("fail [FAILURE]: ") for line in lines), res.stdout
+    assert any(line.strip().startswith("detect [SUCCESS]") for line in lines)
+    assert lines[-1].startswith("legend: [STATUS]")
+
+
+def test_render_refuses_a_trace_of_another_tree(app, runner, episodes, tmp_path, fixtures):
+    _, trace = _run_traced(app, runner, tmp_path, RECOVERING, "recovering")
+    res = runner.invoke(app, ["render", str(fixtures / "retry.yaml"), "--trace", str(trace)])
+    assert res.exit_code == 2
+    assert "is a trace of another tree" in res.stderr
+    assert "'recovering'" in res.stderr and "'retry_demo'" in res.stderr
