@@ -161,21 +161,38 @@ def _live_display() -> _LiveDisplay:
     return _LiveDisplay()
 
 
-def validate_command(trees: list[Path] = typer.Argument(..., help="YAML tree files")) -> None:
+def validate_command(
+    trees: list[Path] = typer.Argument(..., help="YAML tree files"),
+    as_json: bool = typer.Option(
+        False, "--json", help='print {"files": [...], "errors": [{file, line, col, message}]}'
+    ),
+) -> None:
     """Validate tree files: "OK file" per valid file, every located error otherwise."""
     from acfbt.trees.loader import validate_file
 
-    bad = False
+    found = []
     with _user_errors():
         for path in trees:
             errors = validate_file(path)
-            if errors:
-                bad = True
+            found += errors
+            if not as_json:
                 for e in errors:
                     _err(str(e))
-            else:
-                print(f"OK {path}")
-    if bad:
+                if not errors:
+                    print(f"OK {path}")
+    if as_json:
+        print(
+            json.dumps(
+                {
+                    "files": [str(p) for p in trees],
+                    "errors": [
+                        {"file": e.file, "line": e.line, "col": e.col, "message": e.message}
+                        for e in found
+                    ],
+                }
+            )
+        )
+    if found:
         raise typer.Exit(2)
 
 

@@ -358,8 +358,17 @@ class _Validator:
         if "call" in y.value:
             return self._call(y, ctx)
         types = [k for k in y.value if k != "name"]
+        if not types:
+            expected = ", ".join((*BUILTIN_NODES, *sorted(self.skills)))
+            self.errors.append(
+                y.error(
+                    "'name' is only a display name: a node needs a type key beside it "
+                    f"(one of: {expected}); e.g. '- {{name: pick, grasp: {{...}}}}'"
+                )
+            )
+            return None
         if len(types) != 1:
-            what = ", ".join(repr(k) for k in types) or "none"
+            what = ", ".join(repr(k) for k in types)
             self.errors.append(y.error(f"a node has exactly one type key, got {what}; {NODE_HINT}"))
             return None
         kind = types[0]
@@ -488,6 +497,15 @@ class _Validator:
                 )
             )
             return None
+        if not opts and "child" not in value.value and value.value:
+            # a decorator without options takes its child directly: `inverter: {wait: {}}`
+            child = self._node(value, ctx)
+            if child is None:
+                return None
+            return NodeSpec(
+                kind=kind, name=display, children=[child], options={}, scope=ctx.scope,
+                file=key_node.file, line=key_node.line,
+            )  # fmt: skip
         self._unknown_keys(kind, value, ("child", "name", *(o.name for o in opts)))
         options = self._options(kind, key_node, value, opts, ctx)
         display = self._display_name(value.value.get("name"), display)

@@ -17,6 +17,19 @@ from acfbt.trees.nodes import (
 )
 
 NODE = {"$ref": "#/$defs/node"}
+REF = {
+    "type": "string",
+    "pattern": "^\\{[A-Za-z_][A-Za-z0-9_]*\\}$",
+    "description": "a blackboard entry: '{key}'",
+}
+"""A ``"{key}"`` reference, which any skill parameter or decorator option may be."""
+
+
+def _or_ref(prop: dict[str, Any]) -> dict[str, Any]:
+    """``prop`` or a blackboard reference in its place."""
+    return {"anyOf": [prop, REF]}
+
+
 _JSON_TYPES = {bool: "boolean", int: "integer", float: "number", str: "string"}
 
 
@@ -42,7 +55,7 @@ def _option(opt: Option) -> dict[str, Any]:
         out["exclusiveMinimum" if opt.exclusive else "minimum"] = opt.minimum
     if opt.default is not None:
         out["default"] = opt.default
-    return out
+    return _or_ref(out)
 
 
 def _one_key(
@@ -104,7 +117,8 @@ def tree_schema() -> dict[str, Any]:
             "required": ["child", *(o.name for o in options if o.required)],
             "additionalProperties": False,
         }
-        defs[f"node_{kind}"] = _one_key(kind, form)
+        # a decorator without options also takes its child directly: `inverter: {wait: {}}`
+        defs[f"node_{kind}"] = _one_key(kind, form if options else {"oneOf": [form, NODE]})
         variants.append({"$ref": f"#/$defs/node_{kind}"})
     defs["node_call"] = _one_key(
         "call", {"type": "string", "description": "a subtree name"}, {"with": {"type": "object"}}
@@ -112,7 +126,10 @@ def tree_schema() -> dict[str, Any]:
     variants.append({"$ref": "#/$defs/node_call"})
     for row in skill_rows():
         params = _rehome(row["params"], f"{row['name']}.", defs)
-        params.setdefault("properties", {})["name"] = {
+        props = params.setdefault("properties", {})
+        for key in list(props):
+            props[key] = _or_ref(props[key])
+        props["name"] = {
             "type": "string",
             "description": "display name",
         }

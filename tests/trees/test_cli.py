@@ -292,3 +292,16 @@ def test_render_refuses_a_trace_of_another_tree(app, runner, episodes, tmp_path,
     assert res.exit_code == 2
     assert "is a trace of another tree" in res.stderr
     assert "'recovering'" in res.stderr and "'retry_demo'" in res.stderr
+
+
+def test_validate_json_reports_errors_as_json(app, runner, tmp_path, fixtures):
+    bad = write(tmp_path, "name: b\ntree:\n  sequence:\n    - grap: {}\n", "bad.yaml")
+    res = runner.invoke(app, ["validate", str(bad), str(fixtures / "retry.yaml"), "--json"])
+    assert res.exit_code == 2
+    data = json.loads(res.stdout)
+    assert data["files"] == [str(bad), str(fixtures / "retry.yaml")]
+    (err,) = data["errors"]
+    assert (err["file"], err["line"], err["col"]) == (str(bad), 4, 7)
+    assert err["message"].startswith("unknown node 'grap'")
+    ok = runner.invoke(app, ["validate", str(fixtures / "retry.yaml"), "--json"])
+    assert ok.exit_code == 0 and json.loads(ok.stdout)["errors"] == []

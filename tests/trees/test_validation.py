@@ -399,3 +399,35 @@ def test_a_tree_nested_300_levels_deep_is_a_located_error(tmp_path):
     for _ in range(95):  # 190 levels: fine
         tree = "{inverter: {child: " + tree + "}}"
     assert validate_file(write(tmp_path, f"name: ok\ntree: {tree}\n", "ok.yaml")) == []
+
+
+def test_the_schema_accepts_every_test_tree(fixtures):
+    import jsonschema
+    import yaml
+
+    from acfbt.trees.schema import tree_schema
+
+    validator = jsonschema.Draft202012Validator(tree_schema())
+    for path in sorted(fixtures.glob("*.yaml")):
+        errors = [e.message for e in validator.iter_errors(yaml.safe_load(path.read_text()))]
+        assert not errors, (path.name, errors)
+
+
+def test_a_decorator_without_options_takes_its_child_directly(tmp_path):
+    direct = load_tree(write(tmp_path, "name: d\ntree: {inverter: {wait: {}}}\n"))
+    nested = load_tree(
+        write(tmp_path, "name: d\ntree: {inverter: {child: {wait: {}}}}\n", "n.yaml")
+    )
+    assert direct.root.kind == nested.root.kind == "inverter"
+    assert [c.kind for c in direct.root.children] == [c.kind for c in nested.root.children]
+    messages = [
+        e.message
+        for e in validate_file(write(tmp_path, "name: d\ntree: {retry: {wait: {}}}\n", "r.yaml"))
+    ]
+    assert "'retry' needs 'child' (one node)" in messages  # with options: under `child:`
+
+
+def test_a_list_item_with_only_a_display_name_says_what_is_expected(tmp_path):
+    (err,) = validate_file(write(tmp_path, "name: d\ntree:\n  sequence:\n    - name: x\n"))
+    assert (err.line, err.col) == (4, 7)
+    assert "'name' is only a display name" in err.message and "sequence, selector" in err.message
