@@ -17,7 +17,7 @@ import re
 from typing import Annotated, Any, ClassVar, Protocol
 
 import py_trees
-from pydantic import BaseModel, ConfigDict, StringConstraints
+from pydantic import BaseModel, ConfigDict, StringConstraints, ValidationError
 
 from acfbt.skills.context import SkillContext
 
@@ -34,6 +34,18 @@ def ref_key(value: Any) -> str | None:
         if m:
             return m.group(1)
     return None
+
+
+def port_fields(params: BaseModel) -> dict[str, tuple[str, str]]:
+    """Fields of ``params`` holding a ``"{key}"`` that the skill does not take as a reference
+    (every field but those typed ``Ref``): ``{field: (alias, key)}``, bound at each run."""
+    out = {}
+    for name, info in type(params).model_fields.items():
+        key = ref_key(getattr(params, name))
+        is_ref = any(getattr(m, "pattern", None) == REF_PATTERN.pattern for m in info.metadata)
+        if key is not None and not is_ref:
+            out[name] = (info.alias or name, key)
+    return out
 
 
 class SkillParams(BaseModel):
@@ -79,6 +91,45 @@ class Skill(py_trees.behaviour.Behaviour):
         self.context = context
         self.ports = ports
         self.feedback_message = "waiting"
+        self.declared = self.params
+        """The parameters as written, ``"{key}"`` references included."""
+        self.declared_at = ""
+        """``FILE:LINE`` of the node in its tree file (set by the tree builder)."""
+        self._ports = port_fields(self.params)
+
+    def tick(self):
+        """py_trees' tick, with every parameter port bound at the start of a run: a
+        ``"{key}"`` written in a field that takes a number (or any non-reference type) is
+        read from the blackboard and type-checked then; a missing entry or a value of the
+        wrong type fails the skill with a located reason."""
+        if self._ports and self.status != py_trees.common.Status.RUNNING:
+            problem = self._bind_ports()
+            if problem is not None:
+                self.feedback_message = problem
+                self.stop(py_trees.common.Status.FAILURE)
+                self.status = py_trees.common.Status.FAILURE
+                yield self
+                return
+        yield from super().tick()
+
+    def _bind_ports(self) -> str | None:
+        values = self.declared.model_dump(by_alias=True, warnings=False)
+        where = f"{self.declared_at}: " if self.declared_at else ""
+        for name, (alias, key) in self._ports.items():
+            try:
+                values[alias] = self.ports.read(key)
+            except KeyError:
+                return f"{where}{name}: blackboard entry {key!r} was read before anything wrote it"
+        try:
+            self.params = self.Params.model_validate(values)
+        except ValidationError as exc:
+            err = exc.errors()[0]
+            field = str(err["loc"][0]) if err.get("loc") else "?"
+            key = next((k for n, (a, k) in self._ports.items() if field in (n, a)), None)
+            source = f" (from blackboard entry {key!r})" if key else ""
+            got = err.get("input")
+            return f"{where}parameter {field!r}{source}: {err.get('msg')} (got {got!r})"
+        return None
 
     # --- ports -------------------------------------------------------------------------
     @classmethod

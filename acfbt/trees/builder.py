@@ -72,9 +72,11 @@ class _Builder:
         kind, name, opts = node.kind, node.name, node.options
         if kind == "skill":
             assert node.skill is not None and node.params is not None
-            return node.skill.cls(
+            skill = node.skill.cls(
                 name=name, params=node.params, context=self.context, ports=self.ports(node.scope)
             )
+            skill.declared_at = f"{node.file}:{node.line}" if node.file else ""
+            return skill
         if kind == "call":
             self._seed_call(node)
         return NODE_KINDS[kind].build(name, opts, children, self.context)

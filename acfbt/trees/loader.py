@@ -101,6 +101,7 @@ class _Ctx:
     unbound: set[str] = field(default_factory=set)  # params whose value is unknown (generic check)
     subst: dict[str, YNode] = field(default_factory=dict)  # params bound to a literal
     readable: set[str] = field(default_factory=set)  # keys written before the tree starts
+    known: dict[str, Any] = field(default_factory=dict)  # their initial values (types)
     stack: tuple[str, ...] = ()
     writes: set[str] = field(default_factory=set)
     reads: list[tuple[str, YNode]] = field(default_factory=list)
@@ -273,7 +274,7 @@ class _Validator:
                 return None  # a library of subtrees: validated, nothing to run
             self.errors.append(top.error("missing 'tree:' (the root node of the tree)"))
             return None
-        ctx = _Ctx(scope=Scope(), readable=set(blackboard))
+        ctx = _Ctx(scope=Scope(), readable=set(blackboard), known=dict(blackboard))
         root = self._node(v["tree"], ctx)
         self._check_reads(ctx)
         if root is None:
@@ -542,17 +543,30 @@ class _Validator:
         display = self._display_name(value.value.get("name"), display)
         fields = {k: self._subst(n, ctx) for k, n in value.value.items() if k != "name"}
         raw = {k: n.plain() for k, n in fields.items()}
+        ports = {  # a subtree's own parameters are checked at each call, bound
+            k: key for k, key in _ports(entry.cls.Params, raw).items() if key not in ctx.unbound
+        }
+        checked = dict(raw)
+        for alias, key in ports.items():  # type-checked against what the entry is known to hold
+            if key in ctx.known:
+                checked[alias] = ctx.known[key]
+            else:
+                del checked[alias]  # written while the tree runs: checked at the tick
         try:
-            params = entry.cls.Params.model_validate(raw)
+            params = entry.cls.Params.model_validate(checked)
+            params = params.model_copy(update=_by_name(entry.cls.Params, ports, raw))
         except ValidationError as exc:
-            self._pydantic_errors(entry, key_node, value, fields, exc, ctx)
-            # what it would write still counts, so one bad parameter is not reported twice
-            for name in entry.cls.output_fields:
-                info = entry.cls.Params.model_fields.get(name)
-                written = raw.get(info.alias or name) if info is not None else None
-                if isinstance(written, str) and KEY_PATTERN.match(written):
-                    ctx.writes.add(written)
-            return None
+            if _only_deferred(exc, ports, deferred=set(ports) - set(checked)):
+                params = entry.cls.Params.model_construct(**_by_name(entry.cls.Params, raw, raw))
+            else:
+                self._pydantic_errors(entry, key_node, value, fields, exc, ctx, ports)
+                # what it would write still counts, so one bad parameter is not reported twice
+                for name in entry.cls.output_fields:
+                    info = entry.cls.Params.model_fields.get(name)
+                    written = raw.get(info.alias or name) if info is not None else None
+                    if isinstance(written, str) and KEY_PATTERN.match(written):
+                        ctx.writes.add(written)
+                return None
         except Exception as exc:  # a plugin's validator raising something else
             self.errors.append(key_node.error(f"skill {entry.name!r}: invalid parameters: {exc}"))
             return None
@@ -601,6 +615,7 @@ class _Validator:
         fields: dict[str, YNode],
         exc: ValidationError,
         ctx: _Ctx,
+        ports: dict[str, str] | None = None,
     ) -> None:
         model = entry.cls.Params
         names = [f.alias or n for n, f in model.model_fields.items()]
@@ -632,7 +647,11 @@ class _Validator:
                 ):
                     detail = 'must be a blackboard reference such as "{receiver}"'
                 where = f" parameter {field_name!r}" if field_name else ""
-                msg = f"skill {entry.name!r}{where}: {detail} (got {_short(err.get('input'))})"
+                got = _short(err.get("input"))
+                key = (ports or {}).get(field_name)
+                if key is not None:  # a port checked against the entry's initial value
+                    got = f"{got}, the initial value of blackboard entry {key!r}"
+                msg = f"skill {entry.name!r}{where}: {detail} (got {got})"
             k = (node.line, node.col, node.file)
             located[k] = node
             grouped.setdefault(k, [])
@@ -815,6 +834,42 @@ _TYPE_NAMES = {
     "object": "an object reference",
     "any": "any value",
 }
+
+
+def _ports(model: type, raw: dict[str, Any]) -> dict[str, str]:
+    """Parameters written ``"{key}"`` in fields that do not take the text itself (a number,
+    a flag, a list): ``{yaml key: blackboard key}``. These are ports, bound at the tick."""
+    refs = {k: ref_key(v) for k, v in raw.items() if ref_key(v) is not None}
+    if not refs:
+        return {}
+    try:
+        model.model_validate(raw)
+        return {}
+    except ValidationError as exc:
+        failing = {str(e["loc"][0]) for e in exc.errors() if e.get("loc")}
+    except Exception:  # a plugin's validator raising something else: no ports
+        return {}
+    return {k: key for k, key in refs.items() if k in failing}
+
+
+def _by_name(model: type, keys: dict[str, Any], raw: dict[str, Any]) -> dict[str, Any]:
+    """``raw``'s values of ``keys`` (YAML keys, aliases included) by field name."""
+    names = {(info.alias or n): n for n, info in model.model_fields.items()}
+    return {names.get(k, k): raw[k] for k in keys if k in raw}
+
+
+def _only_deferred(exc: ValidationError, ports: dict[str, str], deferred: set[str]) -> bool:
+    """Whether every error comes from ports whose values only the tick will know: a missing
+    required port, or a check of the whole model made without them."""
+    errors = exc.errors()
+
+    def deferred_error(e: dict[str, Any]) -> bool:
+        loc = e.get("loc") or ()
+        if not loc:
+            return bool(deferred)
+        return e.get("type") == "missing" and str(loc[0]) in deferred
+
+    return bool(errors) and all(deferred_error(e) for e in errors)
 
 
 def _node_fields(y: YNode) -> set[str]:

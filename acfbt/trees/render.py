@@ -155,7 +155,9 @@ def ascii_statuses(spec: TreeSpec, statuses: dict[str, Shown]) -> str:
 
 def _detail(node: NodeSpec) -> str:
     if node.kind == "skill" and node.params is not None:
-        values = node.params.model_dump(mode="json", by_alias=True, exclude_defaults=True)
+        values = node.params.model_dump(
+            mode="json", by_alias=True, exclude_defaults=True, warnings=False
+        )
         text = ", ".join(f"{k}: {v}" for k, v in values.items())
         return (
             text

@@ -139,3 +139,63 @@ def test_trace_file(tmp_path, fixtures):
     lines = path.read_text().splitlines()
     assert json.loads(lines[0])["event"] == "start"
     assert json.loads(lines[-1])["event"] == "end"
+
+
+def _measuring_skill():
+    from pydantic import Field
+
+    from acfbt.skills.api import SkillParams
+    from acfbt.skills.registry import register_skill
+
+    class MeasureParams(SkillParams):
+        height: float = Field(0.1, gt=0, le=0.5)
+
+    @register_skill("measure", source="tests")
+    class Measure(Timed):
+        summary = "reports the height it was given"
+        Params = MeasureParams
+
+        def done(self):
+            return self.succeed(f"height {self.params.height:g}")
+
+
+def _feedback(text: str, path: str) -> list[str]:
+    return [
+        n["feedback"]
+        for line in text.splitlines()
+        for n in json.loads(line).get("nodes", ())
+        if n["path"] == path and n["status"] in ("SUCCESS", "FAILURE")
+    ]
+
+
+def test_a_number_parameter_reads_its_port_at_the_tick(tmp_path):
+    _measuring_skill()
+    spec = load_tree(write(tmp_path, """\
+        name: ported
+        blackboard: {lift_height: 0.13}
+        tree:
+          sequence:
+            - measure: {height: "{lift_height}"}
+            - measure: {height: 0.2}
+        """))  # fmt: skip
+    text, result = _trace(spec, FakeEpisode())
+    assert result.status == "SUCCESS"
+    assert _feedback(text, "ported/measure[0]") == ["height 0.13"]
+    assert _feedback(text, "ported/measure[1]") == ["height 0.2"]
+
+
+def test_a_port_whose_value_has_the_wrong_type_fails_at_the_tick_with_its_place(tmp_path):
+    _measuring_skill()
+    path = write(tmp_path, """\
+        name: ported
+        tree:
+          sequence:
+            - select: {category: bowl, as: target}
+            - measure: {height: "{target}"}
+        """)  # fmt: skip
+    spec = load_tree(path)  # what `target` holds is known only when select has run
+    text, result = _trace(spec, FakeEpisode())
+    assert result.status == "FAILURE"
+    (why,) = _feedback(text, "ported/measure")
+    assert why.startswith(f"{path}:5: parameter 'height' (from blackboard entry 'target'): ")
+    assert "valid number" in why
