@@ -64,6 +64,8 @@ class Inputs:
     errors: list[str]
     warnings: list[str]
     files: list[tuple[str, int]]
+    measured: list[str] = field(default_factory=list)
+    """The ``acfbt eval`` command that reproduces each results file's records."""
 
 
 def _paper_rows() -> dict[str, tuple[str, float, int]]:
@@ -91,11 +93,13 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
     latest: dict[tuple[str, str, int], TrialRecord] = {}
     meta: dict[tuple[str, str], tuple[float | None, int]] = {}
     files = []
+    measured: list[str] = []
     for path in results:
         records, errs, torn = scan_results(path)
         errors += errs
         warns += torn
         files.append((str(path), len(records) if Path(path).exists() else -1))
+        measured += eval_commands(str(path), records)
         for r in records:
             name, paper, order = _row_name(r)
             key = (name, r.perception, r.seed)
@@ -129,7 +133,7 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
             errors.append(f"{path}:{line or 1}: {exc}")
             continue
         acc.append((Path(path).stem, data))
-    return Inputs(rows, acc, errors, warns, files)
+    return Inputs(rows, acc, errors, warns, files, measured)
 
 
 def _check_accuracy(data: Any) -> None:
@@ -150,6 +154,33 @@ def _check_accuracy(data: Any) -> None:
     for key in ("latency_ms", "images"):
         if data.get(key) is not None and not isinstance(data[key], (int, float)):
             raise ValueError(f"{what}: '{key}' is not a number")
+
+
+def eval_commands(path: str, records: list[TrialRecord]) -> list[str]:
+    """The ``acfbt eval`` commands (one per perception) that produce ``records`` again into
+    ``path``: the trees (library trees by their place in the package), the trial count and
+    the first seed of each."""
+    by_perception: dict[str, dict[str, list[int]]] = {}
+    order: dict[str, int] = {}
+    for r in records:
+        tree = Path(r.tree)
+        library = tree.parent.name == "library" and tree.parent.parent.name == "trees"
+        shown = f"acfbt/trees/library/{tree.name}" if library else r.tree
+        by_perception.setdefault(r.perception, {}).setdefault(shown, []).append(r.seed)
+        order.setdefault(shown, _row_name(r)[2])
+    out = []
+    for perception in sorted(by_perception):
+        trees = by_perception[perception]
+        names = sorted(trees, key=lambda t: (order[t], t))
+        counts = {len(set(trees[t])) for t in names}
+        firsts = {min(trees[t]) for t in names}
+        trials = f"--trials {counts.pop()}" if len(counts) == 1 else "--trials N"
+        seed = f"--seed {firsts.pop()}" if len(firsts) == 1 else "--seed S"
+        out.append(
+            " ".join(["acfbt eval", *names, trials, seed, "--perception", perception, "--workers 2",
+                      "--out", path, "--resume"])
+        )  # fmt: skip
+    return out
 
 
 def _pct(x: float | None, digits: int = 1) -> str:
@@ -289,7 +320,13 @@ def render(inputs: Inputs, command: str, chart: str | None) -> str:
         "- Wall times are per episode, start-up excluded; a crashed trial (its worker died) "
         "is no task outcome: it is counted apart and left out of the rate.",
         "",
-        "This page is written by `acfbt report` from the records it cites; regenerate it with",
+        "The records were measured with (the worker count changes no episode)",
+        "",
+        "```sh",
+        *inputs.measured,
+        "```",
+        "",
+        "and this page is written by `acfbt report` from the records it cites; regenerate it with",
         "",
         "```sh",
         command,
