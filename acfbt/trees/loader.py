@@ -379,6 +379,8 @@ class _Validator:
             return self._composite(kind, key_node, value, ctx, display)
         if kind in DECORATOR_OPTIONS:
             return self._decorator(kind, key_node, value, ctx, display)
+        if kind == "set":
+            return self._set(key_node, value, ctx, display)
         entry = self.skills.get(kind)
         if entry is None:
             known = (*BUILTIN_NODES, *self.skills)
@@ -526,6 +528,37 @@ class _Validator:
             file=key_node.file,
             line=key_node.line,
         )
+
+    def _set(self, key_node: YNode, value: YNode, ctx: _Ctx, display: str) -> NodeSpec | None:
+        """``set: {key: KEY, value: V}``: V a literal, or ``"{other}"`` copied from there."""
+        if not value.is_map:
+            self.errors.append(value.error("'set' takes a mapping {key: KEY, value: ...}"))
+            return None
+        self._unknown_keys("set", value, ("key", "value", "name"))
+        display = self._display_name(value.value.get("name"), display)
+        key, val = value.value.get("key"), value.value.get("value")
+        if key is None or val is None:
+            missing = "'key'" if key is None else "'value'"
+            self.errors.append(
+                key_node.error(f"'set' needs {missing}: set: {{key: KEY, value: ...}}")
+            )
+            return None
+        if not isinstance(key.value, str) or not KEY_PATTERN.match(key.value):
+            self.errors.append(
+                key.error(f"'set' key must be a plain name such as 'phase', got {key.value!r}")
+            )
+            return None
+        val = self._subst(val, ctx)
+        source = ref_key(val.value)
+        if source is not None:
+            ctx.reads.append((source, val))
+        else:
+            ctx.known[key.value] = val.plain()  # a port reading it is type-checked against it
+        ctx.writes.add(key.value)
+        return NodeSpec(
+            kind="set", name=display, options={"key": key.value, "value": val.plain()},
+            scope=ctx.scope, file=key_node.file, line=key_node.line,
+        )  # fmt: skip
 
     # --- skills -----------------------------------------------------------------------------
     def _skill(

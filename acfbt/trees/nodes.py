@@ -86,6 +86,10 @@ def _timeout(name: str, opts: dict[str, Any], children: list[Behaviour], context
     )
 
 
+def _built_by_the_builder(*args: Any) -> Behaviour:
+    raise AssertionError("the builder builds this node itself (it needs the scope's ports)")
+
+
 def _decorator(cls: type, **fixed_from_options: str):
     """A builder for a py_trees decorator class taking ``child`` (and options renamed)."""
 
@@ -152,6 +156,12 @@ NODE_KINDS: dict[str, NodeKind] = {
             "call", "call", (), _decorator(py_trees.decorators.PassThrough),
             "runs a subtree with its parameters", shape="component", mark="⤷",
         ),
+        NodeKind(
+            "set", "action",
+            (Option("key", str, required=True, doc="the entry to write"),),
+            _built_by_the_builder,
+            "writes `value` (a literal or a '{key}' to copy) under `key`", shape="note", mark="≔",
+        ),
     )
 }  # fmt: skip
 """Every built-in node type by its YAML name (skills come from the skill registry)."""
@@ -174,7 +184,7 @@ DECORATOR_OPTIONS: dict[str, tuple[Option, ...]] = {
 
 DECORATORS = tuple(DECORATOR_OPTIONS)
 
-BUILTIN_NODES = (*COMPOSITES, *DECORATORS, "call")
+BUILTIN_NODES = (*COMPOSITES, *DECORATORS, "call", "set")
 
 PARAM_TYPES = ("str", "int", "float", "bool", "object", "any")
 """Types of subtree parameters; ``object`` is a world-model object reference."""

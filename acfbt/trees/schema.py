@@ -120,6 +120,16 @@ def tree_schema() -> dict[str, Any]:
         # a decorator without options also takes its child directly: `inverter: {wait: {}}`
         defs[f"node_{kind}"] = _one_key(kind, form if options else {"oneOf": [form, NODE]})
         variants.append({"$ref": f"#/$defs/node_{kind}"})
+    defs["node_set"] = _one_key(
+        "set",
+        {
+            "type": "object",
+            "properties": {"key": {"type": "string"}, "value": {}, "name": {"type": "string"}},
+            "required": ["key", "value"],
+            "additionalProperties": False,
+        },
+    )
+    variants.append({"$ref": "#/$defs/node_set"})
     defs["node_call"] = _one_key(
         "call", {"type": "string", "description": "a subtree name"}, {"with": {"type": "object"}}
     )

@@ -199,3 +199,41 @@ def test_a_port_whose_value_has_the_wrong_type_fails_at_the_tick_with_its_place(
     (why,) = _feedback(text, "ported/measure")
     assert why.startswith(f"{path}:5: parameter 'height' (from blackboard entry 'target'): ")
     assert "valid number" in why
+
+
+def test_set_writes_the_blackboard_and_ports_read_it(tmp_path):
+    _measuring_skill()
+    spec = load_tree(write(tmp_path, """\
+        name: setting
+        blackboard: {h: 0.25}
+        tree:
+          sequence:
+            - set: {key: phase, value: carrying}
+            - set: {key: height, value: "{h}"}
+            - measure: {height: "{height}"}
+        """))  # fmt: skip
+    text, result = _trace(spec, FakeEpisode())
+    assert result.status == "SUCCESS"
+    written = {}
+    for line in text.splitlines():
+        written.update(json.loads(line).get("blackboard") or {})
+    assert written["/phase"] == "carrying" and written["/height"] == 0.25
+    assert _feedback(text, "setting/measure") == ["height 0.25"]
+    assert _feedback(text, "setting/set[0]") == ["phase = 'carrying'"]
+
+
+def test_set_is_validated(tmp_path):
+    from acfbt.trees.loader import validate_file
+
+    path = write(tmp_path, """\
+        name: bad
+        tree:
+          sequence:
+            - set: {key: phase, value: 0.5}
+            - set: {key: "{x}", value: 1}
+            - measure: {height: "{phase}"}
+        """)  # fmt: skip
+    _measuring_skill()
+    messages = [str(e) for e in validate_file(path)]
+    assert any(":5:" in m and "'set' key must be a plain name" in m for m in messages), messages
+    assert not any(":6:" in m for m in messages)  # 0.5 is a number: the port checks out
