@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Do two checkouts of acfbt give the same episodes? (A refactoring must not change one.)
+
+    python scripts/same-episodes.py run CHECKOUT OUT.json --seeds 3,4
+    python scripts/same-episodes.py compare BEFORE.json AFTER.json
+
+``run`` plays every library tree, with oracle and with acfnet perception, on the given
+development seeds in one process of CHECKOUT's code (env reused across seeds, as an
+evaluation worker does) and writes each episode's trace, status, verdict, simulated time
+and ticks. ``compare`` says which episodes differ; it exits 1 if any does.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import sys
+from pathlib import Path
+
+TREES = ("grasp_mug", "grasp_bottle", "grasp_spoon", "pour", "stir", "drink_serve")
+
+
+def run(checkout: Path, out: Path, seeds: list[int]) -> None:
+    sys.path.insert(0, str(checkout))
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    try:
+        from acfbt.run.episode_factory import EpisodePool
+    except ImportError:  # checkouts from before acfbt/run/
+        from acfbt.trees.episode_factory import EpisodePool
+    import acfbt
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import load_tree
+    from acfbt.trees.spec import PerceptionSpec
+
+    assert Path(acfbt.__file__).resolve().is_relative_to(checkout.resolve()), acfbt.__file__
+    pool = EpisodePool()
+    results = {}
+    try:
+        for name in TREES:
+            spec = load_tree(checkout / "acfbt" / "trees" / "library" / f"{name}.yaml")
+            for perception in ("oracle", "acfnet"):
+                for seed in seeds:
+                    episode = pool.get(spec.task, PerceptionSpec(perception), seed)
+                    trace = io.StringIO()
+                    r = run_tree(spec, episode, 120.0, seed=seed, trace=trace)
+                    results[f"{name}/{perception}/{seed}"] = {
+                        "status": r.status, "task_success": r.task_success, "reason": r.reason,
+                        "sim_time": r.sim_time, "ticks": r.ticks, "trace": trace.getvalue(),
+                    }  # fmt: skip
+                    print(name, perception, seed, r.status, r.task_success, r.sim_time, flush=True)
+    finally:
+        pool.close()
+    out.write_text(json.dumps(results, indent=1))
+
+
+def compare(before: Path, after: Path) -> int:
+    a, b = json.loads(before.read_text()), json.loads(after.read_text())
+    differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+    for k in differ:
+        print(f"differs: {k}")
+    print(f"{len(a) - len(differ)} of {len(a)} episodes identical (trace byte for byte, verdict)")
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) >= 4 and sys.argv[1] == "run":
+        seeds = [0, 1]
+        if "--seeds" in sys.argv:
+            seeds = [int(s) for s in sys.argv[sys.argv.index("--seeds") + 1].split(",")]
+        run(Path(sys.argv[2]), Path(sys.argv[3]), seeds)
+    elif len(sys.argv) == 4 and sys.argv[1] == "compare":
+        sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3])))
+    else:
+        sys.exit(__doc__)
