@@ -41,9 +41,10 @@ class Registry(Generic[T]):
 
     ``kind`` names the objects in messages ("skill"); ``group`` is the entry-point group;
     ``builtin_modules`` are imported on the first lookup (their decorators register);
-    ``check(obj)`` says what is wrong with an object (None when it is fine); ``entry_type``
-    wraps each registration (a subclass of :class:`Entry` with friendlier field names);
-    ``error`` is the exception raised.
+    ``check(obj)`` says what is wrong with an object (None when it is fine);
+    ``make_entry(name, obj, source)`` wraps each registration (:class:`Entry`, or a record
+    with friendlier field names such as ``cls``); ``on_add(name, obj)`` runs as each is
+    added; ``error`` is the exception raised.
     """
 
     def __init__(

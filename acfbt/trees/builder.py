@@ -12,7 +12,6 @@ from acfbt.skills.api import ref_key
 from acfbt.skills.context import SkillContext
 from acfbt.trees.nodes import NODE_KINDS
 from acfbt.trees.ports import BlackboardPorts
-from acfbt.trees.set_entry import SetEntry
 from acfbt.trees.spec import NodeSpec, Scope, TreeSpec
 
 
@@ -80,9 +79,7 @@ class _Builder:
             return skill
         if kind == "call":
             self._seed_call(node)
-        if kind == "set":
-            return SetEntry(name, opts["key"], opts["value"], self.ports(node.scope))
-        return NODE_KINDS[kind].build(name, opts, children, self.context)
+        return NODE_KINDS[kind].build(name, opts, children, self.context, self.ports(node.scope))
 
     def _seed_call(self, node: NodeSpec) -> None:
         """Write a call's literal parameters into the subtree's scope."""

@@ -502,20 +502,16 @@ class _Validator:
             return None
         if not opts and "child" not in value.value and value.value:
             # a decorator without options takes its child directly: `inverter: {wait: {}}`
-            child = self._node(value, ctx)
-            if child is None:
+            options: dict[str, Any] = {}
+            child_node = value
+        else:
+            self._unknown_keys(kind, value, ("child", "name", *(o.name for o in opts)))
+            options = self._options(kind, key_node, value, opts, ctx)
+            display = self._display_name(value.value.get("name"), display)
+            child_node = value.value.get("child")
+            if child_node is None:
+                self.errors.append(key_node.error(f"{kind!r} needs 'child' (one node)"))
                 return None
-            return NodeSpec(
-                kind=kind, name=display, children=[child], options={}, scope=ctx.scope,
-                file=key_node.file, line=key_node.line,
-            )  # fmt: skip
-        self._unknown_keys(kind, value, ("child", "name", *(o.name for o in opts)))
-        options = self._options(kind, key_node, value, opts, ctx)
-        display = self._display_name(value.value.get("name"), display)
-        child_node = value.value.get("child")
-        if child_node is None:
-            self.errors.append(key_node.error(f"{kind!r} needs 'child' (one node)"))
-            return None
         child = self._node(child_node, ctx)
         if child is None:
             return None
@@ -587,10 +583,12 @@ class _Validator:
                 del checked[alias]  # written while the tree runs: checked at the tick
         try:
             params = entry.cls.Params.model_validate(checked)
-            params = params.model_copy(update=_by_name(entry.cls.Params, ports, raw))
+            params = params.model_copy(
+                update=_by_name(entry.cls.Params, {k: raw[k] for k in ports})
+            )
         except ValidationError as exc:
-            if _only_deferred(exc, ports, deferred=set(ports) - set(checked)):
-                params = entry.cls.Params.model_construct(**_by_name(entry.cls.Params, raw, raw))
+            if _only_deferred(exc, deferred=set(ports) - set(checked)):
+                params = entry.cls.Params.model_construct(**_by_name(entry.cls.Params, raw))
             else:
                 self._pydantic_errors(entry, key_node, value, fields, exc, ctx, ports)
                 # what it would write still counts, so one bad parameter is not reported twice
@@ -885,13 +883,13 @@ def _ports(model: type, raw: dict[str, Any]) -> dict[str, str]:
     return {k: key for k, key in refs.items() if k in failing}
 
 
-def _by_name(model: type, keys: dict[str, Any], raw: dict[str, Any]) -> dict[str, Any]:
-    """``raw``'s values of ``keys`` (YAML keys, aliases included) by field name."""
+def _by_name(model: type, values: dict[str, Any]) -> dict[str, Any]:
+    """``values`` keyed by YAML key (an alias where the field has one) keyed by field name."""
     names = {(info.alias or n): n for n, info in model.model_fields.items()}
-    return {names.get(k, k): raw[k] for k in keys if k in raw}
+    return {names.get(k, k): v for k, v in values.items()}
 
 
-def _only_deferred(exc: ValidationError, ports: dict[str, str], deferred: set[str]) -> bool:
+def _only_deferred(exc: ValidationError, deferred: set[str]) -> bool:
     """Whether every error comes from ports whose values only the tick will know: a missing
     required port, or a check of the whole model made without them."""
     errors = exc.errors()

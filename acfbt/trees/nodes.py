@@ -10,6 +10,7 @@ from typing import Any
 import py_trees
 from py_trees.behaviour import Behaviour
 
+from acfbt.trees.set_entry import SetEntry
 from acfbt.trees.sim_timeout import SimTimeout
 
 PARALLEL_POLICIES = ("all", "one")
@@ -55,22 +56,24 @@ MEMORY = Option("memory", bool, default=True, doc="resume at the running child")
 @dataclass(frozen=True)
 class NodeKind:
     """One built-in node type, declared once: its YAML name (and aliases), its family
-    (``composite``: a list of children; ``decorator``: one ``child``; ``call``: a subtree),
+    (``composite``: a list of children; ``decorator``: one ``child``; ``call``: a subtree;
+    ``action``: a leaf that is no skill),
     its literal options, how it is built as a py_trees behaviour, and how it is drawn. The
     loader, the builder, the renderer and the JSON Schema all read these declarations."""
 
     name: str
     family: str
     options: tuple[Option, ...]
-    build: Callable[[str, dict[str, Any], list[Behaviour], Any], Behaviour]
-    """``build(name, options, children, context)``; ``context`` is the skill context."""
+    build: Callable[[str, dict[str, Any], list[Behaviour], Any, Any], Behaviour]
+    """``build(name, options, children, context, ports)``: the skill context and the
+    blackboard ports of the node's scope."""
     doc: str
     shape: str = "box"
     mark: str = ""
     aliases: tuple[str, ...] = ()
 
 
-def _parallel(name: str, opts: dict[str, Any], children: list[Behaviour], _: Any) -> Behaviour:
+def _parallel(name: str, opts: dict[str, Any], children: list[Behaviour], *_: Any) -> Behaviour:
     policy = (
         py_trees.common.ParallelPolicy.SuccessOnOne()
         if opts["policy"] == "one"
@@ -79,21 +82,23 @@ def _parallel(name: str, opts: dict[str, Any], children: list[Behaviour], _: Any
     return py_trees.composites.Parallel(name=name, policy=policy, children=children)
 
 
-def _timeout(name: str, opts: dict[str, Any], children: list[Behaviour], context: Any) -> Behaviour:
+def _timeout(
+    name: str, opts: dict[str, Any], children: list[Behaviour], context: Any, _: Any
+) -> Behaviour:
     (child,) = children
     return SimTimeout(
         name=name, child=child, seconds=opts["seconds"], clock=lambda: context.sim_time
     )
 
 
-def _built_by_the_builder(*args: Any) -> Behaviour:
-    raise AssertionError("the builder builds this node itself (it needs the scope's ports)")
+def _set(name: str, opts: dict[str, Any], _: list[Behaviour], __: Any, ports: Any) -> Behaviour:
+    return SetEntry(name, opts["key"], opts["value"], ports)
 
 
 def _decorator(cls: type, **fixed_from_options: str):
     """A builder for a py_trees decorator class taking ``child`` (and options renamed)."""
 
-    def build(name: str, opts: dict[str, Any], children: list[Behaviour], _: Any) -> Behaviour:
+    def build(name: str, opts: dict[str, Any], children: list[Behaviour], *_: Any) -> Behaviour:
         (child,) = children
         kwargs = {arg: opts[option] for arg, option in fixed_from_options.items()}
         return cls(name=name, child=child, **kwargs)
@@ -106,14 +111,14 @@ NODE_KINDS: dict[str, NodeKind] = {
     for k in (
         NodeKind(
             "sequence", "composite", (MEMORY,),
-            lambda name, opts, children, _: py_trees.composites.Sequence(
+            lambda name, opts, children, *_: py_trees.composites.Sequence(
                 name=name, memory=opts["memory"], children=children
             ),
             "children in order until one fails", mark="→",
         ),
         NodeKind(
             "selector", "composite", (MEMORY,),
-            lambda name, opts, children, _: py_trees.composites.Selector(
+            lambda name, opts, children, *_: py_trees.composites.Selector(
                 name=name, memory=opts["memory"], children=children
             ),
             "children in order until one succeeds", mark="?", aliases=("fallback",),
@@ -157,9 +162,7 @@ NODE_KINDS: dict[str, NodeKind] = {
             "runs a subtree with its parameters", shape="component", mark="⤷",
         ),
         NodeKind(
-            "set", "action",
-            (Option("key", str, required=True, doc="the entry to write"),),
-            _built_by_the_builder,
+            "set", "action", (), _set,
             "writes `value` (a literal or a '{key}' to copy) under `key`", shape="note", mark="≔",
         ),
     )
@@ -184,7 +187,11 @@ DECORATOR_OPTIONS: dict[str, tuple[Option, ...]] = {
 
 DECORATORS = tuple(DECORATOR_OPTIONS)
 
-BUILTIN_NODES = (*COMPOSITES, *DECORATORS, "call", "set")
+BUILTIN_NODES = (
+    *COMPOSITES,
+    *DECORATORS,
+    *(k.name for k in NODE_KINDS.values() if k.family in ("call", "action")),
+)
 
 PARAM_TYPES = ("str", "int", "float", "bool", "object", "any")
 """Types of subtree parameters; ``object`` is a world-model object reference."""

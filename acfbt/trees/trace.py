@@ -120,12 +120,3 @@ def read_trace(path: str) -> list[dict[str, Any]]:
     """The records of a JSON Lines trace file."""
     with open(path, encoding="utf-8") as f:
         return [json.loads(line) for line in f if line.strip()]
-
-
-def last_statuses(records: list[dict[str, Any]]) -> dict[str, str]:
-    """The last status of every node path in a trace."""
-    out: dict[str, str] = {}
-    for rec in records:
-        for n in rec.get("nodes", ()):
-            out[n["path"]] = n["status"]
-    return out
