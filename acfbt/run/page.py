@@ -20,8 +20,9 @@ from pathlib import Path
 from typing import Any
 
 from acfbt.run.results import TrialRecord, scan_results
-from acfbt.run.stats import wilson
+from acfbt.run.stats import RowStats, row_stats
 from acfbt.run.suite import PAPER_SUITE
+from acfbt.run.suite import Row as SuiteRow
 from acfbt.run.taxonomy import failure_class
 from acfbt.seeds import describe
 
@@ -44,15 +45,15 @@ class Row:
 
     @property
     def trials(self) -> list[TrialRecord]:
+        """The records that are trials (crashes are not)."""
         return [r for r in self.records if not r.crashed]
 
     @property
-    def crashes(self) -> int:
-        return len(self.records) - len(self.trials)
-
-    @property
-    def successes(self) -> int:
-        return sum(1 for r in self.trials if r.task_success)
+    def stats(self) -> RowStats:
+        """The row's statistics, as ``acfbt eval`` computes them."""
+        tree = Path(self.records[0].tree) if self.records else Path(self.name)
+        row = SuiteRow(self.name, tree, len(self.records), self.perception, None, self.paper_rate)
+        return row_stats(row, self.records)
 
 
 @dataclass
@@ -68,17 +69,20 @@ class Inputs:
     """The ``acfbt eval`` command that reproduces each results file's records."""
 
 
-def _paper_rows() -> dict[str, tuple[str, float, int]]:
-    """Library tree file stem -> (paper row name, paper rate in %, paper order)."""
-    return {Path(f).stem: (name, rate, i) for i, (name, f, rate, _) in enumerate(PAPER_SUITE)}
+PAPER_ROWS = {Path(f).stem: (name, rate, i) for i, (name, f, rate, _) in enumerate(PAPER_SUITE)}
+"""Library tree file stem -> (paper row name, paper rate in %, paper order)."""
+
+
+def _in_library(tree: Path) -> bool:
+    """Whether ``tree`` is a tree of the package's library (wherever that checkout lay)."""
+    return tree.parent.name == "library" and tree.parent.parent.name == "trees"
 
 
 def _row_name(record: TrialRecord) -> tuple[str, float | None, int]:
     """(row name, paper rate, order): a library tree of the paper's table by its row there
     (wherever the checkout that ran it lay), any other tree by its own row name."""
     tree = Path(record.tree)
-    library = tree.parent.name == "library" and tree.parent.parent.name == "trees"
-    paper = _paper_rows().get(tree.stem) if library else None
+    paper = PAPER_ROWS.get(tree.stem) if _in_library(tree) else None
     if paper is not None:
         return paper[0], paper[1] / 100.0, paper[2]
     return record.row or tree.stem, None, len(PAPER_SUITE)
@@ -164,8 +168,7 @@ def eval_commands(path: str, records: list[TrialRecord]) -> list[str]:
     order: dict[str, int] = {}
     for r in records:
         tree = Path(r.tree)
-        library = tree.parent.name == "library" and tree.parent.parent.name == "trees"
-        shown = f"acfbt/trees/library/{tree.name}" if library else r.tree
+        shown = f"acfbt/trees/library/{tree.name}" if _in_library(tree) else r.tree
         by_perception.setdefault(r.perception, {}).setdefault(shown, []).append(r.seed)
         order.setdefault(shown, _row_name(r)[2])
     out = []
@@ -185,14 +188,6 @@ def eval_commands(path: str, records: list[TrialRecord]) -> list[str]:
 
 def _pct(x: float | None, digits: int = 1) -> str:
     return "-" if x is None else f"{100 * x:.{digits}f} %"
-
-
-def _median(values: list[float]) -> float:
-    v = sorted(values)
-    n = len(v)
-    if not n:
-        return 0.0
-    return v[n // 2] if n % 2 else (v[n // 2 - 1] + v[n // 2]) / 2
 
 
 def _short(commit: str | None) -> str:
@@ -215,22 +210,18 @@ def _table(rows: list[Row]) -> list[str]:
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
-        trials = row.trials
-        n, k = len(trials), row.successes
-        lo, hi = wilson(k, n)
-        ran = [r for r in trials if r.status != "ERROR"]
-        walls = [r.wall_time for r in ran]
-        sims = [r.sim_time for r in ran]
+        st = row.stats
+        n, k, (lo, hi) = st.trials, st.successes, st.ci95
         commits = sorted({_short(r.commit) for r in row.records})
         interval = f"{100 * lo:.1f}-{100 * hi:.1f} %" if n else "-"
-        mean_wall = f"{sum(walls) / len(walls):.1f}" if walls else "-"
-        median_wall = f"{_median(walls):.1f}" if walls else "-"
-        mean_sim = f"{sum(sims) / len(sims):.1f}" if sims else "-"
+        mean_wall = f"{st.mean_wall_time:.1f}" if st.ran else "-"
+        median_wall = f"{st.median_wall_time:.1f}" if st.ran else "-"
+        mean_sim = f"{st.mean_sim_time:.1f}" if st.ran else "-"
         out.append(
-            f"| {row.name.replace('|', '/')} | {k}/{n} | {_pct(k / n if n else None)} "
+            f"| {row.name.replace('|', '/')} | {k}/{n} | {_pct(st.rate if n else None)} "
             f"| {interval} | {mean_wall} | {median_wall} "
             f"| {mean_sim} | {_pct(row.paper_rate, 2)} "
-            f"| {row.crashes} | {describe([r.seed for r in row.records])} "
+            f"| {st.crashes} | {describe([r.seed for r in row.records])} "
             f"| {', '.join(commits)} |"
         )
     return out
@@ -245,7 +236,7 @@ def _failures(rows: list[Row]) -> list[str]:
             continue
         items = sorted(classes.items(), key=lambda kv: (-kv[1], kv[0]))
         parts = [f"{cls} {n}" for cls, n in items]
-        line = f"- **{row.name}** ({len(row.trials) - row.successes} failed): " + (
+        line = f"- **{row.name}** ({sum(classes.values())} failed): " + (
             "; ".join(parts) if parts else "none"
         )
         if crashes:
@@ -369,12 +360,12 @@ def chart_png(rows: list[Row], path: Path) -> None:
             row = by.get((name, perception))
             if row is None or not row.trials:
                 continue
-            n, k = len(row.trials), row.successes
-            lo, hi = wilson(k, n)
+            st = row.stats
+            lo, hi = st.ci95
             xs.append(i + (j - len(perceptions) / 2 + 0.5) * width)
-            ys.append(100 * k / n)
-            err[0].append(100 * (k / n - lo))
-            err[1].append(100 * (hi - k / n))
+            ys.append(100 * st.rate)
+            err[0].append(100 * (st.rate - lo))
+            err[1].append(100 * (hi - st.rate))
         ax.bar(xs, ys, width, yerr=err, capsize=3, label=perception)
     paper = {r.name: r.paper_rate for r in rows if r.paper_rate is not None}
     if paper:

@@ -49,6 +49,8 @@ class RowStats:
     planned: int = 0
     crashes: int = 0
     median_wall_time: float = 0.0
+    ran: int = 0
+    """Trials that ran to an end (no ERROR): the times are over these."""
 
     def to_json(self) -> dict:
         return {
@@ -92,6 +94,7 @@ def row_stats(row: Row, records: Iterable[TrialRecord]) -> RowStats:
         planned=row.trials,
         crashes=len(every) - n,
         median_wall_time=statistics.median(walls) if walls else 0.0,
+        ran=len(ran),
     )
 
 
