@@ -31,3 +31,14 @@ def pool():
     p = EpisodePool()
     yield p
     p.close()
+
+
+@pytest.fixture
+def runner():
+    """typer's CliRunner, stderr apart from stdout."""
+    from typer.testing import CliRunner
+
+    try:
+        return CliRunner(mix_stderr=False)
+    except TypeError:  # newer click always separates stderr
+        return CliRunner()

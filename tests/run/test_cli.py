@@ -7,7 +7,6 @@ import shutil
 
 import pytest
 import typer
-from typer.testing import CliRunner
 
 import acfbt.run.suite as suite
 from acfbt.run import cli as eval_cli
@@ -25,14 +24,6 @@ def app():
     eval_cli.register(app)
     app.command("noop")(lambda: None)  # keep "eval" a subcommand
     return app
-
-
-@pytest.fixture
-def runner():
-    try:
-        return CliRunner(mix_stderr=False)
-    except TypeError:  # newer click always separates stderr
-        return CliRunner()
 
 
 def test_json_shape_and_results_file(app, runner, fixtures, tmp_path, calls):

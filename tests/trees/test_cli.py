@@ -7,7 +7,6 @@ import shutil
 
 import pytest
 import typer
-from typer.testing import CliRunner
 
 import acfbt.trees.cli as tree_cli
 
@@ -20,14 +19,6 @@ def app():
     app = typer.Typer(no_args_is_help=True, add_completion=False)
     tree_cli.register(app)
     return app
-
-
-@pytest.fixture
-def runner():
-    try:
-        return CliRunner(mix_stderr=False)
-    except TypeError:  # newer click always separates stderr
-        return CliRunner()
 
 
 @pytest.fixture
