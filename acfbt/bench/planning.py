@@ -7,7 +7,7 @@ import time
 import numpy as np
 
 from acfbt.core.robot import PANDA_REST_QPOS
-from acfbt.skills.motion.planner import MotionPlanner
+from acfbt.skills.motion.planner import FREE, STRAIGHT, MotionPlanner
 
 
 def _random_reachable_goal(planner: MotionPlanner, rng: np.random.Generator, tries: int = 200):
@@ -55,14 +55,14 @@ def bench_planning(n: int = 10, seed: int = 0, planner: MotionPlanner | None = N
         for _ in range(n):
             if kind == "rrt":
                 _, goal = _random_reachable_goal(planner, rng)
-                res = planner.plan_to_pose(goal, PANDA_REST_QPOS, straight=False)
+                res = planner.plan_to_pose(goal, PANDA_REST_QPOS, planners=FREE)
             else:
                 q0, start = _near_rest(planner, rng)
                 direction = rng.normal(size=3)
                 direction /= np.linalg.norm(direction)
                 goal = start.copy()
                 goal[:3, 3] += direction * rng.uniform(0.05, 0.10)
-                res = planner.plan_to_pose(goal, q0, straight=True, fallback=False)
+                res = planner.plan_to_pose(goal, q0, planners=STRAIGHT)
             if res.success:
                 ok += 1
                 plan_ms.append(res.planning_ms)

@@ -141,9 +141,12 @@ class Registry(Generic[T]):
     @contextmanager
     def isolated(self, load_builtins: bool = False) -> Iterator[dict[str, Any]]:
         """Swap in an empty registry (for tests): what is registered inside stays inside.
-        With ``load_builtins`` the built-ins and plugins load into it on first lookup."""
+        With ``load_builtins`` it starts with the built-ins and plugins (loaded first: a
+        module imported once does not register again)."""
+        if load_builtins:
+            self.load()
         saved = (self.entries, self.loaded)
-        self.entries, self.loaded = {}, not load_builtins
+        self.entries, self.loaded = (dict(saved[0]), True) if load_builtins else ({}, True)
         try:
             yield self.entries
         finally:

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from acfbt.run.results import TrialRecord, scan_results
+from acfbt.run.results import TrialRecord, keep_latest, scan_results
 from acfbt.run.stats import RowStats, row_stats
 from acfbt.run.suite import PAPER_SUITE
 from acfbt.run.suite import Row as SuiteRow
@@ -107,15 +107,11 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
         for r in records:
             name, paper, order = _row_name(r)
             key = (name, r.perception, r.seed)
-            before = latest.get(key)
-            if before is not None and not before.crashed:
-                if r.crashed:
-                    continue
+            if keep_latest(latest, key, r):
                 warns.append(
                     f"{path}: {name} ({r.perception}) seed {r.seed} has a second outcome; "
                     "the later one is used"
                 )
-            latest[key] = r
             meta[(name, r.perception)] = (paper, order)
     grouped: dict[tuple[str, str], Row] = {}
     for (name, perception, _), record in sorted(latest.items(), key=lambda kv: kv[0][2]):

@@ -84,6 +84,17 @@ class TrialRecord:
         return cls(**kwargs)
 
 
+def keep_latest(latest: dict[Any, TrialRecord], key: Any, record: TrialRecord) -> bool:
+    """Put ``record`` into ``latest`` under ``key`` by the records' one rule: a later record
+    of a trial replaces an earlier one (a crash that ``--resume`` ran again), except that a
+    crash never hides an outcome. True when it replaced an outcome (a second outcome)."""
+    before = latest.get(key)
+    if before is not None and not before.crashed and record.crashed:
+        return False
+    latest[key] = record
+    return before is not None and not before.crashed
+
+
 def scan_results(path: str | Path) -> tuple[list[TrialRecord], list[str], list[str]]:
     """The complete records of a results file, with what was wrong: ``(records, errors,
     warnings)``, each message starting ``FILE:LINE:``. A torn last line (a killed run's

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from acfbt.errors import UserError
 from acfbt.run.backends import check_backend, make_backend
-from acfbt.run.results import ResultsWriter, TrialRecord, read_results
+from acfbt.run.results import ResultsWriter, TrialRecord, keep_latest, read_results
 from acfbt.run.suite import Trial
 from acfbt.run.trial import DEFAULT_PROVIDER_FN, DEFAULT_TRIAL_FN, resolve, stamp
 
@@ -53,9 +53,9 @@ def evaluate(
         raise UserError("--resume needs --out FILE (the results file to continue)")
     planned = {t.key for t in plan}
     latest: dict[tuple[str, str, int], TrialRecord] = {}
-    for r in existing:  # a rerun's record is later; a crash never hides an outcome
-        if r.key in planned and not (r.crashed and r.key in latest):
-            latest[r.key] = r
+    for r in existing:
+        if r.key in planned:
+            keep_latest(latest, r.key, r)
     done = {k: r for k, r in latest.items() if not r.crashed}  # crashes are run again
     todo = [t for t in plan if t.key not in done]
     if on_resumed is not None and done:

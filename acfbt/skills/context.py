@@ -5,10 +5,12 @@ Handed in at tree construction; skills never use globals.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol
 
+from acfbt.skills.motion.kinematics import Kinematics
 from acfbt.skills.world_model import WorldModel
 
 if TYPE_CHECKING:
@@ -16,24 +18,23 @@ if TYPE_CHECKING:
 
     from acfbt.core.acf import ObjectACFs
     from acfbt.perception.estimators import Estimator
-    from acfbt.skills.motion.planner import MotionPlanner, PlanResult
+    from acfbt.skills.motion.held import HeldObject
+    from acfbt.skills.motion.plan_result import PlanResult
     from acfbt.skills.motion.stream import TrajectoryStream
-    from acfbt.skills.robot import HeldObject
 
 
-class Robot(Protocol):
+class Robot(Kinematics, Protocol):
     """The robot session as skills see it (``acfbt.skills.robot.RobotSession``): its state,
-    its planning requests, what the cameras see and what it holds. Fakes in tests provide
-    the part a skill uses."""
+    its kinematics and planning requests, what the cameras see and what it holds; skills
+    never reach the planner behind it. Fakes in tests provide the part a skill uses."""
 
-    planner: MotionPlanner
-    """The motion layer, for its planning functions (``ik_chain``, ``lift_target``)."""
     held: HeldObject | None
     gripper: float
     hold_q: np.ndarray | None
     camera_points: list[np.ndarray]
+    """What the cameras saw last (world points, one array per camera): read it; hand new
+    points in with ``see``."""
     control_timestep: float
-    base_position: np.ndarray
     table_top_z: float | None
     speed_scale: float
     obstacle_points: np.ndarray
@@ -47,7 +48,7 @@ class Robot(Protocol):
     def stream(self, result: PlanResult, gripper: float | None = None) -> TrajectoryStream: ...
     def stream_path(self, joint_path: np.ndarray, speed_scale: float) -> TrajectoryStream: ...
     def plan_pose(
-        self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True
+        self, target: np.ndarray, label: str, *, planners: Sequence[str] = ...
     ) -> PlanResult: ...
     def plan_qpos(self, q_goal: np.ndarray, label: str) -> PlanResult: ...
     def upright_path(

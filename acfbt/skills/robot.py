@@ -1,25 +1,34 @@
 """The robot as skills see it: joint state, TCP pose, the planner, streaming of timed
-trajectories one control step at a time, the gripper with a grasp check, the obstacle
-cloud from the depth cameras, and the held object.
+trajectories one control step at a time, the gripper with a grasp check, and what the
+depth cameras saw, turned into the planning scene's obstacle cloud (with the held object's
+box, ``acfbt.skills.motion.held``).
 
 One ``RobotSession`` lives per env; ``reset()`` starts a new episode.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from acfbt.core.acf import ObjectACFs
-from acfbt.core.sizes import size_prior
 from acfbt.skills.motion.collision import (
     build_obstacle_cloud,
-    remove_box_points,
     remove_held_object_points,
     remove_near,
 )
-from acfbt.skills.motion.planner import MotionPlanner, PlanResult
+from acfbt.skills.motion.held import (
+    HELD_FILTER_MARGIN,
+    TABLE_FILTER_Z,
+    HeldObject,
+    held_box_in_tcp,
+    held_size,
+    object_exclusion,
+    without_debris_under,
+)
+from acfbt.skills.motion.planner import FREE, MotionPlanner, PlanResult
 from acfbt.skills.motion.seeding import seed_planning
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
 from acfbt.skills.motion.timing import time_parameterize
@@ -35,22 +44,6 @@ in which those points are cleared when the arm starts a plan in collision with t
 GRIPPER_CLEAR_RADIUS = 0.06
 """Camera points this close to the TCP at grasp time belong to the grasped part."""
 
-DEBRIS_HEIGHT = 0.02
-"""Camera points lower than this (m above the table) under a held object's footprint where
-it is put down are spilled particles (9 mm across) or crumbs it will stand on, not obstacles
-(scenario "bottle put-down among spilled particles": without this every IK solution puts
-the held bottle's box into them)."""
-
-TABLE_FILTER_Z = 0.005
-"""Camera points lower than this (m above the table) are the table's own; the obstacle cloud
-drops them anyway (``build_obstacle_cloud``)."""
-
-DEBRIS_FOOTPRINT_MARGIN = 0.02
-"""Metres around the held box's footprint (the fingers beside it) cleared of debris."""
-
-HELD_FILTER_MARGIN = 0.015
-"""Camera points this close to the held object's box are taken as the object itself."""
-
 
 def camera_points(frame) -> np.ndarray:
     """World points of a depth picture, without the robot's own pixels (self-filter)."""
@@ -58,19 +51,6 @@ def camera_points(frame) -> np.ndarray:
     if frame.robot_mask is not None:
         valid &= ~frame.robot_mask
     return frame.points_world()[valid]
-
-
-@dataclass
-class HeldObject:
-    """What the gripper holds: its world-model id and its ACFs in the TCP frame, captured at
-    grasp time, so its frames can be followed from the gripper pose while it is carried."""
-
-    object_id: str
-    acfs_in_tcp: ObjectACFs
-    grasp_tcp_world: np.ndarray
-    object_at_grasp: ObjectACFs
-    size: np.ndarray = None
-    """Extents (m) of the box standing in for it while planning."""
 
 
 @dataclass
@@ -125,7 +105,7 @@ class RobotSession:
     @property
     def base_position(self) -> np.ndarray:
         """The robot base's position (world, m)."""
-        return self.planner.base_pose[:3, 3]
+        return self.planner.base_position
 
     @property
     def table_top_z(self) -> float | None:
@@ -149,6 +129,25 @@ class RobotSession:
     def ik_from_here(self, pose: np.ndarray) -> list[np.ndarray]:
         """IK solutions of ``pose``, nearest the arm's joints first."""
         return self.planner.ik(pose, self.q(), nearest=True)
+
+    # --- kinematics (``acfbt.skills.motion.kinematics.Kinematics``) for the motion helpers
+    def fk(self, q: np.ndarray) -> np.ndarray:
+        """World pose (4x4) of the TCP at joints ``q``."""
+        return self.planner.fk(q)
+
+    def ik(self, pose: np.ndarray, q_seed: np.ndarray, **options) -> list[np.ndarray]:
+        """IK solutions of ``pose`` nearest ``q_seed`` first (``solve_ik``'s options)."""
+        return self.planner.ik(pose, q_seed, **options)
+
+    def collisions(self, q: np.ndarray, fingers: float | None = None) -> list[tuple[str, str]]:
+        """Colliding (link, other) pairs at ``q`` in the planning scene."""
+        return self.planner.collisions(q, fingers)
+
+    def plan_upright(
+        self, q_goal: np.ndarray, q_start: np.ndarray, axis_in_tcp: np.ndarray, **options
+    ) -> PlanResult:
+        """The upright (constrained) RRT from ``q_start`` to ``q_goal``, timed."""
+        return self.planner.plan_upright(q_goal, q_start, axis_in_tcp, **options)
 
     def see(self, points: list[np.ndarray]) -> None:
         """Take ``points`` (world, one array per camera) as what the cameras see now."""
@@ -208,11 +207,13 @@ class RobotSession:
         return result
 
     def plan_pose(
-        self, target: np.ndarray, label: str, *, straight: bool = False, fallback: bool = True
+        self, target: np.ndarray, label: str, *, planners: Sequence[str] = FREE
     ) -> PlanResult:
+        """Plan the TCP to ``target`` with ``planners`` (names of ``PLANNERS``, in order)."""
+
         def plan() -> PlanResult:
             return self.planner.plan_to_pose(
-                target, self.qpos(), straight=straight, fallback=fallback, fingers=self._fingers()
+                target, self.qpos(), planners=planners, fingers=self._fingers()
             )
 
         return self._record(label, self._unstuck(plan))
@@ -290,7 +291,7 @@ class RobotSession:
             return 0
         held_box = None
         if self.held is not None:
-            held_box = self._held_box_in_tcp()
+            held_box = held_box_in_tcp(self.held)
         # the cameras' robot pixels were already removed by the self-filter (robot mask), so
         # no coarse link-capsule filtering here: it would also erase objects near the hand
         cloud = build_obstacle_cloud(
@@ -305,44 +306,13 @@ class RobotSession:
         self.planner.set_obstacle_points(cloud)
         return len(cloud)
 
-    def _held_box_in_tcp(self) -> tuple[np.ndarray, np.ndarray]:
-        """Pose (4x4, TCP frame) and half extents of the box standing in for the held object.
-
-        Containers: centred on the container keypoint, z along the container axis.
-        Utensils: x along the stir axis, centred between the stir and scoop keypoints
-        (or 4 cm toward the head), z along the world vertical at grasp time."""
-        acfs = self.held.acfs_in_tcp
-        up = np.linalg.inv(self.held.grasp_tcp_world)[:3, :3] @ np.array([0.0, 0.0, 1.0])
-        pose = np.eye(4)
-        if acfs.has("container"):
-            c = acfs.part("container")
-            z = c.axis
-            x = np.cross(up, z) if abs(np.dot(up, z)) < 0.9 else np.cross([1.0, 0, 0], z)
-            x /= np.linalg.norm(x)
-            pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
-            pose[:3, 3] = c.keypoint
-        else:
-            stir = next(iter(acfs.parts.values()))
-            x = stir.axis
-            z = up - np.dot(up, x) * x
-            z = z / np.linalg.norm(z) if np.linalg.norm(z) > 1e-6 else np.cross(x, [0, 1.0, 0])
-            pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
-            # the head ends a little beyond the scoop keypoint; the rest of the length is handle
-            head = (
-                acfs.part("scoop").keypoint + 0.025 * x
-                if acfs.has("scoop")
-                else stir.keypoint + 0.08 * x
-            )
-            pose[:3, 3] = head - 0.5 * self.held.size[0] * x
-        return pose, self.held.size / 2
-
     def refresh_cloud(self) -> None:
         """Take new depth pictures for the collision world (not for the ACFs, which come
         from the world model): the scene may have changed since the last ``detect``."""
         frames = self.u.observe()
         self.camera_points = [camera_points(f) for f in frames.values()]
         if self.held is not None:
-            pose, half = self._held_box_in_tcp()
+            pose, half = held_box_in_tcp(self.held)
             tcp = self.tcp_pose()
             self.camera_points = [
                 remove_held_object_points(
@@ -352,25 +322,13 @@ class RobotSession:
             ]
 
     def clear_debris_under(self, tcp_pose: np.ndarray) -> int:
-        """Drop the camera points between the table filter (``TABLE_FILTER_Z`` above the
-        table) and ``DEBRIS_HEIGHT`` under the held object's footprint with the TCP at
-        ``tcp_pose`` (where it is about to be put down), and rebuild the obstacles if any
-        went. Returns how many were dropped."""
+        """Drop the seen debris under the held object's footprint with the TCP at
+        ``tcp_pose`` (where it is about to be put down: ``held.without_debris_under``) and
+        rebuild the obstacles if any went. Returns how many were dropped."""
         table_z = self.planner.table_top_z
         if self.held is None or table_z is None or not self.camera_points:
             return 0
-        box_in_tcp, half = self._held_box_in_tcp()
-        box = np.asarray(tcp_pose, dtype=np.float64) @ box_in_tcp
-        up = np.array([0.0, 0.0, 1.0])
-        x = box[:3, 0] - np.dot(box[:3, 0], up) * up
-        x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-6 else np.array([1.0, 0.0, 0.0])
-        low, high = table_z + TABLE_FILTER_Z, table_z + DEBRIS_HEIGHT
-        slab = np.eye(4)  # the footprint, upright, between the two heights
-        slab[:3, :3] = np.stack([x, np.cross(up, x), up], axis=1)
-        slab[:3, 3] = [box[0, 3], box[1, 3], (low + high) / 2]
-        margin = DEBRIS_FOOTPRINT_MARGIN
-        slab_half = [half[0] + margin, half[1] + margin, (high - low) / 2]
-        kept = [remove_box_points(p, slab, slab_half, margin=0.0) for p in self.camera_points]
+        kept = without_debris_under(self.camera_points, self.held, tcp_pose, table_z)
         dropped = sum(len(p) for p in self.camera_points) - sum(len(p) for p in kept)
         if dropped:
             self.camera_points = kept
@@ -378,32 +336,20 @@ class RobotSession:
         return dropped
 
     def object_exclusion(self, obj: ObjectACFs) -> list[tuple[np.ndarray, float]]:
-        """Spheres covering an object (from its ACFs and its category's size prior), to take
-        its points out of the collision world while the gripper closes on it."""
-        size = np.asarray(size_prior(obj.category.value))
-        centre = np.mean([a.keypoint for a in obj.parts.values()], axis=0)
-        if obj.has("stir"):  # a long utensil: spheres along its stir axis
-            axis = obj.part("stir").axis
-            radius = float(max(size[1], size[2])) / 2 + 0.03
-            return [(centre + t * axis, radius) for t in np.linspace(-size[0] / 2, size[0] / 2, 7)]
-        return [(centre, float(np.linalg.norm(size / 2)) + 0.01)]
+        """Spheres taking ``obj``'s points out of the collision world while the gripper
+        closes on it (``held.object_exclusion``)."""
+        return object_exclusion(obj)
 
     # --- held object ---------------------------------------------------------------------------
     def take_hold(self, object_id: str, acfs_world: ObjectACFs, table_z: float = 0.0) -> None:
-        """Remember the grasped object and attach its stand-in box to the planner.
-
-        The box takes the category's size prior; a container standing on the table is as
-        tall as twice its keypoint's height (the keypoint is its geometric centre)."""
+        """Remember the grasped object and attach its stand-in box (``held.held_size``) to
+        the planner."""
         tcp = self.tcp_pose()
-        size = np.asarray(size_prior(acfs_world.category.value), dtype=np.float64)
-        if acfs_world.has("container"):
-            half_height = acfs_world.part("container").keypoint[2] - table_z
-            if 0.01 < half_height < size[2]:
-                size[2] = 2 * half_height - 0.01
+        size = held_size(acfs_world, table_z)
         self.held = HeldObject(
             object_id, acfs_world.transformed(np.linalg.inv(tcp), "tcp"), tcp, acfs_world, size
         )
-        pose, half = self._held_box_in_tcp()
+        pose, half = held_box_in_tcp(self.held)
         self.planner.attach_box(2 * half, pose)
         # the object's points seen where it stood are gone with it (its box, and whatever
         # lay between the fingers: a handle sticking out of the box)

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import re
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import py_trees
 
 from acfbt.skills.api import Skill
+from acfbt.skills.motion.planner import FREE
 from acfbt.skills.motion.stream import make_action
 
 
@@ -158,16 +159,14 @@ def planned(
     target: np.ndarray,
     label: str,
     *,
-    straight: bool = False,
-    fallback: bool = True,
+    planners: Sequence[str] = FREE,
     gripper: float | None = None,
 ):
-    """A phase start function: plan to a TCP pose; SkillFailure with the planner's reason."""
+    """A phase start function: plan to a TCP pose with ``planners`` (names of
+    ``acfbt.skills.motion.planner.PLANNERS``, in order); SkillFailure with the reason."""
 
     def start():
-        result = robot.plan_pose(
-            target() if callable(target) else target, label, straight=straight, fallback=fallback
-        )
+        result = robot.plan_pose(target() if callable(target) else target, label, planners=planners)
         if not result.success:
             raise SkillFailure(f"planner found no path to {label}: {result.status}")
         return robot.stream(result, gripper)

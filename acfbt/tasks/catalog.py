@@ -1,7 +1,8 @@
 """The ACF task ids and their one-line summaries, importable without the simulator.
 
-Tree validation checks ``task:`` against this table so that validating a file does not
-import ManiSkill (seconds); a test keeps it equal to the registered environments.
+Tree validation checks ``task:`` against this table (and the ids plugins declare) so that
+validating a file does not import ManiSkill (seconds); a test keeps it equal to the
+registered built-in tasks.
 """
 
 from __future__ import annotations
@@ -18,4 +19,7 @@ TASKS: dict[str, str] = {
 
 
 def task_ids() -> list[str]:
-    return sorted(TASKS)
+    """The built-in task ids and those plugins declare (their packages not imported)."""
+    from acfbt.tasks.registry import REGISTRY
+
+    return sorted(set(TASKS) | REGISTRY.plugin_names())

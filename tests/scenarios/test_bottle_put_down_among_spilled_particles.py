@@ -3,7 +3,7 @@
 After the pours, particles lie spilled on the table around the spot the bottle was grasped
 at, and the cameras see them. Without the rule every IK solution for the put-down puts the
 held bottle's box into them and the place fails; with it
-(``acfbt.skills.robot.DEBRIS_HEIGHT``) points lower than 2 cm under the held object's
+(``acfbt.skills.motion.held.DEBRIS_HEIGHT``) points lower than 2 cm under the held object's
 footprint are debris it stands on, and the bottle is set down upright where it was.
 """
 
@@ -33,12 +33,12 @@ def spilled_around(centre: np.ndarray, table_z: float) -> np.ndarray:
 
 
 def test_place_puts_a_bottle_down_among_spilled_particles(pool, monkeypatch):
-    import acfbt.skills.robot as robot_module
+    import acfbt.skills.motion.held as held_module
 
-    debris = robot_module.DEBRIS_HEIGHT
+    debris = held_module.DEBRIS_HEIGHT
 
     def place_among_particles(debris_height: float):
-        monkeypatch.setattr(robot_module, "DEBRIS_HEIGHT", debris_height)
+        monkeypatch.setattr(held_module, "DEBRIS_HEIGHT", debris_height)
         episode = pool.get(TaskSpec(BOTTLE), ORACLE, 1)
         robot = episode.context.robot
         ports = perceive(episode, "bottle")

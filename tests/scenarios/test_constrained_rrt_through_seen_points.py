@@ -30,7 +30,7 @@ def carry_past_the_block(planner, monkeypatch, rule_on: bool, seed: int):
     assert not planner.collisions(PANDA_REST_QPOS) and not planner.collisions(q_goal)
     with monkeypatch.context() as m:
         if not rule_on:
-            m.setattr(planner, "_first_collision", lambda *args, **kwargs: None)
+            m.setattr(planner, "first_collision", lambda *args, **kwargs: None)
         seed_planning(seed)
         result = planner.plan_upright(q_goal, PANDA_REST_QPOS, axis_in_tcp, max_lean_deg=5.0)
     hits = result.success and any(planner.collisions(q) for q in result.trajectory.positions)

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from acfbt.skills.builtin import arm
+from acfbt.skills.motion.planner import STRAIGHT
 from acfbt.skills.scripted import SkillFailure
 
 
@@ -40,10 +41,10 @@ class RobotAmongPoints:
     def __init__(self) -> None:
         self.tried: list[str] = []
         self.held = SimpleNamespace(acfs_in_tcp=HeldMug())
-        self.planner = SimpleNamespace(speed_scale=1.0)
+        self.speed_scale = 1.0
 
-    def plan_pose(self, pose, label, *, straight=False, fallback=True):
-        assert straight and not fallback  # never a free RRT to a fresh IK goal with a container
+    def plan_pose(self, pose, label, *, planners=()):
+        assert planners == STRAIGHT  # never a free RRT to a fresh IK goal with a container
         self.tried.append("straight")
         return Failed("screw plan failed: collision")
 

@@ -15,10 +15,10 @@ import pytest
 from acfbt.skills.builtin.arm import LIFT_MAX_TRAVEL, lift_target
 
 
-class BranchyPlanner:
+class BranchyArm:
     """IK near the start up to 10 cm above it; above that only on another branch."""
 
-    base_pose = np.eye(4)
+    base_position = np.zeros(3)
 
     def ik(self, pose, q, nearest=False):
         far = pose[2, 3] > 0.5 + 0.10 + 1e-9
@@ -29,7 +29,7 @@ def lift_goal(**rule):
     tcp = np.eye(4)
     tcp[:3, 3] = [0.5, 0.0, 0.5]
     q = np.zeros(9)
-    _, rise, _, q_goal = lift_target(BranchyPlanner(), tcp, q, 0.15, 0.0, min_height=0.08, **rule)
+    _, rise, _, q_goal = lift_target(BranchyArm(), tcp, q, 0.15, 0.0, min_height=0.08, **rule)
     return rise, float(np.abs(q_goal - q[:7]).max())
 
 

@@ -9,9 +9,13 @@ from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.robot import PANDA_REST_QPOS
 from acfbt.skills.builtin.arm import lift_target
 from acfbt.skills.grasping.candidates import grasp_candidates, rank_candidates
+from acfbt.skills.motion import planner as planner_module
 from acfbt.skills.motion.cartesian import rotation_about
 from acfbt.skills.motion.collision import build_obstacle_cloud
 from acfbt.skills.motion.planner import (
+    FREE,
+    STRAIGHT,
+    STRAIGHT_OR_FREE,
     MotionPlanner,
     PlanningError,
     pose_error,
@@ -62,7 +66,7 @@ def test_world_frame_fk_matches_the_base_offset(planner):
 
 def test_straight_move_reaches_the_target(planner):
     target = down_pose(0.05, 0.05, 0.10)
-    res = planner.plan_to_pose(target, PANDA_REST_QPOS, straight=True)
+    res = planner.plan_to_pose(target, PANDA_REST_QPOS, planners=STRAIGHT_OR_FREE)
     assert res.method == "screw"
     reached(planner, res, target)
     assert res.planning_ms > 0 and res.toppra_ms > 0
@@ -80,11 +84,11 @@ def test_a_failed_screw_takes_the_joint_line_only_where_it_keeps_to_the_line(pla
     # both ends are clear (the forearm over a mug passing 0.9 cm short of a spoon); the
     # joint line to the nearest IK solution is the second way
     monkeypatch.setattr(
-        planner, "_screw_path", lambda target, q: ("screw plan failed: collision (x-y)", None)
+        planner_module, "screw_path", lambda *a, **k: ("screw plan failed: collision (x-y)", None)
     )
     start_q = planner.ik(down_pose(0.1, 0.1, 0.2), PANDA_REST_QPOS)[0]
     target = down_pose(0.1, 0.1, 0.1)
-    res = planner.plan_to_pose(target, start_q, straight=True, fallback=False)
+    res = planner.plan_to_pose(target, start_q, planners=STRAIGHT)
     assert res.method == "joint line" and "joint line: Success" in res.attempts
     reached(planner, res, target)
     start = planner.fk(start_q)[:3, 3]
@@ -94,14 +98,14 @@ def test_a_failed_screw_takes_the_joint_line_only_where_it_keeps_to_the_line(pla
         assert np.linalg.norm(p - np.dot(p, d) / np.dot(d, d) * d) <= 0.01
     # across the table the joint line bows away from the straight segment: refused
     start_q = planner.ik(down_pose(0.0, -0.3, 0.1), PANDA_REST_QPOS)[0]
-    res = planner.plan_to_pose(down_pose(0.0, 0.3, 0.1), start_q, straight=True, fallback=False)
+    res = planner.plan_to_pose(down_pose(0.0, 0.3, 0.1), start_q, planners=STRAIGHT)
     assert not res.success and res.status.startswith("screw plan failed")
     assert any("leaves the line" in a for a in res.attempts), res.attempts
 
 
 def test_free_move_with_rrt_and_qpos_goal(planner):
     target = down_pose(0.15, -0.2, 0.2)
-    res = planner.plan_to_pose(target, PANDA_REST_QPOS, straight=False)
+    res = planner.plan_to_pose(target, PANDA_REST_QPOS, planners=FREE)
     assert res.method == "rrt"
     reached(planner, res, target)
     res2 = planner.plan_to_qpos(PANDA_REST_QPOS, res.trajectory.end)
@@ -144,9 +148,9 @@ def test_obstacle_points_block_a_straight_move_and_rrt_goes_around(planner):
     ]
     cloud = build_obstacle_cloud(wall, link_positions=planner.link_positions(start_q))
     planner.set_obstacle_points(cloud)
-    res = planner.plan_to_pose(target, start_q, straight=True, fallback=False)
+    res = planner.plan_to_pose(target, start_q, planners=STRAIGHT)
     assert not res.success and "collision" in res.status
-    res = planner.plan_to_pose(target, start_q, straight=True)  # falls back to RRT
+    res = planner.plan_to_pose(target, start_q, planners=STRAIGHT_OR_FREE)  # falls back to RRT
     assert res.method == "screw->rrt"
     reached(planner, res, target)
     for q in res.path:
@@ -155,21 +159,21 @@ def test_obstacle_points_block_a_straight_move_and_rrt_goes_around(planner):
 
 def test_the_table_and_a_held_object(planner):
     q = PANDA_REST_QPOS
-    assert not planner.plan_to_pose(down_pose(0.05, 0, -0.01), q, straight=True).success
+    assert not planner.plan_to_pose(down_pose(0.05, 0, -0.01), q, planners=STRAIGHT_OR_FREE).success
     # a 12 cm rod held below the TCP cannot go down to 9 cm above the table
     planner.attach_box([0.03, 0.03, 0.12], [0, 0, 0.06, 1, 0, 0, 0])
     assert planner.collisions(q) == []
-    res = planner.plan_to_pose(down_pose(0.05, 0, 0.09), q, straight=True, fallback=False)
+    res = planner.plan_to_pose(down_pose(0.05, 0, 0.09), q, planners=STRAIGHT)
     assert not res.success and "collision" in res.status
-    assert planner.plan_to_pose(down_pose(0.05, 0, 0.14), q, straight=True).success
+    assert planner.plan_to_pose(down_pose(0.05, 0, 0.14), q, planners=STRAIGHT_OR_FREE).success
     planner.detach()
-    assert planner.plan_to_pose(down_pose(0.05, 0, 0.09), q, straight=True).success
+    assert planner.plan_to_pose(down_pose(0.05, 0, 0.09), q, planners=STRAIGHT_OR_FREE).success
 
 
 def test_start_in_collision_is_reported(planner):
     tcp = planner.fk(PANDA_REST_QPOS)[:3, 3]
     planner.set_obstacle_points(tcp + np.zeros((1, 3)) + [0, 0, 0.1])
-    res = planner.plan_to_pose(down_pose(0.1, 0.1, 0.2), PANDA_REST_QPOS, straight=False)
+    res = planner.plan_to_pose(down_pose(0.1, 0.1, 0.2), PANDA_REST_QPOS, planners=FREE)
     assert not res.success and "Start state in collision" in res.status
 
 
@@ -194,7 +198,9 @@ def test_rank_mug_candidates_and_stream(planner):
     tiers = [r.tier for r in ranked]
     assert tiers == sorted(tiers)
     best = ranked[0]
-    approach = planner.plan_to_pose(best.candidate.pose, best.q_pre_grasp, straight=True)
+    approach = planner.plan_to_pose(
+        best.candidate.pose, best.q_pre_grasp, planners=STRAIGHT_OR_FREE
+    )
     reached(planner, approach, best.candidate.pose)
     stream = TrajectoryStream(approach.trajectory, gripper=1.0)
     actions = [a for _ in range(1000) if not stream.done for a in stream.next_chunk(5)]

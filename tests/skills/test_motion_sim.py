@@ -12,7 +12,7 @@ def test_pick_cube_with_the_motion_layer():
     import gymnasium as gym
     import mani_skill.envs  # noqa: F401  (registers the envs)
 
-    from acfbt.skills.motion.planner import MotionPlanner, pose_error
+    from acfbt.skills.motion.planner import STRAIGHT_OR_FREE, MotionPlanner, pose_error
     from acfbt.skills.motion.stream import (
         GRIPPER_CLOSED,
         GRIPPER_OPEN,
@@ -47,10 +47,10 @@ def test_pick_cube_with_the_motion_layer():
         assert pose_error(tcp(), above)[0] < 0.01
         at = above.copy()
         at[2, 3] = cube[2]
-        run(planner.plan_to_pose(at, qpos(), straight=True), GRIPPER_OPEN)
+        run(planner.plan_to_pose(at, qpos(), planners=STRAIGHT_OR_FREE), GRIPPER_OPEN)
         for _ in range(10):
             env.step(hold_action(qpos()[:7], GRIPPER_CLOSED))
-        run(planner.plan_to_pose(above, qpos(), straight=True), GRIPPER_CLOSED)
+        run(planner.plan_to_pose(above, qpos(), planners=STRAIGHT_OR_FREE), GRIPPER_CLOSED)
         assert bool(u.agent.is_grasping(u.cube)[0])
         assert u.cube.pose.sp.p[2] > cube[2] + 0.08
         np.testing.assert_allclose(qpos()[7:], qpos()[7], atol=1e-3)  # mimic fingers

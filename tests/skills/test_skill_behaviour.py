@@ -12,6 +12,7 @@ import pytest
 from py_trees.common import Status
 from pydantic import ValidationError
 
+from acfbt.skills.motion.planner import STRAIGHT_OR_FREE
 from acfbt.skills.registry import get_skill
 from acfbt.trees.spec import TaskSpec
 
@@ -260,7 +261,7 @@ def test_a_plan_that_starts_touching_stale_points_clears_them_beyond_the_first_r
     assert robot._links_touching_points(), "the stale point must touch the hand for this test"
     up = robot.tcp_pose()
     up[2, 3] += 0.05
-    result = robot.plan_pose(up, "up", straight=True)
+    result = robot.plan_pose(up, "up", planners=STRAIGHT_OR_FREE)
     assert result.success, result.status
     left = np.concatenate(robot.camera_points)
     assert len(left) == 1 and np.allclose(left[0], far)

@@ -7,6 +7,8 @@ from pydantic import Field
 
 from acfbt.core.robot import PANDA_READY_QPOS
 from acfbt.skills.api import SkillParams
+from acfbt.skills.motion.kinematics import Kinematics
+from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
 from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.placement import clear_spots
 from acfbt.skills.registry import register_skill
@@ -27,7 +29,7 @@ goal on another IK branch")."""
 
 
 def lift_target(
-    planner,
+    kinematics: Kinematics,
     tcp: np.ndarray,
     q: np.ndarray,
     height: float,
@@ -46,7 +48,7 @@ def lift_target(
     straight-up pose and no solution come back when none is reachable (the planner then
     says why)."""
     q_arm = np.asarray(q, dtype=np.float64).reshape(-1)[:7]
-    inward = planner.base_pose[:3, 3] - tcp[:3, 3]
+    inward = kinematics.base_position - tcp[:3, 3]
     inward[2] = 0.0
     inward /= max(float(np.linalg.norm(inward)), 1e-9)
     lowest = height if min_height is None else min(min_height, height)
@@ -55,7 +57,7 @@ def lift_target(
         up = _translated(tcp, [0, 0, rise])
         for pull in np.arange(0.0, draw_in + 1e-9, step):
             candidate = _translated(up, pull * inward)
-            solutions = planner.ik(candidate, q, nearest=True)
+            solutions = kinematics.ik(candidate, q, nearest=True)
             if solutions and np.max(np.abs(solutions[0] - q_arm)) <= max_travel:
                 return candidate, float(rise), float(pull), solutions[0]
     return _translated(tcp, [0, 0, height]), float(height), 0.0, None
@@ -76,7 +78,7 @@ def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None):
     held = robot.held.acfs_in_tcp if robot.held is not None else None
     container = held is not None and held.has("container")
     fallback = q_goal is None and not container
-    result = robot.plan_pose(pose, "lift", straight=True, fallback=fallback)
+    result = robot.plan_pose(pose, "lift", planners=STRAIGHT_OR_FREE if fallback else STRAIGHT)
     why = ""
     if not result.success and q_goal is not None:
         # near a joint limit a fresh IK may miss the solution just found: go to it
@@ -124,7 +126,7 @@ class Lift(ScriptedSkill):
 
         def lift():
             pose, self._height, self._drawn_in, q_goal = lift_target(
-                robot.planner, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
+                robot, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
             )
             return plan_lift(robot, pose, q_goal)
 
@@ -169,7 +171,7 @@ class Retreat(ScriptedSkill):
         robot = self.robot
         tcp = robot.tcp_pose()
         target = _translated(tcp, -self.params.distance * tcp[:3, 2])
-        return [Phase("retreat", planned(robot, target, "retreat", straight=True))]
+        return [Phase("retreat", planned(robot, target, "retreat", planners=STRAIGHT_OR_FREE))]
 
 
 class HomeParams(SkillParams):
@@ -271,7 +273,7 @@ class Release(ScriptedSkill):
                     ("back off", _translated(tcp, -self.params.back_off * tcp[:3, 2])),
                     ("back off upward", _translated(tcp, [0, 0, self.params.back_off])),
                 ):
-                    result = robot.plan_pose(target, label, straight=True)
+                    result = robot.plan_pose(target, label, planners=STRAIGHT_OR_FREE)
                     if result.success:
                         return robot.stream(result)
                 self._stayed = True
@@ -392,7 +394,7 @@ class Place(ScriptedSkill):
         def lift_clear():
             # best effort: where no straight lift is free, the carry plans from here
             up = _translated(robot.tcp_pose(), [0, 0, self.params.lift])
-            result = robot.plan_pose(up, "lift clear", straight=True)
+            result = robot.plan_pose(up, "lift clear", planners=STRAIGHT_OR_FREE)
             if not result.success:
                 return HoldStream(robot.q(), robot.gripper, 1)
             return robot.stream(result)
@@ -401,7 +403,8 @@ class Place(ScriptedSkill):
         return phases + [
             Phase("carry above the place", carry),
             Phase(
-                "lower to the table", planned(robot, lambda: chosen["down"], "place", straight=True)
+                "lower to the table",
+                planned(robot, lambda: chosen["down"], "place", planners=STRAIGHT_OR_FREE),
             ),
         ]
 

@@ -25,6 +25,7 @@ from acfbt.skills.grasping import (
     grasp_candidates,
     rank_candidates,
 )
+from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (
@@ -117,7 +118,7 @@ class Grasp(ScriptedSkill):
     def _rank(self, candidates):
         return rank_candidates(
             candidates,
-            self.robot.planner,
+            self.robot,
             self.robot.q(),
             limit=self.params.attempts,
             rest_seed=PANDA_REST_QPOS,
@@ -141,7 +142,7 @@ class Grasp(ScriptedSkill):
 
         def approach():
             robot.set_obstacles(exclude=self._without_target)
-            return planned(robot, cand.pose, "approach", straight=True, fallback=False)()
+            return planned(robot, cand.pose, "approach", planners=STRAIGHT)()
 
         def holds():
             if not robot.holds_something():
@@ -190,7 +191,7 @@ class Grasp(ScriptedSkill):
 
             phases += [
                 Phase("open gripper", gripping(robot, GRIPPER_OPEN, 0.4), gripper=GRIPPER_OPEN),
-                Phase("back off", planned(robot, back_off, "back off", straight=True)),
+                Phase("back off", planned(robot, back_off, "back off", planners=STRAIGHT_OR_FREE)),
             ]
         return phases + self._candidate_phases()
 

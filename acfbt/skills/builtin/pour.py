@@ -16,6 +16,7 @@ from pydantic import Field
 
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
+from acfbt.skills.motion.kinematics import Kinematics
 from acfbt.skills.motion.upright import upright_joint_line
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (
@@ -151,7 +152,7 @@ def carry_height(
 
 
 def upright_joint_transport(
-    planner,
+    kinematics: Kinematics,
     q_start: np.ndarray,
     goal_pose: np.ndarray,
     axis_in_tcp: np.ndarray,
@@ -163,12 +164,12 @@ def upright_joint_transport(
     along which the pourer's container axis (``axis_in_tcp``, TCP frame) leans at most
     ``max_lean_deg`` from vertical and the arm stays collision-free: the fallback when the
     Cartesian straight line meets an IK branch jump (a joint line has none)."""
-    solutions = planner.ik(goal_pose, q_start, n_seeds=30)
+    solutions = kinematics.ik(goal_pose, q_start, n_seeds=30)
     if not solutions:
         return None, "no collision-free IK at the pre-pour pose"
     for q_goal in solutions[:4]:
         path, why = upright_joint_line(
-            planner, q_start, q_goal, axis_in_tcp, max_lean_deg=max_lean_deg, step_rad=step_rad
+            kinematics, q_start, q_goal, axis_in_tcp, max_lean_deg=max_lean_deg, step_rad=step_rad
         )
         if path is not None:
             return path, "ok"
@@ -176,7 +177,7 @@ def upright_joint_transport(
 
 
 def upright_planned_transport(
-    planner,
+    kinematics: Kinematics,
     q_start: np.ndarray,
     goal_pose: np.ndarray,
     axis_in_tcp: np.ndarray,
@@ -187,10 +188,10 @@ def upright_planned_transport(
 ) -> tuple[tuple[np.ndarray, object] | None, str]:
     """The last resort when neither a Cartesian nor a joint line carries the pourer
     upright: RRTConnect on the manifold where its container axis leans at most
-    ``max_lean_deg`` (:meth:`MotionPlanner.plan_upright`) to one of ``branches`` IK
+    ``max_lean_deg`` (``plan_upright``) to one of ``branches`` IK
     solutions of ``goal_pose`` from which ``then(q_goal)`` (the tilt) is reachable.
     Returns ((path, then's result), "ok") or (None, reason)."""
-    solutions = planner.ik(goal_pose, q_start, n_seeds=30)
+    solutions = kinematics.ik(goal_pose, q_start, n_seeds=30)
     if not solutions:
         return None, "no collision-free IK at the pre-pour pose"
     why = "no branch from which the tilt is reachable"
@@ -199,7 +200,7 @@ def upright_planned_transport(
         if after is None:
             why = why_after
             continue
-        planned = planner.plan_upright(q_goal, q_start, axis_in_tcp, max_lean_deg=max_lean_deg)
+        planned = kinematics.plan_upright(q_goal, q_start, axis_in_tcp, max_lean_deg=max_lean_deg)
         if planned.success:
             return (planned.path, after), "ok"
         why = f"upright RRT: {planned.status}"
@@ -281,17 +282,17 @@ class Pour(ScriptedSkill):
 
         def tilt_from(target_kp, beside, transport):
             poses = self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:]
-            return lambda q: ik_chain(robot.planner, poses, q)
+            return lambda q: ik_chain(robot, poses, q)
 
         def straight_lines(routes, joint_line: bool):
             """The first route reached along its poses (Cartesian; else, with
             ``joint_line``, a joint line to its end) and its tilt: (carry, tilt) or None,
             with the reasons of the others."""
             for target_kp, beside, transport in routes:
-                carry, why = ik_chain(robot.planner, transport, robot.q())
+                carry, why = ik_chain(robot, transport, robot.q())
                 if carry is None and joint_line:
                     carry, why2 = upright_joint_transport(
-                        robot.planner, robot.q(), transport[-1], axis_in_tcp
+                        robot, robot.q(), transport[-1], axis_in_tcp
                     )
                     why = f"{why}; joint line: {why2}"
                 if carry is None:
@@ -309,7 +310,7 @@ class Pour(ScriptedSkill):
             tilt: (carry, tilt) or None, with the reasons of the others."""
             for target_kp, beside, transport in routes:
                 plan, why = upright_planned_transport(
-                    robot.planner,
+                    robot,
                     robot.q(),
                     transport[-1],
                     axis_in_tcp,

@@ -79,11 +79,11 @@ class Stir(ScriptedSkill):
                 reasons.append("pose above the container unreachable")
                 continue
             robot.set_obstacles(exclude=exclude)
-            descend, why = ik_chain(robot.planner, poses[1:2], seeds[0])
+            descend, why = ik_chain(robot, poses[1:2], seeds[0])
             if descend is None:
                 reasons.append(f"descent: {why}")
                 continue
-            strokes_path, why = ik_chain(robot.planner, poses[2:], descend[-1])
+            strokes_path, why = ik_chain(robot, poses[2:], descend[-1])
             if strokes_path is None:
                 reasons.append(f"strokes: {why}")
                 continue

@@ -41,6 +41,7 @@ from acfbt.skills.grasping.frames import (
     spoon_frame,
     tilt_approach_down,
 )
+from acfbt.skills.motion.kinematics import Kinematics
 
 PRE_GRASP_DISTANCE = 0.08
 MUG_YAW_DEG = (0.0, 10.0, -10.0, 20.0, -20.0)
@@ -332,7 +333,7 @@ def approach_side_cost(candidate: GraspCandidate, base_position=PANDA_BASE_POSIT
 
 def rank_candidates(
     candidates: Sequence[GraspCandidate],
-    planner,
+    kinematics: Kinematics,
     q_current,
     *,
     side_weight: float = 1.0,
@@ -341,7 +342,7 @@ def rank_candidates(
     limit: int | None = None,
     rest_seed=None,
 ) -> list[RankedCandidate]:
-    """Order ``candidates`` for ``planner`` (a ``MotionPlanner``) from ``q_current``.
+    """Order ``candidates`` for ``kinematics`` (the robot session or a ``MotionPlanner``) from ``q_current``.
 
     Tiers: 0 = pre-grasp and grasp both reachable collision-free; 1 = reachable only when
     collisions are ignored; 2 = unreachable (tiers 1 and 2 are told apart, and the
@@ -351,18 +352,16 @@ def rank_candidates(
     ``limit``: stop evaluating IK once this many feasible candidates are found (the rest
     are left unranked at the end, tier 3)."""
     if base_position is None:
-        base_position = (
-            planner.base_pose[:3, 3] if hasattr(planner, "base_pose") else PANDA_BASE_POSITION
-        )
+        base_position = kinematics.base_position
     q_arm = np.asarray(q_current, dtype=np.float64).reshape(-1)[:7]
 
     def reach(cand: GraspCandidate, thorough: bool):
         """IK at the pre-grasp, then at the grasp seeded from it; quick: each the seed's
         own branch, else one round of random restarts (thorough: and a second round)."""
-        pre = planner.ik(cand.pre_grasp, q_current, nearest=True, retry=thorough)
+        pre = kinematics.ik(cand.pre_grasp, q_current, nearest=True, retry=thorough)
         if not pre and rest_seed is not None:  # an odd start configuration: seed from rest
-            pre = planner.ik(cand.pre_grasp, rest_seed, nearest=True, retry=thorough)
-        grasp = planner.ik(cand.pose, pre[0], nearest=True, retry=thorough) if pre else []
+            pre = kinematics.ik(cand.pre_grasp, rest_seed, nearest=True, retry=thorough)
+        grasp = kinematics.ik(cand.pose, pre[0], nearest=True, retry=thorough) if pre else []
         return pre, grasp
 
     ranked: list[RankedCandidate] = []
@@ -397,11 +396,11 @@ def rank_candidates(
             ranked.append(RankedCandidate(cand, False, float(side), "not diagnosed", tier=1))
             continue
         what = "pre-grasp" if not pre else "grasp"
-        free = planner.ik(
+        free = kinematics.ik(
             cand.pre_grasp if not pre else cand.pose, q_current, check_collision=False
         )
         if free:
-            pairs = planner.collisions(free[0]) if hasattr(planner, "collisions") else []
+            pairs = kinematics.collisions(free[0])
             hit = f" ({pairs[0][0]}-{pairs[0][1]})" if pairs else ""
             ranked.append(
                 RankedCandidate(

@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from acfbt.skills.motion.kinematics import Kinematics
+
 MAX_JOINT_JUMP = 0.5
 """Largest joint change (rad, any joint) allowed between consecutive poses of a path."""
 
 
 def ik_chain(
-    planner,
+    kinematics: Kinematics,
     poses: list[np.ndarray],
     q_seed: np.ndarray,
     *,
@@ -25,10 +27,10 @@ def ik_chain(
     continuously and the finer steps stay under the limit (their solutions join the path),
     while a change of IK branch jumps however fine the step."""
     path = [np.asarray(q_seed, dtype=np.float64)[:7]]
-    previous = planner.fk(path[0])
+    previous = kinematics.fk(path[0])
     for i, pose in enumerate(poses):
         steps, why = _continuous_steps(
-            planner, path[-1], previous, pose, check_collision, max_jump, refine
+            kinematics, path[-1], previous, pose, check_collision, max_jump, refine
         )
         if steps is None:
             return None, f"{why} at waypoint {i + 1} of {len(poses)}"
@@ -38,13 +40,13 @@ def ik_chain(
 
 
 def _continuous_steps(
-    planner, q_from, pose_from, pose, check_collision, max_jump, refine
+    kinematics, q_from, pose_from, pose, check_collision, max_jump, refine
 ) -> tuple[list[np.ndarray] | None, str]:
     """Solutions reaching ``pose`` from ``q_from`` (at ``pose_from``) without jumps."""
     q, jump = None, np.inf
     # the seed's own branch first; a wider random restart when it jumps
     for seeds, nearest in ((6, True), (30, False)):
-        solutions = planner.ik(
+        solutions = kinematics.ik(
             pose, q_from, check_collision=check_collision, n_seeds=seeds, nearest=nearest
         )
         if solutions:
@@ -57,11 +59,11 @@ def _continuous_steps(
     if refine > 0:
         halfway = interpolate_pose(pose_from, pose, 0.5)
         first, _ = _continuous_steps(
-            planner, q_from, pose_from, halfway, check_collision, max_jump, refine - 1
+            kinematics, q_from, pose_from, halfway, check_collision, max_jump, refine - 1
         )
         if first is not None:
             second, _ = _continuous_steps(
-                planner, first[-1], halfway, pose, check_collision, max_jump, refine - 1
+                kinematics, first[-1], halfway, pose, check_collision, max_jump, refine - 1
             )
             if second is not None:
                 return first + second, "ok"

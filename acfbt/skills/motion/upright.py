@@ -6,18 +6,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from acfbt.skills.motion.planner import joint_line
+from acfbt.skills.motion.kinematics import Kinematics
+from acfbt.skills.motion.poses import joint_line
 
 
-def lean_deg(planner, q: np.ndarray, axis_in_tcp: np.ndarray) -> float:
+def lean_deg(kinematics: Kinematics, q: np.ndarray, axis_in_tcp: np.ndarray) -> float:
     """Angle (deg) from world up of the held container's axis (``axis_in_tcp``, in the TCP
     frame) with the arm at ``q``."""
-    up = (planner.fk(q)[:3, :3] @ axis_in_tcp)[2]
+    up = (kinematics.fk(q)[:3, :3] @ axis_in_tcp)[2]
     return float(np.degrees(np.arccos(np.clip(up, -1.0, 1.0))))
 
 
 def upright_joint_line(
-    planner,
+    kinematics: Kinematics,
     q_start: np.ndarray,
     q_goal: np.ndarray,
     axis_in_tcp: np.ndarray,
@@ -31,9 +32,9 @@ def upright_joint_line(
     arm stays collision-free, or (None, why not)."""
     path = joint_line(q_start, q_goal, step_rad)
     for q in path[1:]:
-        lean = lean_deg(planner, q, axis_in_tcp)
+        lean = lean_deg(kinematics, q, axis_in_tcp)
         if lean > max_lean_deg:
             return None, f"the joint line leans the container {lean:.0f} deg"
-        if planner.collisions(q, fingers):
+        if kinematics.collisions(q, fingers):
             return None, "the joint line collides"
     return path, "ok"

@@ -1,13 +1,13 @@
-"""The registered ACF tasks (ManiSkill ``register_env``)."""
+"""The built-in ACF tasks (``acfbt.tasks.registry.register_task``; ManiSkill envs)."""
 
 from __future__ import annotations
 
 import numpy as np
-from mani_skill.utils.registration import register_env
 
 from acfbt.tasks.envs.base import ACFTableEnv, Role
 from acfbt.tasks.evaluators import GraspTracker, StirTracker, pour_result
 from acfbt.tasks.layout import Workspace, clutter_spec
+from acfbt.tasks.registry import register_task
 
 HANDLE_TOWARD_ROBOT = (np.pi - np.deg2rad(110), np.pi + np.deg2rad(110))
 """Mug yaws whose handle (object +x) points within 110 degrees of the robot (world -x)."""
@@ -37,7 +37,7 @@ class _GraspTask(ACFTableEnv):
         return self.grasp.result(f"the {self.object('target').category}")
 
 
-@register_env("ACF-GraspMug-v1", max_episode_steps=100000)
+@register_task("ACF-GraspMug-v1")
 class GraspMugEnv(_GraspTask):
     """**Task:** grasp a mug by its handle and lift it.
 
@@ -52,7 +52,7 @@ class GraspMugEnv(_GraspTask):
     roles = (Role("target", ("mug",), yaw=HANDLE_TOWARD_ROBOT),)
 
 
-@register_env("ACF-GraspBottle-v1", max_episode_steps=100000)
+@register_task("ACF-GraspBottle-v1")
 class GraspBottleEnv(_GraspTask):
     """**Task:** grasp a bottle around its body and lift it.
 
@@ -65,7 +65,7 @@ class GraspBottleEnv(_GraspTask):
     roles = (Role("target", ("bottle",)),)
 
 
-@register_env("ACF-GraspSpoon-v1", max_episode_steps=100000)
+@register_task("ACF-GraspSpoon-v1")
 class GraspSpoonEnv(_GraspTask):
     """**Task:** grasp a spoon by its stir part (the handle) and lift it.
 
@@ -78,7 +78,7 @@ class GraspSpoonEnv(_GraspTask):
     roles = (Role("target", ("spoon",)),)
 
 
-@register_env("ACF-Pour-v1", max_episode_steps=100000)
+@register_task("ACF-Pour-v1")
 class PourEnv(ACFTableEnv):
     """**Task:** pour the liquid of a pourer (a mug or a bottle) into a bowl.
 
@@ -129,7 +129,7 @@ class _StirMixin:
         self.stir.update(scoop, keypoint, inside)
 
 
-@register_env("ACF-Stir-v1", max_episode_steps=100000)
+@register_task("ACF-Stir-v1")
 class StirEnv(_StirMixin, ACFTableEnv):
     """**Task:** grasp a spoon and stir the liquid in a bowl.
 
@@ -149,7 +149,7 @@ class StirEnv(_StirMixin, ACFTableEnv):
         return self.stir.result("the spoon", "the bowl")
 
 
-@register_env("ACF-DrinkServe-v1", max_episode_steps=100000)
+@register_task("ACF-DrinkServe-v1")
 class DrinkServeEnv(_StirMixin, ACFTableEnv):
     """**Task:** serve a drink: pour from a mug and from a bottle into a bowl, then stir.
 
@@ -196,7 +196,7 @@ class DrinkServeEnv(_StirMixin, ACFTableEnv):
         return ok, ("all of pour, pour, stir succeeded" if ok else "; ".join(failed)), metrics
 
 
-@register_env("ACF-Scene-v1", max_episode_steps=100000)
+@register_task("ACF-Scene-v1")
 class SceneEnv(ACFTableEnv):
     """**Task:** none; a tabletop of random ACF objects for perception datasets.
 

@@ -1,0 +1,118 @@
+"""The held object in the planning scene, and which seen points around objects are
+obstacles: the box standing in for what the gripper holds, the spheres taking an object
+out of the collision world while the gripper closes on it, and the debris under a held
+object where it is put down."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from acfbt.core.acf import ObjectACFs
+from acfbt.core.sizes import size_prior
+from acfbt.skills.motion.collision import remove_box_points
+
+DEBRIS_HEIGHT = 0.02
+"""Camera points lower than this (m above the table) under a held object's footprint where
+it is put down are spilled particles (9 mm across) or crumbs it will stand on, not obstacles
+(scenario "bottle put-down among spilled particles": without this every IK solution puts
+the held bottle's box into them)."""
+
+TABLE_FILTER_Z = 0.005
+"""Camera points lower than this (m above the table) are the table's own; the obstacle cloud
+drops them anyway (``build_obstacle_cloud``)."""
+
+DEBRIS_FOOTPRINT_MARGIN = 0.02
+"""Metres around the held box's footprint (the fingers beside it) cleared of debris."""
+
+HELD_FILTER_MARGIN = 0.015
+"""Camera points this close to the held object's box are taken as the object itself."""
+
+
+@dataclass
+class HeldObject:
+    """What the gripper holds: its world-model id and its ACFs in the TCP frame, captured at
+    grasp time, so its frames can be followed from the gripper pose while it is carried."""
+
+    object_id: str
+    acfs_in_tcp: ObjectACFs
+    grasp_tcp_world: np.ndarray
+    object_at_grasp: ObjectACFs
+    size: np.ndarray = None
+    """Extents (m) of the box standing in for it while planning."""
+
+
+def held_size(acfs_world: ObjectACFs, table_z: float) -> np.ndarray:
+    """Extents (m) of the held object's box: its category's size prior; a container standing
+    on the table is as tall as twice its keypoint's height (the keypoint is its centre)."""
+    size = np.asarray(size_prior(acfs_world.category.value), dtype=np.float64)
+    if acfs_world.has("container"):
+        half_height = acfs_world.part("container").keypoint[2] - table_z
+        if 0.01 < half_height < size[2]:
+            size[2] = 2 * half_height - 0.01
+    return size
+
+
+def held_box_in_tcp(held: HeldObject) -> tuple[np.ndarray, np.ndarray]:
+    """Pose (4x4, TCP frame) and half extents of the box standing in for the held object.
+
+    Containers: centred on the container keypoint, z along the container axis.
+    Utensils: x along the stir axis, centred between the stir and scoop keypoints
+    (or 4 cm toward the head), z along the world vertical at grasp time."""
+    acfs = held.acfs_in_tcp
+    up = np.linalg.inv(held.grasp_tcp_world)[:3, :3] @ np.array([0.0, 0.0, 1.0])
+    pose = np.eye(4)
+    if acfs.has("container"):
+        c = acfs.part("container")
+        z = c.axis
+        x = np.cross(up, z) if abs(np.dot(up, z)) < 0.9 else np.cross([1.0, 0, 0], z)
+        x /= np.linalg.norm(x)
+        pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
+        pose[:3, 3] = c.keypoint
+    else:
+        stir = next(iter(acfs.parts.values()))
+        x = stir.axis
+        z = up - np.dot(up, x) * x
+        z = z / np.linalg.norm(z) if np.linalg.norm(z) > 1e-6 else np.cross(x, [0, 1.0, 0])
+        pose[:3, :3] = np.stack([x, np.cross(z, x), z], axis=1)
+        # the head ends a little beyond the scoop keypoint; the rest of the length is handle
+        head = (
+            acfs.part("scoop").keypoint + 0.025 * x
+            if acfs.has("scoop")
+            else stir.keypoint + 0.08 * x
+        )
+        pose[:3, 3] = head - 0.5 * held.size[0] * x
+    return pose, held.size / 2
+
+
+def without_debris_under(
+    points: list[np.ndarray], held: HeldObject, tcp_pose: np.ndarray, table_z: float
+) -> list[np.ndarray]:
+    """``points`` without those between the table filter (``TABLE_FILTER_Z`` above the
+    table) and ``DEBRIS_HEIGHT`` under the held object's footprint with the TCP at
+    ``tcp_pose`` (where it is about to be put down)."""
+    box_in_tcp, half = held_box_in_tcp(held)
+    box = np.asarray(tcp_pose, dtype=np.float64) @ box_in_tcp
+    up = np.array([0.0, 0.0, 1.0])
+    x = box[:3, 0] - np.dot(box[:3, 0], up) * up
+    x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-6 else np.array([1.0, 0.0, 0.0])
+    low, high = table_z + TABLE_FILTER_Z, table_z + DEBRIS_HEIGHT
+    slab = np.eye(4)  # the footprint, upright, between the two heights
+    slab[:3, :3] = np.stack([x, np.cross(up, x), up], axis=1)
+    slab[:3, 3] = [box[0, 3], box[1, 3], (low + high) / 2]
+    margin = DEBRIS_FOOTPRINT_MARGIN
+    slab_half = [half[0] + margin, half[1] + margin, (high - low) / 2]
+    return [remove_box_points(p, slab, slab_half, margin=0.0) for p in points]
+
+
+def object_exclusion(obj: ObjectACFs) -> list[tuple[np.ndarray, float]]:
+    """Spheres covering an object (from its ACFs and its category's size prior), to take
+    its points out of the collision world while the gripper closes on it."""
+    size = np.asarray(size_prior(obj.category.value))
+    centre = np.mean([a.keypoint for a in obj.parts.values()], axis=0)
+    if obj.has("stir"):  # a long utensil: spheres along its stir axis
+        axis = obj.part("stir").axis
+        radius = float(max(size[1], size[2])) / 2 + 0.03
+        return [(centre + t * axis, radius) for t in np.linspace(-size[0] / 2, size[0] / 2, 7)]
+    return [(centre, float(np.linalg.norm(size / 2)) + 0.01)]
