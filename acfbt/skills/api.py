@@ -14,6 +14,7 @@ touches the blackboard directly.
 from __future__ import annotations
 
 import re
+import typing
 from typing import Annotated, Any, ClassVar, Protocol
 
 import py_trees
@@ -42,10 +43,17 @@ def port_fields(params: BaseModel) -> dict[str, tuple[str, str]]:
     out = {}
     for name, info in type(params).model_fields.items():
         key = ref_key(getattr(params, name))
-        is_ref = any(getattr(m, "pattern", None) == REF_PATTERN.pattern for m in info.metadata)
-        if key is not None and not is_ref:
+        if key is not None and not takes_ref(info):
             out[name] = (info.alias or name, key)
     return out
+
+
+def takes_ref(info: Any) -> bool:
+    """Whether a pydantic field is typed ``Ref`` (or ``Ref | None``): it keeps the reference."""
+    metadata = list(info.metadata)
+    for arg in typing.get_args(info.annotation):
+        metadata += list(getattr(arg, "__metadata__", ()))
+    return any(getattr(m, "pattern", None) == REF_PATTERN.pattern for m in metadata)
 
 
 class SkillParams(BaseModel):

@@ -341,13 +341,24 @@ class RobotSession:
         return object_exclusion(obj)
 
     # --- held object ---------------------------------------------------------------------------
-    def take_hold(self, object_id: str, acfs_world: ObjectACFs, table_z: float = 0.0) -> None:
+    def take_hold(
+        self,
+        object_id: str,
+        acfs_world: ObjectACFs,
+        table_z: float = 0.0,
+        part: str | None = None,
+    ) -> None:
         """Remember the grasped object and attach its stand-in box (``held.held_size``) to
         the planner."""
         tcp = self.tcp_pose()
         size = held_size(acfs_world, table_z)
         self.held = HeldObject(
-            object_id, acfs_world.transformed(np.linalg.inv(tcp), "tcp"), tcp, acfs_world, size
+            object_id,
+            acfs_world.transformed(np.linalg.inv(tcp), "tcp"),
+            tcp,
+            acfs_world,
+            size,
+            part,
         )
         pose, half = held_box_in_tcp(self.held)
         self.planner.attach_box(2 * half, pose)

@@ -46,6 +46,8 @@ class WorldModel:
         self._objects: dict[str, ObjectACFs] = {}
         self._next = 0
         self.held: str | None = None
+        self.last_seen: set[str] = set()
+        """Ids of the objects the latest detection saw."""
 
     def __len__(self) -> int:
         return len(self._objects)
@@ -104,4 +106,5 @@ class WorldModel:
             if not (still and known_obj.confidence > det.confidence):
                 self._objects[stable] = ObjectACFs(stable, det.category, det.parts, det.confidence)
             ids.append(stable)
+        self.last_seen = set(ids)
         return ids

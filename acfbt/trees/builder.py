@@ -70,7 +70,7 @@ class _Builder:
 
     def _make(self, node: NodeSpec, children: list[Behaviour]) -> Behaviour:
         kind, name, opts = node.kind, node.name, node.options
-        if kind == "skill":
+        if kind == "skill":  # a skill or a condition
             assert node.skill is not None and node.params is not None
             skill = node.skill.cls(
                 name=name, params=node.params, context=self.context, ports=self.ports(node.scope)

@@ -258,23 +258,26 @@ def schema_command() -> None:
 
 
 def skills_command(as_json: bool = typer.Option(False, "--json", help="print a JSON list")) -> None:
-    """List the registered skills with summary, source and parameters."""
+    """List the registered skills, and apart from them the conditions, with summary, source
+    and parameters (``--json``: one list, each row's ``kind`` "skill" or "condition")."""
     from acfbt.trees.schema import skill_rows
 
     with _user_errors():
-        rows = skill_rows()
+        groups = {"skill": skill_rows(), "condition": skill_rows(conditions=True)}
     if as_json:
-        print(json.dumps(rows, indent=2))
+        print(json.dumps([{"kind": k, **r} for k, rows in groups.items() for r in rows], indent=2))
         return
     from rich.table import Table
 
-    table = Table("skill", "summary", "source", "parameters")
-    for row in rows:
-        props = row["params"].get("properties", {})
-        required = set(row["params"].get("required", []))
-        params = ", ".join(f"{k}{'' if k in required else '?'}" for k in props)
-        table.add_row(row["name"], row["summary"], row["source"], params)
-    Console().print(table)
+    console = Console()
+    for kind, rows in groups.items():
+        table = Table(kind, "summary", "source", "parameters", title=f"{kind}s")
+        for row in rows:
+            props = row["params"].get("properties", {})
+            required = set(row["params"].get("required", []))
+            params = ", ".join(f"{k}{'' if k in required else '?'}" for k in props)
+            table.add_row(row["name"], row["summary"], row["source"], params)
+        console.print(table)
 
 
 def register(app: typer.Typer) -> None:

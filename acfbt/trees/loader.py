@@ -17,7 +17,8 @@ from typing import Any
 from pydantic import ValidationError
 
 from acfbt.skills.api import REF_PATTERN, ref_key
-from acfbt.skills.registry import SkillEntry, skills
+from acfbt.skills.condition import is_condition, leaf_nodes
+from acfbt.skills.registry import SkillEntry
 from acfbt.trees.errors import TreeError, TreeValidationError, suggest
 from acfbt.trees.nodes import (
     ALIASES,
@@ -25,6 +26,7 @@ from acfbt.trees.nodes import (
     COMPOSITE_OPTIONS,
     COMPOSITES,
     DECORATOR_OPTIONS,
+    NODE_KINDS,
     PARALLEL_POLICIES,
     PARAM_TYPES,
     Option,
@@ -104,7 +106,7 @@ class _Ctx:
     known: dict[str, Any] = field(default_factory=dict)  # their initial values (types)
     stack: tuple[str, ...] = ()
     writes: set[str] = field(default_factory=set)
-    reads: list[tuple[str, YNode]] = field(default_factory=list)
+    reads: list[tuple[str, YNode, bool]] = field(default_factory=list)  # key, where, written before
     calls: dict[str, int] = field(default_factory=dict)
     subtree: str | None = None
 
@@ -114,7 +116,7 @@ class _Validator:
         self.errors: list[TreeError] = []
         self.subtrees: dict[str, _SubtreeDef] = {}
         self.loaded: set[Path] = set()
-        self.skills: dict[str, SkillEntry] = skills()
+        self.skills: dict[str, SkillEntry] = leaf_nodes()
 
     # --- files -----------------------------------------------------------------------------
     def run(self, path: str) -> tuple[TreeSpec | None, list[TreeError]]:
@@ -381,6 +383,8 @@ class _Validator:
             return self._decorator(kind, key_node, value, ctx, display)
         if kind == "set":
             return self._set(key_node, value, ctx, display)
+        if kind == "guard":
+            return self._guard(key_node, value, ctx, display)
         entry = self.skills.get(kind)
         if entry is None:
             known = (*BUILTIN_NODES, *self.skills)
@@ -512,6 +516,10 @@ class _Validator:
             if child_node is None:
                 self.errors.append(key_node.error(f"{kind!r} needs 'child' (one node)"))
                 return None
+            one_of = NODE_KINDS[kind].exactly_one
+            if one_of and sum(value.value.get(o) is not None for o in one_of) != 1:
+                names = " or ".join(repr(o) for o in one_of)
+                self.errors.append(key_node.error(f"{kind!r} needs exactly one of {names}"))
         child = self._node(child_node, ctx)
         if child is None:
             return None
@@ -524,6 +532,50 @@ class _Validator:
             file=key_node.file,
             line=key_node.line,
         )
+
+    def _guard(self, key_node: YNode, value: YNode, ctx: _Ctx, display: str) -> NodeSpec | None:
+        """``guard: {condition: NODE, child: NODE}``: the condition is made of conditions only
+        (it must answer in the tick), ticked before the child every tick."""
+        if not value.is_map:
+            self.errors.append(value.error("'guard' takes a mapping {condition: ..., child: ...}"))
+            return None
+        self._unknown_keys("guard", value, ("condition", "child", "name"))
+        display = self._display_name(value.value.get("name"), display)
+        missing = [k for k in ("condition", "child") if value.value.get(k) is None]
+        if missing:
+            self.errors.append(
+                key_node.error(
+                    f"'guard' needs {' and '.join(repr(k) for k in missing)}: "
+                    "guard: {condition: {holding: {}}, child: {...}}"
+                )
+            )
+            return None
+        condition = self._node(value.value["condition"], ctx)
+        child = self._node(value.value["child"], ctx)
+        if condition is None or child is None:
+            return None
+        not_conditions = [
+            n for n in condition.walk() if n.kind in ("skill", "set", "call") and not (
+                n.skill is not None and is_condition(n.skill.cls)
+            )
+        ]  # fmt: skip
+        if not_conditions:
+            what = not_conditions[0]
+            kind = what.skill.name if what.skill is not None else what.kind
+            self.errors.append(
+                value.key_node("condition").error(
+                    f"'guard' condition must be made of conditions ({', '.join(self._condition_names())}),"
+                    f" which answer in one tick; got {kind!r}"
+                )
+            )
+            return None
+        return NodeSpec(
+            kind="guard", name=display, children=[condition, child],
+            scope=ctx.scope, file=key_node.file, line=key_node.line,
+        )  # fmt: skip
+
+    def _condition_names(self) -> list[str]:
+        return sorted(n for n, e in self.skills.items() if is_condition(e.cls))
 
     def _set(self, key_node: YNode, value: YNode, ctx: _Ctx, display: str) -> NodeSpec | None:
         """``set: {key: KEY, value: V}``: V a literal, or ``"{other}"`` copied from there."""
@@ -547,7 +599,7 @@ class _Validator:
         val = self._subst(val, ctx)
         source = ref_key(val.value)
         if source is not None:
-            ctx.reads.append((source, val))
+            ctx.reads.append((source, val, source in ctx.writes))
         else:
             ctx.known[key.value] = val.plain()  # a port reading it is type-checked against it
         ctx.writes.add(key.value)
@@ -610,7 +662,9 @@ class _Validator:
             )
             return None
         for key in inputs:
-            ctx.reads.append((key, self._field_with(fields, f"{{{key}}}", key_node)))
+            ctx.reads.append(
+                (key, self._field_with(fields, f"{{{key}}}", key_node), key in ctx.writes)
+            )
         for key in outputs:
             if not isinstance(key, str) or not KEY_PATTERN.match(key):
                 where = self._field_with(fields, key, key_node)
@@ -810,7 +864,7 @@ class _Validator:
             if p in child.writes:
                 ctx.writes.add(key)
             else:
-                ctx.reads.append((key, v))
+                ctx.reads.append((key, v, key in ctx.writes))
         if body is None or not ok:
             return None
         return NodeSpec(
@@ -840,8 +894,17 @@ class _Validator:
 
     def _check_reads(self, ctx: _Ctx) -> None:
         known = ctx.writes | ctx.params | ctx.readable
-        for key, node in ctx.reads:
-            if key in known:
+        for key, node, written_before in ctx.reads:
+            if key in ctx.params or key in ctx.readable or written_before:
+                continue
+            if key in ctx.writes:
+                self.errors.append(
+                    node.error(
+                        f"'{{{key}}}' is read before any node writes it: the nodes that write "
+                        f"{key!r} come later in the tree (move the reader after them, or give "
+                        f"{key!r} an initial value under 'blackboard:')"
+                    )
+                )
                 continue
             if ctx.subtree is not None:
                 where = (

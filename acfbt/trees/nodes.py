@@ -10,8 +10,9 @@ from typing import Any
 import py_trees
 from py_trees.behaviour import Behaviour
 
+from acfbt.trees.reactive import Delay, Guard, RetryUntilSuccess, run_once
 from acfbt.trees.set_entry import SetEntry
-from acfbt.trees.sim_timeout import SimTimeout
+from acfbt.trees.timeout import Timeout, wall_clock
 
 PARALLEL_POLICIES = ("all", "one")
 
@@ -56,8 +57,8 @@ MEMORY = Option("memory", bool, default=True, doc="resume at the running child")
 @dataclass(frozen=True)
 class NodeKind:
     """One built-in node type, declared once: its YAML name (and aliases), its family
-    (``composite``: a list of children; ``decorator``: one ``child``; ``call``: a subtree;
-    ``action``: a leaf that is no skill),
+    (``composite``: a list of children; ``decorator``: one ``child``; ``guard``: a
+    ``condition`` and a ``child``; ``call``: a subtree; ``action``: a leaf that is no skill),
     its literal options, how it is built as a py_trees behaviour, and how it is drawn. The
     loader, the builder, the renderer and the JSON Schema all read these declarations."""
 
@@ -71,6 +72,11 @@ class NodeKind:
     shape: str = "box"
     mark: str = ""
     aliases: tuple[str, ...] = ()
+    exactly_one: tuple[str, ...] = ()
+    """Options of which exactly one must be given (``timeout``: ``seconds`` or
+    ``wall_seconds``)."""
+    example: str = ""
+    """A YAML line using it (the README's node table)."""
 
 
 def _parallel(name: str, opts: dict[str, Any], children: list[Behaviour], *_: Any) -> Behaviour:
@@ -86,9 +92,16 @@ def _timeout(
     name: str, opts: dict[str, Any], children: list[Behaviour], context: Any, _: Any
 ) -> Behaviour:
     (child,) = children
-    return SimTimeout(
-        name=name, child=child, seconds=opts["seconds"], clock=lambda: context.sim_time
-    )
+    if opts.get("wall_seconds") is not None:
+        return Timeout(name, child, opts["wall_seconds"], clock=wall_clock, unit="wall")
+    return Timeout(name, child, opts["seconds"], clock=lambda: context.sim_time)
+
+
+def _delay(
+    name: str, opts: dict[str, Any], children: list[Behaviour], context: Any, _: Any
+) -> Behaviour:
+    (child,) = children
+    return Delay(name, child, opts["seconds"], clock=lambda: context.sim_time)
 
 
 def _set(name: str, opts: dict[str, Any], _: list[Behaviour], __: Any, ports: Any) -> Behaviour:
@@ -115,6 +128,7 @@ NODE_KINDS: dict[str, NodeKind] = {
                 name=name, memory=opts["memory"], children=children
             ),
             "children in order until one fails", mark="→",
+            example="sequence: [{detect: {}}, {grasp: {object: '{mug}'}}]",
         ),
         NodeKind(
             "selector", "composite", (MEMORY,),
@@ -122,48 +136,102 @@ NODE_KINDS: dict[str, NodeKind] = {
                 name=name, memory=opts["memory"], children=children
             ),
             "children in order until one succeeds", mark="?", aliases=("fallback",),
+            example="fallback: [{grasp: {...}}, {grasp: {part: body}}]",
         ),
         NodeKind(
             "parallel", "composite", (), _parallel,
             "ticks all children; succeeds when all / one succeed (`policy`)", mark="⇉",
+            example="parallel: {policy: one, children: [...]}",
+        ),
+        NodeKind(
+            "reactive_sequence", "composite", (),
+            lambda name, opts, children, *_: py_trees.composites.Sequence(
+                name=name, memory=False, children=children
+            ),
+            "every tick from the first child; a running child is halted when an earlier one fails",
+            mark="⟳→", example="reactive_sequence: [{holding: {}}, {pour: {into: '{bowl}'}}]",
+        ),
+        NodeKind(
+            "reactive_fallback", "composite", (),
+            lambda name, opts, children, *_: py_trees.composites.Selector(
+                name=name, memory=False, children=children
+            ),
+            "every tick from the first child; a running child is halted when an earlier one "
+            "succeeds or runs", mark="⟳?",
+            example="reactive_fallback: [{gripper_open: {}}, {release: {}}]",
+        ),
+        NodeKind(
+            "guard", "guard", (),
+            lambda name, opts, children, *_: Guard(name, children[0], children[1]),
+            "ticks `condition` before `child` every tick; halts the child and fails the tick "
+            "the condition fails", shape="hexagon", mark="⛨",
+            example="guard: {condition: {holding: {object: '{pourer}'}}, child: {pour: {...}}}",
         ),
         NodeKind(
             "retry", "decorator",
             (Option("times", int, minimum=1, required=True, doc="attempts before failing"),),
             _decorator(py_trees.decorators.Retry, num_failures="times"),
             "re-runs a failing child up to `times` attempts", shape="hexagon",
+            example="retry: {times: 3, child: {...}}",
         ),
         NodeKind(
             "timeout", "decorator",
-            (Option("seconds", float, minimum=0, exclusive=True, required=True,
-                    doc="simulated seconds"),),
-            _timeout, "fails the child after `seconds` of simulated time", shape="hexagon",
+            (Option("seconds", float, minimum=0, exclusive=True, doc="simulated seconds"),
+             Option("wall_seconds", float, minimum=0, exclusive=True,
+                    doc="wall-clock seconds")),
+            _timeout, "fails the child after `seconds` of simulated time (or `wall_seconds` "
+            "of wall-clock time)", shape="hexagon", exactly_one=("seconds", "wall_seconds"),
+            example="timeout: {seconds: 30, child: {...}}",
+        ),
+        NodeKind(
+            "delay", "decorator",
+            (Option("seconds", float, minimum=0, required=True, doc="simulated seconds"),),
+            _delay, "waits `seconds` of simulated time, then runs the child", shape="hexagon",
+            example="delay: {seconds: 1.0, child: {detect: {}}}",
+        ),
+        NodeKind(
+            "retry_until_success", "decorator", (),
+            lambda name, opts, children, *_: RetryUntilSuccess(name, children[0]),
+            "re-runs a failing child until it succeeds (bound it with `timeout`)",
+            shape="hexagon", example="retry_until_success: {detect: {}}",
+        ),
+        NodeKind(
+            "run_once", "decorator", (),
+            lambda name, opts, children, *_: run_once(name, children[0]),
+            "runs the child to its end once; later ticks return that end", shape="hexagon",
+            example="run_once: {detect: {}}",
         ),
         NodeKind(
             "repeat", "decorator",
             (Option("times", int, minimum=1, required=True, doc="successes to repeat for"),),
             _decorator(py_trees.decorators.Repeat, num_success="times"),
             "runs a succeeding child `times` times", shape="hexagon",
+            example="repeat: {times: 2, child: {...}}",
         ),
         NodeKind(
             "inverter", "decorator", (), _decorator(py_trees.decorators.Inverter),
             "flips the child's success and failure", shape="hexagon",
+            example="inverter: {gripper_open: {}}",
         ),
         NodeKind(
             "force_success", "decorator", (), _decorator(py_trees.decorators.FailureIsSuccess),
             "the child's failure counts as success", shape="hexagon",
+            example="force_success: {release: {}}",
         ),
         NodeKind(
             "force_failure", "decorator", (), _decorator(py_trees.decorators.SuccessIsFailure),
             "the child's success counts as failure", shape="hexagon",
+            example="force_failure: {wait: {seconds: 1}}",
         ),
         NodeKind(
             "call", "call", (), _decorator(py_trees.decorators.PassThrough),
             "runs a subtree with its parameters", shape="component", mark="⤷",
+            example="call: pour_into\n  with: {pourer: mug}",
         ),
         NodeKind(
             "set", "action", (), _set,
             "writes `value` (a literal or a '{key}' to copy) under `key`", shape="note", mark="≔",
+            example="set: {key: phase, value: carrying}",
         ),
     )
 }  # fmt: skip
@@ -190,7 +258,7 @@ DECORATORS = tuple(DECORATOR_OPTIONS)
 BUILTIN_NODES = (
     *COMPOSITES,
     *DECORATORS,
-    *(k.name for k in NODE_KINDS.values() if k.family in ("call", "action")),
+    *(k.name for k in NODE_KINDS.values() if k.family in ("guard", "call", "action")),
 )
 
 PARAM_TYPES = ("str", "int", "float", "bool", "object", "any")

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from acfbt.errors import UserError
+from acfbt.skills.condition import is_condition
 from acfbt.trees.builder import build_tree, child_paths
 from acfbt.trees.nodes import NODE_KINDS
 from acfbt.trees.spec import NodeSpec, TreeSpec
@@ -20,7 +21,16 @@ STATUS_COLOURS = {
     "INVALID": "#dddddd",
 }
 SHAPES = {name: (k.shape, k.mark) for name, k in NODE_KINDS.items()} | {"skill": ("box", "")}
-"""Graphviz shape and glyph of each node type (from its declaration; a skill is a box)."""
+"""Graphviz shape and glyph of each node type (from its declaration; a skill is a box, a
+condition an ellipse)."""
+CONDITION_SHAPE = ("ellipse", "◇")
+
+
+def shape_of(node: NodeSpec) -> tuple[str, str]:
+    """The graphviz shape and glyph a node is drawn with."""
+    if node.skill is not None and is_condition(node.skill.cls):
+        return CONDITION_SHAPE
+    return SHAPES.get(node.kind, ("hexagon", ""))
 
 
 MESSAGE_CHARS = 60
@@ -108,7 +118,7 @@ def to_dot(spec: TreeSpec, statuses: dict[str, Shown] | None = None) -> str:
     def visit(node: NodeSpec, path: str) -> str:
         ident = f"n{counter[0]}"
         counter[0] += 1
-        shape, mark = SHAPES.get(node.kind, ("hexagon", ""))
+        shape, mark = shape_of(node)
         label = f"{mark} {node.name}".strip()
         detail = _detail(node)
         if detail:
@@ -144,7 +154,7 @@ def ascii_statuses(spec: TreeSpec, statuses: dict[str, Shown]) -> str:
         shown = statuses.get(path)
         status = f" [{shown.status}]" if shown else " [not run]"
         why = f": {_short(shown.message)}" if shown and shown.message else ""
-        _, mark = SHAPES.get(node.kind, ("", ""))
+        _, mark = shape_of(node)
         lines.append(f"{'    ' * depth}{mark + ' ' if mark else ''}{node.name}{status}{why}")
         for child, seg in zip(node.children, child_paths(node), strict=True):
             visit(child, f"{path}/{seg}", depth + 1)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 from typing import Any
 
+from acfbt.skills.condition import conditions as condition_entries
 from acfbt.skills.registry import skills
 from acfbt.trees.loader import TOP_KEYS
 from acfbt.trees.nodes import (
@@ -33,10 +34,11 @@ def _or_ref(prop: dict[str, Any]) -> dict[str, Any]:
 _JSON_TYPES = {bool: "boolean", int: "integer", float: "number", str: "string"}
 
 
-def skill_rows() -> list[dict[str, Any]]:
-    """Every registered skill: name, summary, source and its parameters' JSON Schema."""
+def skill_rows(conditions: bool = False) -> list[dict[str, Any]]:
+    """Every registered skill (or, with ``conditions``, every condition): name, summary,
+    source and its parameters' JSON Schema."""
     rows = []
-    for name, entry in skills().items():
+    for name, entry in (condition_entries() if conditions else skills()).items():
         summary = entry.cls.summary or (entry.cls.__doc__ or "").strip().split("\n")[0]
         rows.append(
             {
@@ -130,11 +132,21 @@ def tree_schema() -> dict[str, Any]:
         },
     )
     variants.append({"$ref": "#/$defs/node_set"})
+    defs["node_guard"] = _one_key(
+        "guard",
+        {
+            "type": "object",
+            "properties": {"condition": NODE, "child": NODE, "name": {"type": "string"}},
+            "required": ["condition", "child"],
+            "additionalProperties": False,
+        },
+    )
+    variants.append({"$ref": "#/$defs/node_guard"})
     defs["node_call"] = _one_key(
         "call", {"type": "string", "description": "a subtree name"}, {"with": {"type": "object"}}
     )
     variants.append({"$ref": "#/$defs/node_call"})
-    for row in skill_rows():
+    for row in skill_rows() + skill_rows(conditions=True):
         params = _rehome(row["params"], f"{row['name']}.", defs)
         props = params.setdefault("properties", {})
         for key in list(props):

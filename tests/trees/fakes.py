@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 import py_trees
@@ -115,6 +115,12 @@ class FailParams(SkillParams):
     times: int = Field(1, ge=1)
 
 
+class ChangeParams(SkillParams):
+    key: str
+    value: Any = None
+    after: int = Field(1, ge=1)
+
+
 def register_fakes() -> None:
     """Register the fake skills in the current (isolated) registry."""
 
@@ -195,6 +201,22 @@ def register_fakes() -> None:
             if self.runs <= self.params.times:
                 return self.fail(f"failed run {self.runs}")
             return self.succeed("finally")
+
+    @register_skill("world_change", source="tests")
+    class WorldChange(Timed):
+        """The world changing while the tree runs: writes ``value`` under ``key`` at its
+        ``after``-th tick, then keeps running (until halted)."""
+
+        summary = "fake: writes a key after N ticks, runs on"
+        Params = ChangeParams
+        ticks = 10**9
+
+        def update(self):
+            status = super().update()
+            if self.count == self.params.after:
+                self.ports.write(self.params.key, self.params.value)
+                return self.running(f"{self.params.key} = {self.params.value!r}")
+            return status
 
     @register_skill("idle", source="tests")
     class Idle(Skill):

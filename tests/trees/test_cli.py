@@ -178,13 +178,18 @@ def test_skills(app, runner):
     res = runner.invoke(app, ["skills", "--json"])
     assert res.exit_code == 0
     rows = json.loads(res.stdout)
-    names = [r["name"] for r in rows]
-    assert names == sorted(names) and "grasp" in names
-    grasp = rows[names.index("grasp")]
-    assert set(grasp) == {"name", "summary", "source", "params"}
+    skills = [r["name"] for r in rows if r["kind"] == "skill"]
+    conditions = [r["name"] for r in rows if r["kind"] == "condition"]
+    assert skills == sorted(skills) and "grasp" in skills
+    assert conditions == sorted(conditions) and "holding" in conditions
+    grasp = next(r for r in rows if r["name"] == "grasp")
+    assert set(grasp) == {"kind", "name", "summary", "source", "params"}
     assert grasp["source"] == "tests" and "object" in grasp["params"]["properties"]
     table = runner.invoke(app, ["skills"])
     assert table.exit_code == 0 and "grasp" in table.stdout
+    # the conditions are listed apart, after the skills
+    assert table.stdout.index("conditions") > table.stdout.index("grasp")
+    assert table.stdout.index("holding") > table.stdout.index("conditions")
 
 
 def test_main_exit_codes(monkeypatch, episodes, fixtures, tmp_path, capsys):

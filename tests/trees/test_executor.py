@@ -9,6 +9,7 @@ import os
 import pytest
 from py_trees.blackboard import Blackboard
 
+from acfbt.trees.errors import TreeValidationError
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 from acfbt.trees.spec import Scope
@@ -27,7 +28,21 @@ def _trace(spec, episode, max_sim_time=30.0) -> tuple[str, object]:
     return buf.getvalue(), result
 
 
-@pytest.mark.parametrize("name", ["drink_serve", "timeout", "retry", "scoping"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "drink_serve",
+        "timeout",
+        "retry",
+        "scoping",
+        "reactive_sequence",
+        "reactive_fallback",
+        "guard",
+        "run_once",
+        "delay",
+        "retry_until_success",
+    ],
+)
 def test_golden_trace(fixtures, name):
     spec = load_tree(fixtures / f"{name}.yaml")
     text, _ = _trace(spec, FakeEpisode())
@@ -120,16 +135,32 @@ def test_remapped_output_writes_callers_key(tmp_path):
 
 
 def test_read_before_write_fails_the_run(tmp_path):
+    # the writer comes first in the tree but its branch never runs: only the tick can tell
+    text = """\
+    tree:
+      sequence:
+        - selector:
+            - idle: {}
+            - select: {category: cup, as: later}
+        - grasp: {object: "{later}"}
+    """
+    spec = load_tree(write(tmp_path, text))
+    result = run_tree(spec, FakeEpisode(), 10.0)
+    assert result.status == "FAILURE"
+    assert "'later'" in result.error
+
+
+def test_a_read_before_every_writer_in_tree_order_is_a_validation_error(tmp_path):
     text = """\
     tree:
       sequence:
         - grasp: {object: "{later}"}
         - select: {category: cup, as: later}
     """
-    spec = load_tree(write(tmp_path, text))
-    result = run_tree(spec, FakeEpisode(), 10.0)
-    assert result.status == "FAILURE"
-    assert "'later'" in result.error
+    with pytest.raises(
+        TreeValidationError, match=r"t.yaml:3:\d+: '\{later\}' is read before any node writes it"
+    ):
+        load_tree(write(tmp_path, text))
 
 
 def test_trace_file(tmp_path, fixtures):
@@ -237,3 +268,41 @@ def test_set_is_validated(tmp_path):
     messages = [str(e) for e in validate_file(path)]
     assert any(":5:" in m and "'set' key must be a plain name" in m for m in messages), messages
     assert not any(":6:" in m for m in messages)  # 0.5 is a number: the port checks out
+
+
+def test_a_reactive_sequence_halts_its_running_child_the_tick_its_condition_fails(fixtures):
+    result = run_tree(load_tree(fixtures / "reactive_sequence.yaml"), FakeEpisode(), 30.0)
+    assert result.status == "FAILURE" and result.ticks == 3
+    assert ("wait", "INVALID") in Timed.log  # halted: a skill then holds the arm still
+
+
+def test_a_memory_sequence_does_not_look_back(tmp_path, fixtures):
+    # the same tree with a plain sequence: the check passed once and is not ticked again,
+    # so the child runs on after the world changed, until the time is up
+    text = (
+        (fixtures / "reactive_sequence.yaml").read_text().replace("reactive_sequence:", "sequence:")
+    )
+    result = run_tree(load_tree(write(tmp_path, text)), FakeEpisode(), 2.0)
+    assert result.status == "TIMEOUT"
+
+
+def test_a_guard_fails_and_halts_its_child_when_its_condition_fails(fixtures):
+    result = run_tree(load_tree(fixtures / "guard.yaml"), FakeEpisode(), 30.0)
+    assert result.status == "FAILURE" and result.ticks == 2
+    assert ("carrying", "INVALID") in Timed.log or ("wait", "INVALID") in Timed.log
+
+
+def test_timeout_on_wall_seconds(tmp_path, monkeypatch):
+    import acfbt.trees.nodes as nodes
+
+    clock = iter(float(i) for i in range(1000))  # one wall second per reading
+    monkeypatch.setattr(nodes, "wall_clock", lambda: next(clock))
+    text = """\
+    tree:
+      selector:
+        - timeout: {wall_seconds: 2.5, child: {wait: {}}}
+        - detect: {}
+    """
+    result = run_tree(load_tree(write(tmp_path, text)), FakeEpisode(), 30.0)
+    assert result.status == "SUCCESS" and ("wait", "INVALID") in Timed.log
+    assert result.ticks <= 4  # fired on wall time, not after 30 simulated seconds

@@ -231,7 +231,7 @@ CASES = {
           timeout: {secs: 3, child: {detect: {}}}
         """,
         [
-            "2:3: 'timeout' needs 'seconds' (simulated seconds)",
+            "2:3: 'timeout' needs exactly one of 'seconds' or 'wall_seconds'",
             "2:13: unknown option 'secs' for 'timeout'; did you mean 'seconds'?",
         ],
     ),
@@ -248,6 +248,48 @@ CASES = {
           sequence: {name: "a/b", children: [detect: {}]}
         """,
         ["2:20: 'name' must not contain '/' (it separates node paths)"],
+    ),
+    "guard_without_condition": (
+        """\
+        tree:
+          guard: {child: {wait: {}}}
+        """,
+        ["2:3: 'guard' needs 'condition': guard: {condition: {holding: {}}, child: {...}}"],
+    ),
+    "guard_with_a_skill_as_condition": (
+        """\
+        tree:
+          guard: {condition: {detect: {}}, child: {wait: {}}}
+        """,
+        [
+            "2:11: 'guard' condition must be made of conditions (check, gripper_open, holding,"
+            " near, upright, visible), which answer in one tick; got 'detect'"
+        ],
+    ),
+    "timeout_with_both_clocks": (
+        """\
+        tree:
+          timeout: {seconds: 3, wall_seconds: 1, child: {detect: {}}}
+        """,
+        ["2:3: 'timeout' needs exactly one of 'seconds' or 'wall_seconds'"],
+    ),
+    "check_with_two_comparisons": (
+        """\
+        blackboard: {n: 1}
+        tree:
+          check: {key: n, less: 3, greater: 0}
+        """,
+        [
+            "3:3: skill 'check': Value error, give exactly one of 'equals', 'less', 'greater',"
+            " 'exists' (got {'key': 'n', 'less': 3, 'greater': 0})"
+        ],
+    ),
+    "visible_with_neither": (
+        """\
+        tree:
+          visible: {}
+        """,
+        ["2:3: skill 'visible': Value error, give exactly one of 'category' or 'object' (got {})"],
     ),
 }
 

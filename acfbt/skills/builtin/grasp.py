@@ -147,7 +147,11 @@ class Grasp(ScriptedSkill):
         def holds():
             if not robot.holds_something():
                 return f"gripper closed on nothing ({cand.label})"
-            robot.take_hold(self._object.object_id, cand.object_after_closing(self._object))
+            robot.take_hold(
+                self._object.object_id,
+                cand.object_after_closing(self._object),
+                part=cand.part.value,
+            )
             return None
 
         return [

@@ -41,6 +41,8 @@ class HeldObject:
     object_at_grasp: ObjectACFs
     size: np.ndarray = None
     """Extents (m) of the box standing in for it while planning."""
+    part: str | None = None
+    """The part the gripper took it by (``handle``, ``container``, ``stir``), if known."""
 
 
 def held_size(acfs_world: ObjectACFs, table_z: float) -> np.ndarray:
