@@ -47,12 +47,24 @@ def run(checkout: Path, out: Path, seeds: list[int]) -> None:
                     r = run_tree(spec, episode, 120.0, seed=seed, trace=trace)
                     results[f"{name}/{perception}/{seed}"] = {
                         "status": r.status, "task_success": r.task_success, "reason": r.reason,
-                        "sim_time": r.sim_time, "ticks": r.ticks, "trace": trace.getvalue(),
+                        "sim_time": r.sim_time, "ticks": r.ticks,
+                        "trace": _without_wall_time(trace.getvalue()),
                     }  # fmt: skip
                     print(name, perception, seed, r.status, r.task_success, r.sim_time, flush=True)
     finally:
         pool.close()
     out.write_text(json.dumps(results, indent=1))
+
+
+def _without_wall_time(text: str) -> str:
+    """The trace without each tick's ``wall_ms`` (the one field that does not repeat; the
+    checkouts compared may predate ``acfbt.trees.trace.without_wall_time``)."""
+    out = []
+    for line in text.splitlines():
+        rec = json.loads(line)
+        rec.pop("wall_ms", None)
+        out.append(json.dumps(rec))
+    return "\n".join(out) + ("\n" if out else "")
 
 
 def compare(before: Path, after: Path) -> int:

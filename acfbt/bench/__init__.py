@@ -24,8 +24,9 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
         "physics steps/s with 0 and 100 particles, render ms, cluttered reset ms",
     ),
     "tree": (
-        "acfbt.bench.tree:bench_tree_overhead",
-        "tree machinery overhead per tick vs a hand-built py_trees tree",
+        "acfbt.bench.tree:bench_tree",
+        "tree machinery overhead per tick vs a hand-built py_trees tree; drink-serve tick "
+        "wall time p50/p99",
     ),
     "validate": (
         "acfbt.bench.validate:bench_validate_library",

@@ -143,3 +143,40 @@ def bench_tree_overhead(ticks: int = 2000, repeats: int = 5) -> dict[str, float]
         "traced_us_per_tick": round(t, 3),
         "traced_overhead_ratio": round(t / h - 1.0, 4),
     }
+
+
+def bench_tick_wall_time(tree: str = "drink_serve", seed: int = 0) -> dict[str, Any]:
+    """Wall milliseconds of each tick of one library episode (oracle perception, a
+    development seed, the renderer warmed): p50 / p99 / max and how many ticks took longer
+    than 100 ms (a tree ticked at 10 Hz waits for those)."""
+    import numpy as np
+
+    from acfbt.bench.episode import LIBRARY
+    from acfbt.run.episode_factory import EpisodePool
+    from acfbt.trees.executor import run_tree
+
+    spec = load_tree(LIBRARY / f"{tree}.yaml")
+    pool = EpisodePool()
+    walls: list[float] = []
+    try:
+        episode = pool.get(spec.task, spec.perception, seed)
+        result = run_tree(
+            spec, episode, 150.0, seed=seed, on_tick=lambda t: walls.append(t.wall_ms)
+        )
+    finally:
+        pool.close()
+    ms = np.asarray(walls)
+    return {
+        f"{tree}_ticks": len(ms),
+        f"{tree}_tick_wall_ms_p50": round(float(np.percentile(ms, 50)), 2),
+        f"{tree}_tick_wall_ms_p99": round(float(np.percentile(ms, 99)), 2),
+        f"{tree}_tick_wall_ms_max": round(float(ms.max()), 2),
+        f"{tree}_ticks_over_100ms": int((ms > 100.0).sum()),
+        f"{tree}_sim_s": result.sim_time,
+        f"{tree}_success": bool(result.task_success),
+    }
+
+
+def bench_tree(ticks: int = 2000, repeats: int = 5) -> dict[str, Any]:
+    """The machinery's overhead per tick, and the tick wall times of a drink serve."""
+    return {**bench_tree_overhead(ticks, repeats), **bench_tick_wall_time()}

@@ -4,14 +4,16 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field
+from typing import Any
 
 from py_trees.behaviour import Behaviour
 from py_trees.blackboard import Blackboard
+from py_trees.common import Status
 
 from acfbt.skills.api import ref_key
 from acfbt.skills.context import SkillContext
-from acfbt.trees.nodes import NODE_KINDS
-from acfbt.trees.ports import BlackboardPorts
+from acfbt.trees.nodes import NODE_KINDS, NodeKind, Option
+from acfbt.trees.ports import BlackboardKeyError, BlackboardPorts
 from acfbt.trees.spec import NodeSpec, Scope, TreeSpec
 
 
@@ -79,7 +81,18 @@ class _Builder:
             return skill
         if kind == "call":
             self._seed_call(node)
-        return NODE_KINDS[kind].build(name, opts, children, self.context, self.ports(node.scope))
+        declared = NODE_KINDS[kind]
+        portable = dict(declared.attributes)
+        ported = {o: ref_key(v) for o, v in opts.items() if o in portable and ref_key(v)}
+        if ported:  # built with a stand-in, the entry's value set each time the node starts
+            opts = {
+                **opts,
+                **{o: _STAND_IN[_option(declared, o).kind] for o in ported},
+            }
+        behaviour = declared.build(name, opts, children, self.context, self.ports(node.scope))
+        if ported:
+            bind_option_ports(behaviour, declared, ported, self.ports(node.scope), node)
+        return behaviour
 
     def _seed_call(self, node: NodeSpec) -> None:
         """Write a call's literal parameters into the subtree's scope."""
@@ -88,6 +101,41 @@ class _Builder:
         for p, value in node.bindings.items():
             if ref_key(value) is None:
                 ports.write(p, value)
+
+
+_STAND_IN = {int: 1, float: 1.0}
+
+
+def _option(kind: NodeKind, name: str) -> Option:
+    return next(o for o in kind.options if o.name == name)
+
+
+def bind_option_ports(
+    behaviour: Behaviour, kind: NodeKind, ported: dict[str, str], ports: Any, node: NodeSpec
+) -> None:
+    """Make ``behaviour`` read its ``"{key}"`` options each time it starts (status not
+    RUNNING): each entry is read, checked like a literal and set on its attribute; a missing
+    entry or a bad value stops the run with the node's place (``BlackboardKeyError``)."""
+    attributes = dict(kind.attributes)
+    where = f"{node.file}:{node.line}: " if node.file else ""
+    tick = behaviour.tick
+
+    def bound_tick():
+        if behaviour.status != Status.RUNNING:
+            for option, key in ported.items():
+                try:
+                    value = ports.read(key)
+                except KeyError as exc:
+                    raise BlackboardKeyError(f"{where}{kind.name} {option}: {exc}") from None
+                problem = _option(kind, option).check(value)
+                if problem:
+                    raise BlackboardKeyError(
+                        f"{where}{kind.name}: {problem} (from blackboard entry {key!r})"
+                    )
+                setattr(behaviour, attributes[option], value)
+        yield from tick()
+
+    behaviour.tick = bound_tick
 
 
 def child_paths(node: NodeSpec) -> list[str]:

@@ -35,6 +35,8 @@ class TickInfo:
     active: str
     status: str
     feedback: str
+    wall_ms: float = 0.0
+    """Wall-clock milliseconds the tick took (the tree's answer, and an idle step)."""
 
 
 @dataclass
@@ -88,6 +90,7 @@ def run_tree(
         outcome = "TIMEOUT"
         while episode.sim_time() < max_sim_time:
             before = episode.sim_time()
+            tick_start = time.perf_counter()
             try:
                 root.tick_once()
             except BlackboardKeyError as exc:
@@ -103,8 +106,9 @@ def run_tree(
                 stall = stall + 1 if episode.sim_time() == before else 0
                 if stall >= STALL_TICKS:
                     raise RuntimeError(f"simulated time stuck at {before} for {stall} ticks")
+            wall_ms = (time.perf_counter() - tick_start) * 1000
             if sink is not None:
-                recorder.record(ticks, episode.sim_time())
+                recorder.record(ticks, episode.sim_time(), wall_ms=wall_ms)
             else:
                 built.write_log.clear()
             if on_tick is not None:
@@ -116,6 +120,7 @@ def run_tree(
                         paths.get(id(tip), tip.name),
                         tip.status.name,
                         tip.feedback_message,
+                        wall_ms,
                     )
                 )
             if finished:

@@ -419,6 +419,21 @@ class _Validator:
             if self._is_unbound_ref(node, ctx):
                 out[opt.name] = opt.default
                 continue
+            key = ref_key(node.value)
+            kind_decl = NODE_KINDS.get(ALIASES.get(kind, kind))
+            if key is not None and kind_decl is not None and opt.name in dict(kind_decl.attributes):
+                # a port: read when the node starts; checked now against a known initial value
+                ctx.reads.append((key, node, key in ctx.writes))
+                if key in ctx.known:
+                    problem = opt.check(ctx.known[key])
+                    if problem:
+                        self.errors.append(
+                            node.error(
+                                f"{kind}: {problem}, the initial value of blackboard entry {key!r}"
+                            )
+                        )
+                out[opt.name] = node.value
+                continue
             problem = opt.check(node.value)
             if problem:
                 self.errors.append(node.error(f"{kind}: {problem}"))

@@ -77,6 +77,9 @@ class NodeKind:
     ``wall_seconds``)."""
     example: str = ""
     """A YAML line using it (the README's node table)."""
+    attributes: tuple[tuple[str, str], ...] = ()
+    """(option, attribute of the built behaviour) for options that may be ``"{key}"``
+    ports: the entry is read, checked and set there each time the node starts."""
 
 
 def _parallel(name: str, opts: dict[str, Any], children: list[Behaviour], *_: Any) -> Behaviour:
@@ -172,6 +175,7 @@ NODE_KINDS: dict[str, NodeKind] = {
             (Option("times", int, minimum=1, required=True, doc="attempts before failing"),),
             _decorator(py_trees.decorators.Retry, num_failures="times"),
             "re-runs a failing child up to `times` attempts", shape="hexagon",
+            attributes=(("times", "num_failures"),),
             example="retry: {times: 3, child: {...}}",
         ),
         NodeKind(
@@ -181,12 +185,14 @@ NODE_KINDS: dict[str, NodeKind] = {
                     doc="wall-clock seconds")),
             _timeout, "fails the child after `seconds` of simulated time (or `wall_seconds` "
             "of wall-clock time)", shape="hexagon", exactly_one=("seconds", "wall_seconds"),
+            attributes=(("seconds", "seconds"), ("wall_seconds", "seconds")),
             example="timeout: {seconds: 30, child: {...}}",
         ),
         NodeKind(
             "delay", "decorator",
             (Option("seconds", float, minimum=0, required=True, doc="simulated seconds"),),
             _delay, "waits `seconds` of simulated time, then runs the child", shape="hexagon",
+            attributes=(("seconds", "seconds"),),
             example="delay: {seconds: 1.0, child: {detect: {}}}",
         ),
         NodeKind(
@@ -206,6 +212,7 @@ NODE_KINDS: dict[str, NodeKind] = {
             (Option("times", int, minimum=1, required=True, doc="successes to repeat for"),),
             _decorator(py_trees.decorators.Repeat, num_success="times"),
             "runs a succeeding child `times` times", shape="hexagon",
+            attributes=(("times", "num_success"),),
             example="repeat: {times: 2, child: {...}}",
         ),
         NodeKind(

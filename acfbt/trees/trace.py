@@ -1,9 +1,13 @@
 """The execution trace: per tick, the nodes whose status changed and the blackboard writes.
 
-One JSON object per line, deterministic (node paths, no ids, no colours, rounded times)::
+One JSON object per line (node paths, no ids, no colours, rounded times)::
 
     {"tick": 3, "sim_time": 0.3, "nodes": [{"path": "t/grasp", "status": "SUCCESS",
-     "feedback": "grasped"}], "blackboard": {"/receiver": "bowl:bowl_0"}}
+     "feedback": "grasped"}], "blackboard": {"/receiver": "bowl:bowl_0"}, "wall_ms": 12.5}
+
+Every field but ``wall_ms`` (the tick's wall-clock milliseconds: how long the tree took to
+answer) is the same for the same seed on the same machine; :func:`without_wall_time`
+drops it to compare two traces.
 """
 
 from __future__ import annotations
@@ -45,8 +49,15 @@ class TraceRecorder:
         self.records: list[dict[str, Any]] = []
         self.last_status: dict[str, str] = {}
 
-    def record(self, tick: int, sim_time: float, event: str | None = None) -> dict[str, Any] | None:
-        """Record what changed since the last call; None (and nothing written) when nothing did."""
+    def record(
+        self,
+        tick: int,
+        sim_time: float,
+        event: str | None = None,
+        wall_ms: float | None = None,
+    ) -> dict[str, Any] | None:
+        """Record what changed since the last call; None (and nothing written) when nothing
+        did. ``wall_ms``: the wall time of the tick, written with the record."""
         changed = []
         last = self._last
         for i, b in enumerate(self._behaviours):
@@ -74,6 +85,8 @@ class TraceRecorder:
             rec["event"] = event
         rec["nodes"] = changed
         rec["blackboard"] = board
+        if wall_ms is not None:
+            rec["wall_ms"] = round(wall_ms, 3)
         self.emit(rec)
         return rec
 
@@ -114,6 +127,16 @@ def jsonable(value: Any) -> Any:
     if dataclasses.is_dataclass(value):
         return {f.name: jsonable(getattr(value, f.name)) for f in dataclasses.fields(value)}
     return f"<{type(value).__name__}>"
+
+
+def without_wall_time(text: str) -> str:
+    """A JSON Lines trace without its ``wall_ms`` fields (what repeats for a seed)."""
+    out = []
+    for line in text.splitlines():
+        rec = json.loads(line)
+        rec.pop("wall_ms", None)
+        out.append(json.dumps(rec))
+    return "\n".join(out) + ("\n" if out else "")
 
 
 def read_trace(path: str) -> list[dict[str, Any]]:

@@ -13,6 +13,7 @@ from acfbt.trees.errors import TreeValidationError
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 from acfbt.trees.spec import Scope
+from acfbt.trees.trace import without_wall_time
 
 from .conftest import HERE
 from .fakes import FakeEpisode, Timed
@@ -23,9 +24,13 @@ UPDATE = os.environ.get("ACFBT_UPDATE_GOLDEN") == "1"
 
 
 def _trace(spec, episode, max_sim_time=30.0) -> tuple[str, object]:
+    """The trace without its wall times (the part that repeats), and the result."""
     buf = io.StringIO()
     result = run_tree(spec, episode, max_sim_time, trace=buf)
-    return buf.getvalue(), result
+    for line in buf.getvalue().splitlines():  # every tick's line carries its wall time
+        rec = json.loads(line)
+        assert ("wall_ms" in rec) == ("event" not in rec), rec
+    return without_wall_time(buf.getvalue()), result
 
 
 @pytest.mark.parametrize(
@@ -306,3 +311,40 @@ def test_timeout_on_wall_seconds(tmp_path, monkeypatch):
     result = run_tree(load_tree(write(tmp_path, text)), FakeEpisode(), 30.0)
     assert result.status == "SUCCESS" and ("wait", "INVALID") in Timed.log
     assert result.ticks <= 4  # fired on wall time, not after 30 simulated seconds
+
+
+def test_decorator_options_read_their_ports_when_the_node_starts(tmp_path):
+    text = """\
+    blackboard: {attempts: 3, patience: 0.3}
+    tree:
+      sequence:
+        - retry: {times: "{attempts}", child: {fail: {times: 2}}}
+        - selector:
+            - timeout: {seconds: "{patience}", child: {wait: {}}}
+            - detect: {}
+    """
+    result = run_tree(load_tree(write(tmp_path, text)), FakeEpisode(), 30.0)
+    assert result.status == "SUCCESS"  # 3 attempts read from the blackboard: the third holds
+    assert result.sim_time == pytest.approx(
+        0.7
+    )  # 0.3 s of attempts, the wait timed out after 0.3 s
+    # two attempts only: the retry gives up
+    result = run_tree(
+        load_tree(write(tmp_path, text.replace("attempts: 3", "attempts: 2"))), FakeEpisode(), 30.0
+    )
+    assert result.status == "FAILURE"
+
+
+def test_a_decorator_port_written_as_the_tree_runs_is_checked_at_the_start(tmp_path):
+    text = """\
+    tree:
+      sequence:
+        - select: {category: cup, as: attempts}
+        - retry: {times: "{attempts}", child: {detect: {}}}
+    """
+    result = run_tree(load_tree(write(tmp_path, text)), FakeEpisode(), 30.0)
+    assert result.status == "FAILURE"
+    assert result.error.endswith(
+        "t.yaml:4: retry: 'times' must be an integer, got ObjectRef(object_id='cup_0', "
+        "category='cup') (from blackboard entry 'attempts')"
+    )

@@ -284,6 +284,27 @@ CASES = {
             " 'exists' (got {'key': 'n', 'less': 3, 'greater': 0})"
         ],
     ),
+    "decorator_port_of_the_wrong_type": (
+        """\
+        blackboard: {attempts: "three"}
+        tree:
+          retry: {times: "{attempts}", child: {detect: {}}}
+        """,
+        [
+            "3:18: retry: 'times' must be an integer, got 'three', the initial value of"
+            " blackboard entry 'attempts'"
+        ],
+    ),
+    "decorator_port_nothing_writes": (
+        """\
+        tree:
+          timeout: {seconds: "{patience}", child: {detect: {}}}
+        """,
+        [
+            "2:22: '{patience}' is read but nothing writes 'patience' (write it with a skill"
+            " output (such as 'select: {..., as: KEY}') or under 'blackboard:')"
+        ],
+    ),
     "visible_with_neither": (
         """\
         tree:
