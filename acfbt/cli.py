@@ -102,14 +102,14 @@ def main() -> None:
     import click
     from rich.markup import escape
 
-    from acfbt.skills.registry import SkillRegistryError
+    from acfbt.core.registry import RegistryError
 
     err = Console(stderr=True)
     usage_errors = _click_errors()
     try:
         _register_subcommands()
         rc = app(prog_name="acfbt", standalone_mode=False)
-    except (UserError, SkillRegistryError) as exc:
+    except (UserError, RegistryError) as exc:
         err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)
         sys.exit(getattr(exc, "exit_code", 2))
     except (typer.Exit, click.exceptions.Exit) as exc:

@@ -49,17 +49,21 @@ def test_plugins_load_lazily_and_broken_ones_say_which(monkeypatch):
     assert reg.plugin_names() == {"good"} and not reg.entries  # listed, not imported
     assert reg.get("good").obj is Thing and reg.get("good").source == f"{__name__}:Thing"
     reg = Registry("thing", "acfbt.things")
+    reg.decorator("fine")(Thing)
     _plugins(monkeypatch, EntryPoint("gone", "no_such_package.mod:X", "acfbt.things"))
+    # a broken plugin fails only what needs it: the rest loads and is listed
+    assert list(reg.all()) == ["fine"]
+    assert "gone" in reg.broken
     with pytest.raises(
         RegistryError, match="plugin thing 'gone' from no_such_package.mod:X failed to load"
     ):
-        reg.all()
+        reg.get("gone")
     reg = Registry(
         "thing", "acfbt.things", check=lambda o: None if isinstance(o, type) else "is not a class"
     )
     _plugins(monkeypatch, EntryPoint("odd", "os:sep", "acfbt.things"))
     with pytest.raises(RegistryError, match="plugin thing 'odd' from os:sep is not a class"):
-        reg.all()
+        reg.get("odd")
 
 
 def test_isolation_keeps_registrations_inside():

@@ -4,8 +4,10 @@ tasks and conditions).
 Built-ins register with a decorator in their own modules; plugins are named under an
 entry-point group (``name = "package.module:Object"``). Loading is lazy: the built-in
 modules and the plugins are imported on the first lookup. A name registered twice for two
-different objects is an error naming both sources; a plugin that fails to load, or is not
-the kind of object the registry holds, is an error naming the plugin and its package.
+different objects is an error naming both sources. A plugin that fails to load, or is not
+the kind of object the registry holds, is kept aside with the reason (``broken``): looking
+it up is an error naming the plugin and its package, while everything else still works (a
+broken plugin fails only the commands that need it).
 """
 
 from __future__ import annotations
@@ -60,6 +62,8 @@ class Registry(Generic[T]):
         self.kind, self.group, self.builtin_modules = kind, group, builtin_modules
         self.check, self.make_entry, self.on_add, self.error = check, make_entry, on_add, error
         self.entries: dict[str, Any] = {}
+        self.broken: dict[str, str] = {}
+        """Plugins that failed to load: name -> why (the error a lookup raises)."""
         self.loaded = False
 
     @staticmethod
@@ -112,12 +116,15 @@ class Registry(Generic[T]):
             try:
                 obj = ep.load()
             except Exception as exc:  # a broken plugin must say which one
-                raise self.error(
-                    f"plugin {self.kind} {ep.name!r} from {source} failed to load: {exc}"
-                ) from exc
+                self.broken[ep.name] = (
+                    f"plugin {self.kind} {ep.name!r} from {source} failed to load: "
+                    f"{type(exc).__name__}: {exc}"
+                )
+                continue
             problem = self.check(obj)
             if problem is not None:
-                raise self.error(f"plugin {self.kind} {ep.name!r} from {source} {problem}")
+                self.broken[ep.name] = f"plugin {self.kind} {ep.name!r} from {source} {problem}"
+                continue
             self.add(ep.name, obj, source)
 
     def all(self) -> dict[str, Any]:
@@ -126,8 +133,11 @@ class Registry(Generic[T]):
         return dict(sorted(self.entries.items()))
 
     def get(self, name: str) -> Any:
-        """The entry registered as ``name``; KeyError listing the known names otherwise."""
+        """The entry registered as ``name``; the plugin's error where it is a broken plugin;
+        KeyError listing the known names otherwise."""
         self.load()
+        if name in self.broken and name not in self.entries:
+            raise self.error(self.broken[name])
         if name not in self.entries:
             raise KeyError(
                 f"unknown {self.kind} {name!r}; known {self.kind}s: {', '.join(sorted(self.entries))}"
@@ -145,9 +155,10 @@ class Registry(Generic[T]):
         module imported once does not register again)."""
         if load_builtins:
             self.load()
-        saved = (self.entries, self.loaded)
+        saved = (self.entries, self.loaded, self.broken)
         self.entries, self.loaded = (dict(saved[0]), True) if load_builtins else ({}, True)
+        self.broken = dict(saved[2]) if load_builtins else {}
         try:
             yield self.entries
         finally:
-            self.entries, self.loaded = saved
+            self.entries, self.loaded, self.broken = saved

@@ -85,6 +85,15 @@ def leaf_nodes() -> dict[str, SkillEntry]:
     return both
 
 
+def broken_leaves() -> dict[str, str]:
+    """Skill and condition plugins that failed to load: name -> why."""
+    from acfbt.skills.registry import REGISTRY as SKILLS
+
+    SKILLS.load()
+    REGISTRY.load()
+    return {**SKILLS.broken, **REGISTRY.broken}
+
+
 def is_condition(cls: type) -> bool:
     """Whether a leaf's class is a condition (answers in one tick)."""
     return isinstance(cls, type) and issubclass(cls, Condition)

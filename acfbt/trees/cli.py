@@ -34,14 +34,14 @@ def _factory() -> EpisodeFactory:
 @contextmanager
 def _user_errors() -> Iterator[None]:
     """Print a user's mistake on stderr (no traceback) and exit with its code."""
-    from acfbt.skills.registry import SkillRegistryError
+    from acfbt.core.registry import RegistryError
 
     try:
         yield
     except UserError as exc:
         _err(str(exc))
         raise typer.Exit(exc.exit_code) from None
-    except SkillRegistryError as exc:
+    except RegistryError as exc:
         _err(f"error: {exc}")
         raise typer.Exit(2) from None
 

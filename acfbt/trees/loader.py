@@ -17,7 +17,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from acfbt.skills.api import REF_PATTERN, ref_key
-from acfbt.skills.condition import is_condition, leaf_nodes
+from acfbt.skills.condition import broken_leaves, is_condition, leaf_nodes
 from acfbt.skills.registry import SkillEntry
 from acfbt.trees.errors import TreeError, TreeValidationError, suggest
 from acfbt.trees.nodes import (
@@ -387,8 +387,18 @@ class _Validator:
             return self._guard(key_node, value, ctx, display)
         entry = self.skills.get(kind)
         if entry is None:
+            broken = broken_leaves().get(kind)
+            if broken is not None:
+                self.errors.append(
+                    key_node.error(f"node {kind!r} comes from a plugin that is broken: {broken}")
+                )
+                return None
             known = (*BUILTIN_NODES, *self.skills)
-            self.errors.append(key_node.error(f"unknown node {kind!r}{suggest(kind, known)}"))
+            hint = suggest(kind, known) or (
+                " (if a plugin provides it, install its package: 'acfbt skills' lists the"
+                " skills and conditions installed)"
+            )
+            self.errors.append(key_node.error(f"unknown node {kind!r}{hint}"))
             return None
         return self._skill(entry, key_node, value, ctx, display)
 

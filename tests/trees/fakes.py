@@ -1,56 +1,16 @@
-"""Fake skills and a fake episode for tree tests (no simulator)."""
+"""Fake skills for tree tests (no simulator); the fake episode is ``acfbt.skills.testing``'s."""
 
 from __future__ import annotations
 
 from typing import Any, ClassVar
 
-import numpy as np
 import py_trees
 from pydantic import Field
 
 from acfbt.skills.api import Ref, Skill, SkillParams
-from acfbt.skills.context import SkillContext
 from acfbt.skills.registry import register_skill
+from acfbt.skills.testing import DT, FakeEnv, FakeEpisode  # noqa: F401  (the public fakes)
 from acfbt.skills.world_model import ObjectRef
-
-DT = 0.1
-
-
-class FakeEnv:
-    """Just a simulated clock."""
-
-    def __init__(self) -> None:
-        self.sim_time = 0.0
-
-
-class FakeEpisode:
-    """An ``Episode`` whose evaluator returns a fixed verdict."""
-
-    def __init__(
-        self, success: bool = True, reason: str = "fake verdict", camera: bool = False
-    ) -> None:
-        self.context = SkillContext(env=FakeEnv())
-        self.success = success
-        self.reason = reason
-        self.camera = camera
-        self.idle_steps = 0
-        self.closed = False
-
-    def sim_time(self) -> float:
-        return self.context.env.sim_time
-
-    def evaluate(self) -> tuple[bool, str]:
-        return self.success, self.reason
-
-    def idle_step(self) -> None:
-        self.idle_steps += 1
-        self.context.env.sim_time = round(self.context.env.sim_time + DT, 9)
-
-    def frame(self):
-        return np.zeros((64, 96, 3), dtype=np.uint8) if self.camera else None
-
-    def close(self) -> None:
-        self.closed = True
 
 
 class Timed(Skill):

@@ -494,3 +494,24 @@ def test_a_list_item_with_only_a_display_name_says_what_is_expected(tmp_path):
     (err,) = validate_file(write(tmp_path, "name: d\ntree:\n  sequence:\n    - name: x\n"))
     assert (err.line, err.col) == (4, 7)
     assert "'name' is only a display name" in err.message and "sequence, selector" in err.message
+
+
+def test_a_broken_plugin_fails_only_the_trees_that_use_it(tmp_path):
+    from acfbt.skills import registry
+
+    # what loading a plugin whose import fails leaves (tests/test_registry.py makes one)
+    registry.REGISTRY.broken["scoop"] = (
+        "plugin skill 'scoop' from acfbt-scoop failed to load: ModuleNotFoundError: No module named 'x'"
+    )
+    assert errors(tmp_path, "tree: {detect: {}}\n") == []
+    assert errors(tmp_path, "tree: {scoop: {from: '{bowl}'}}\n") == [
+        "1:8: node 'scoop' comes from a plugin that is broken: plugin skill 'scoop' from"
+        " acfbt-scoop failed to load: ModuleNotFoundError: No module named 'x'"
+    ]
+
+
+def test_an_unknown_node_says_how_a_plugin_would_provide_it(tmp_path):
+    assert errors(tmp_path, "tree: {sweep_table: {}}\n") == [
+        "1:8: unknown node 'sweep_table' (if a plugin provides it, install its package:"
+        " 'acfbt skills' lists the skills and conditions installed)"
+    ]

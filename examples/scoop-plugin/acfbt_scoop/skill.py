@@ -118,12 +118,12 @@ class Scoop(ScriptedSkill):
                 turn.append(tcp_for(end + s * (top - end), _spoon_frame(a, heading) @ current.T))
             upright = _spoon_frame(np.pi / 2, heading) @ current.T
             lift = [tcp_for(x, upright) for x in _line(top, top + p.lift * UP, 3)]
-            seeds = robot.planner.ik(tcp_for(above, dip), robot.q())
+            seeds = robot.ik(tcp_for(above, dip), robot.q())
             if not seeds:
                 reasons.append("pose above the container unreachable")
                 continue
             path, why = ik_chain(
-                robot.planner, descend + sweep + turn + lift, seeds[0], check_collision=False
+                robot, descend + sweep + turn + lift, seeds[0], check_collision=False
             )
             if path is None:
                 reasons.append(why)
