@@ -59,3 +59,18 @@ def test_version_and_short_help():
     assert res.returncode == 0 and res.stdout.strip() == f"acfbt {__version__}"
     res = acfbt("-h")
     assert res.returncode == 0 and "Usage: acfbt" in res.stdout and "validate" in res.stdout
+
+
+def test_the_node_table_documents_every_built_in_node_and_condition_with_an_example():
+    from acfbt.skills.condition import conditions
+    from acfbt.trees.nodes import NODE_KINDS
+
+    rows = {}
+    for line in README.splitlines():
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip().strip("|"))]
+        if line.startswith("| `") and len(cells) == 4:
+            for name in re.findall(r"`([a-z_]+)`", cells[0]):
+                rows[name] = cells[3]
+    for name in [*NODE_KINDS, *conditions()]:
+        assert name in rows, f"README's node tables do not document {name!r}"
+        assert rows[name].startswith("`"), f"{name!r} has no example in the README"
