@@ -13,9 +13,11 @@ SEED_ANECDOTE = re.compile(
 
 
 def _code_text() -> str:
-    """Every source file of acfbt, comment markers dropped and whitespace folded, so a
-    scenario's name wrapped over comment lines reads as one phrase."""
-    text = " ".join(p.read_text() for p in sorted((ROOT / "acfbt").rglob("*.py")))
+    """Every source file of acfbt (its library trees included: a rule may be a tree's),
+    comment markers dropped and whitespace folded, so a scenario's name wrapped over
+    comment lines reads as one phrase."""
+    files = [*sorted((ROOT / "acfbt").rglob("*.py")), *sorted((ROOT / "acfbt").rglob("*.yaml"))]
+    text = " ".join(p.read_text() for p in files)
     return re.sub(r"\s+", " ", text.replace("#", " "))
 
 
