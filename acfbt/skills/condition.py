@@ -16,7 +16,7 @@ import py_trees
 
 from acfbt.core.registry import BUILTIN, Registry
 from acfbt.skills.api import Skill
-from acfbt.skills.registry import SkillEntry, SkillRegistryError
+from acfbt.skills.registry import SkillEntry, SkillRegistryError, leaf_registry
 
 ENTRY_POINT_GROUP = "acfbt.conditions"
 BUILTIN_MODULES = ("acfbt.skills.conditions",)
@@ -39,23 +39,8 @@ class Condition(Skill):
         return self.succeed(why) if ok else self.fail(why)
 
 
-def _check(obj: object) -> str | None:
-    ok = isinstance(obj, type) and issubclass(obj, Condition)
-    return None if ok else "is not a Condition subclass (acfbt.skills.condition.Condition)"
-
-
-def _named(name: str, cls: type[Condition]) -> None:
-    cls.skill_name = name
-
-
-REGISTRY: Registry[type[Condition]] = Registry(
-    "condition",
-    ENTRY_POINT_GROUP,
-    BUILTIN_MODULES,
-    check=_check,
-    make_entry=SkillEntry,
-    on_add=_named,
-    error=SkillRegistryError,
+REGISTRY: Registry[type[Condition]] = leaf_registry(
+    "condition", ENTRY_POINT_GROUP, BUILTIN_MODULES, Condition
 )
 """Every condition, built-in and plugin."""
 

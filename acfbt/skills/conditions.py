@@ -32,6 +32,15 @@ def _object_now(condition: Condition, ref: Any) -> ObjectACFs:
     return obj
 
 
+def _exactly_one(params: SkillParams, names: tuple[str, ...]) -> SkillParams:
+    """``params``, where exactly one of the fields ``names`` is set."""
+    if sum(getattr(params, n) is not None for n in names) != 1:
+        quoted = [repr(n) for n in names]
+        listed = " or ".join(quoted) if len(names) == 2 else ", ".join(quoted)
+        raise ValueError(f"give exactly one of {listed}")
+    return params
+
+
 def _axis(obj: ObjectACFs) -> np.ndarray:
     """The axis that says whether an object stands upright: its container's, else its
     first part's."""
@@ -78,9 +87,7 @@ class VisibleParams(SkillParams):
 
     @model_validator(mode="after")
     def _one(self) -> VisibleParams:
-        if (self.category is None) == (self.object is None):
-            raise ValueError("give exactly one of 'category' or 'object'")
-        return self
+        return _exactly_one(self, ("category", "object"))
 
 
 @register_condition("visible")
@@ -190,10 +197,7 @@ class CheckParams(SkillParams):
 
     @model_validator(mode="after")
     def _one(self) -> CheckParams:
-        given = [n for n in ("equals", "less", "greater", "exists") if getattr(self, n) is not None]
-        if len(given) != 1:
-            raise ValueError("give exactly one of 'equals', 'less', 'greater', 'exists'")
-        return self
+        return _exactly_one(self, ("equals", "less", "greater", "exists"))
 
 
 @register_condition("check")

@@ -24,24 +24,24 @@ class SkillEntry:
     source: str
 
 
-def _check(obj: object) -> str | None:
-    ok = isinstance(obj, type) and issubclass(obj, Skill)
-    return None if ok else "is not a Skill subclass"
+def leaf_registry(kind: str, group: str, modules: tuple[str, ...], base: type) -> Registry:
+    """A registry of tree leaves (skills, conditions): ``base`` subclasses, each told the
+    name it is registered under (``skill_name``)."""
+
+    def check(obj: object) -> str | None:
+        ok = isinstance(obj, type) and issubclass(obj, base)
+        return None if ok else f"is not a {base.__name__} subclass ({base.__module__})"
+
+    def named(name: str, cls: type[Skill]) -> None:
+        cls.skill_name = name
+
+    return Registry(
+        kind, group, modules, check=check, make_entry=SkillEntry, on_add=named,
+        error=SkillRegistryError,
+    )  # fmt: skip
 
 
-def _named(name: str, cls: type[Skill]) -> None:
-    cls.skill_name = name
-
-
-REGISTRY: Registry[type[Skill]] = Registry(
-    "skill",
-    ENTRY_POINT_GROUP,
-    BUILTIN_MODULES,
-    check=_check,
-    make_entry=SkillEntry,
-    on_add=_named,
-    error=SkillRegistryError,
-)
+REGISTRY: Registry[type[Skill]] = leaf_registry("skill", ENTRY_POINT_GROUP, BUILTIN_MODULES, Skill)
 """Every skill, built-in and plugin."""
 
 
