@@ -34,8 +34,8 @@ demo: setup
 	@mkdir -p $(OUT)
 	@$(VENV)/bin/acfbt run acfbt/trees/library/drink_serve.yaml --perception acfnet --seed 0 \
 		--video $(OUT)/drink_serve.mp4 \
-		--trace $(OUT)/drink_serve.trace.jsonl --json > $(OUT)/drink_serve.json; rc=$$?; \
-	cat $(OUT)/drink_serve.json; echo "video: $(OUT)/drink_serve.mp4  trace: $(OUT)/drink_serve.trace.jsonl"; \
+		--trace $(OUT)/drink_serve.trace.jsonl --report $(OUT)/drink_serve.html --json > $(OUT)/drink_serve.json; rc=$$?; \
+	cat $(OUT)/drink_serve.json; echo "video: $(OUT)/drink_serve.mp4  trace: $(OUT)/drink_serve.trace.jsonl  report: $(OUT)/drink_serve.html"; \
 	test $$rc -le 1
 
 bench: setup

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # System packages acfbt needs: Mesa's lavapipe >= 24.3 (software Vulkan for SAPIEN), the
-# Vulkan loader, graphviz (tree rendering) and python3-venv. Debian 12 takes Mesa from
+# Vulkan loader, graphviz (tree rendering), chromium (the run report's browser tests) and
+# python3-venv. Debian 12 takes Mesa from
 # bookworm-backports (its own 22.3 lacks features SAPIEN needs); Debian 13 from main.
 # Idempotent: does nothing when everything is already there.
 set -euo pipefail
@@ -15,7 +16,7 @@ mesa_ok() {
 }
 have() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 
-if mesa_ok && have libvulkan1 && have graphviz && python3 -c "import ensurepip" 2>/dev/null; then
+if mesa_ok && have libvulkan1 && have graphviz && have chromium && python3 -c "import ensurepip" 2>/dev/null; then
   exit 0
 fi
 
@@ -41,7 +42,7 @@ case "${VERSION_CODENAME:-}" in
     $SUDO apt-get install -y -q mesa-vulkan-drivers libvulkan1
     ;;
 esac
-$SUDO apt-get install -y -q graphviz python3-venv
+$SUDO apt-get install -y -q graphviz chromium python3-venv
 if ! mesa_ok; then
   echo "install-system: mesa-vulkan-drivers >= 24.3 is required (SAPIEN needs lavapipe features); installed: $(dpkg-query -W -f='${Version}' mesa-vulkan-drivers)" >&2
   exit 1

@@ -57,12 +57,15 @@ def run(checkout: Path, out: Path, seeds: list[int]) -> None:
 
 
 def _without_wall_time(text: str) -> str:
-    """The trace without each tick's ``wall_ms`` (the one field that does not repeat; the
-    checkouts compared may predate ``acfbt.trees.trace.without_wall_time``)."""
+    """The trace without each tick's ``wall_ms`` (the one field that does not repeat) and
+    the world-model snapshots (which older checkouts do not write); the checkouts compared
+    may predate ``acfbt.trees.trace.without_wall_time``."""
     out = []
     for line in text.splitlines():
         rec = json.loads(line)
         rec.pop("wall_ms", None)
+        rec.pop("world", None)
+        rec.pop("tree", None)  # the tree file's path: another checkout's
         out.append(json.dumps(rec))
     return "\n".join(out) + ("\n" if out else "")
 

@@ -48,6 +48,8 @@ class WorldModel:
         self.held: str | None = None
         self.last_seen: set[str] = set()
         """Ids of the objects the latest detection saw."""
+        self.version = 0
+        """Counts the changes (a trace records the objects when it moves)."""
 
     def __len__(self) -> int:
         return len(self._objects)
@@ -63,12 +65,33 @@ class WorldModel:
             )
         return self._objects[key]
 
+    def snapshot(self) -> list[dict]:
+        """The objects as plain data (for traces): id, category, confidence, whether the
+        latest detection saw it, and each part's keypoint and axis (world, m, rounded)."""
+        return [
+            {
+                "id": o.object_id,
+                "category": o.category.value,
+                "confidence": round(float(o.confidence), 3),
+                "seen": o.object_id in self.last_seen,
+                "parts": {
+                    p.value: {
+                        "keypoint": [round(float(v), 4) for v in a.keypoint],
+                        "axis": [round(float(v), 4) for v in a.axis],
+                    }
+                    for p, a in o.parts.items()
+                },
+            }
+            for o in self._objects.values()
+        ]
+
     def ref(self, object_id: str) -> ObjectRef:
         return ObjectRef(object_id, self._objects[object_id].category.value)
 
     def set(self, obj: ObjectACFs) -> None:
         """Replace the ACFs of an already known object (for instance a held one)."""
         self._objects[obj.object_id] = obj
+        self.version += 1
 
     def update(self, detections: list[ObjectACFs], keep: set[str] | None = None) -> list[str]:
         """Merge a fresh detection; returns the stable ids of the detected objects in order.
@@ -107,4 +130,5 @@ class WorldModel:
                 self._objects[stable] = ObjectACFs(stable, det.category, det.parts, det.confidence)
             ids.append(stable)
         self.last_seen = set(ids)
+        self.version += 1
         return ids

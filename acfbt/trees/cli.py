@@ -61,6 +61,12 @@ def run_command(
         False, "--draw-acfs", help="draw the perceived ACFs as axes in the video"
     ),
     trace: Path | None = typer.Option(None, "--trace", help="write the JSON Lines trace"),
+    report: Path | None = typer.Option(
+        None,
+        "--report",
+        help="write an HTML run report (tree, timeline, blackboard, video in step); the trace "
+        "goes beside it unless --trace says where",
+    ),
     max_sim_time: float = typer.Option(
         120.0, "--max-sim-time", help="simulated seconds before giving up"
     ),
@@ -85,6 +91,11 @@ def run_command(
             perception_spec = PerceptionSpec(name=perception)
         if max_sim_time <= 0:
             raise UserError("--max-sim-time must be > 0")
+        if report is not None:
+            if report.suffix.lower() not in (".html", ".htm"):
+                raise UserError(f"{report}: the report is an HTML file (end it in .html)")
+            if trace is None:
+                trace = report.with_suffix(".trace.jsonl")
         episode = _factory()(spec.task, perception_spec, seed)
     try:
         callbacks: list[Callable[[Any], None]] = []
@@ -110,6 +121,11 @@ def run_command(
                 writer.close()
     finally:
         episode.close()
+    if report is not None:
+        from acfbt.trees.run_report import write_run_report
+
+        with _user_errors():
+            write_run_report(spec, trace, report, video=video)
     out = result.to_json()
     out["startup_s"] = round(startup_s, 3)
     if result.error is None:
@@ -125,7 +141,27 @@ def run_command(
         )
         if result.error:
             print(f"error: {result.error}", file=sys.stderr)
+    if report is not None:
+        print(f"report: {report}", file=sys.stderr if as_json else sys.stdout)
     raise typer.Exit(0 if result.task_success else 1)
+
+
+def report_run_command(
+    trace: Path = typer.Argument(..., help="a run's JSON Lines trace (acfbt run --trace)"),
+    output: Path = typer.Option(..., "-o", "--output", help="the HTML file to write"),
+    video: Path | None = typer.Option(None, "--video", help="the run's video (acfbt run --video)"),
+    tree: Path | None = typer.Option(
+        None, "--tree", help="the tree file (default: the one the trace names)"
+    ),
+) -> None:
+    """Write the HTML run report of an existing trace (and its video)."""
+    from acfbt.trees.loader import load_tree
+    from acfbt.trees.run_report import tree_of_trace, write_run_report
+
+    with _user_errors():
+        spec = load_tree(tree if tree is not None else tree_of_trace(trace))
+        write_run_report(spec, trace, output, video=video)
+    print(f"wrote {output}")
 
 
 class _LiveDisplay:
@@ -285,5 +321,6 @@ def register(app: typer.Typer) -> None:
     app.command("run")(run_command)
     app.command("validate")(validate_command)
     app.command("render")(render_command)
+    app.command("report-run")(report_run_command)
     app.command("schema")(schema_command)
     app.command("skills")(skills_command)

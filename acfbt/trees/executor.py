@@ -85,8 +85,10 @@ def run_tree(
     recorder = TraceRecorder(built.nodes, built.write_log, Blackboard.storage, sink=sink)
     paths = built.path_of() if on_tick is not None else {}
     ticks, stall, error = 0, 0, None
+    world = episode.context.world
+    world_version = world.version
     try:
-        recorder.record(0, episode.sim_time(), event="start")
+        recorder.record(0, episode.sim_time(), event="start", tree=spec.file or None)
         outcome = "TIMEOUT"
         while episode.sim_time() < max_sim_time:
             before = episode.sim_time()
@@ -108,7 +110,10 @@ def run_tree(
                     raise RuntimeError(f"simulated time stuck at {before} for {stall} ticks")
             wall_ms = (time.perf_counter() - tick_start) * 1000
             if sink is not None:
-                recorder.record(ticks, episode.sim_time(), wall_ms=wall_ms)
+                objects = None
+                if world.version != world_version:
+                    world_version, objects = world.version, world.snapshot()
+                recorder.record(ticks, episode.sim_time(), wall_ms=wall_ms, world=objects)
             else:
                 built.write_log.clear()
             if on_tick is not None:

@@ -105,7 +105,11 @@ def _legend_dot() -> list[str]:
     return lines
 
 
-def to_dot(spec: TreeSpec, statuses: dict[str, Shown] | None = None) -> str:
+def to_dot(
+    spec: TreeSpec,
+    statuses: dict[str, Shown] | None = None,
+    node_ids: dict[str, str] | None = None,
+) -> str:
     """DOT text of the expanded tree; with ``statuses`` (path -> what a run ended with)
     nodes are filled, failures carry their reason, and a legend is drawn."""
     lines = [
@@ -127,8 +131,12 @@ def to_dot(spec: TreeSpec, statuses: dict[str, Shown] | None = None) -> str:
         if shown is not None and shown.status == "FAILURE" and shown.message:
             label += "\\n✗ " + _short(shown.message)
         colour = STATUS_COLOURS.get(shown.status if shown else "", "#ffffff")
+        extra = ""
+        if node_ids is not None:  # the SVG element's id, for a page that colours it
+            node_ids[path] = ident
+            extra = f", id={_quote(ident)}"
         lines.append(
-            f"  {ident} [label={_quote(label, escape_newline=False)}, shape={shape}, fillcolor={_quote(colour)}];"
+            f"  {ident} [label={_quote(label, escape_newline=False)}, shape={shape}, fillcolor={_quote(colour)}{extra}];"
         )
         for child, seg in zip(node.children, child_paths(node), strict=True):
             lines.append(f"  {ident} -> {visit(child, f'{path}/{seg}')};")

@@ -5,6 +5,9 @@ One JSON object per line (node paths, no ids, no colours, rounded times)::
     {"tick": 3, "sim_time": 0.3, "nodes": [{"path": "t/grasp", "status": "SUCCESS",
      "feedback": "grasped"}], "blackboard": {"/receiver": "bowl:bowl_0"}, "wall_ms": 12.5}
 
+A tick in which the world model changed (a detection) also carries ``world``: every
+object with its category, confidence and part frames.
+
 Every field but ``wall_ms`` (the tick's wall-clock milliseconds: how long the tree took to
 answer) is the same for the same seed on the same machine; :func:`without_wall_time`
 drops it to compare two traces.
@@ -55,9 +58,13 @@ class TraceRecorder:
         sim_time: float,
         event: str | None = None,
         wall_ms: float | None = None,
+        world: list[dict[str, Any]] | None = None,
+        tree: str | None = None,
     ) -> dict[str, Any] | None:
         """Record what changed since the last call; None (and nothing written) when nothing
-        did. ``wall_ms``: the wall time of the tick, written with the record."""
+        did. ``wall_ms``: the wall time of the tick, written with the record; ``world``: the
+        world model's objects, where they changed in this tick; ``tree``: the tree file
+        (the start record names it, for ``acfbt report-run``)."""
         changed = []
         last = self._last
         for i, b in enumerate(self._behaviours):
@@ -78,13 +85,17 @@ class TraceRecorder:
                 self._values[key] = value
                 board[key] = jsonable(value)
             self._log.clear()
-        if not changed and not board and event is None:
+        if not changed and not board and event is None and world is None:
             return None
         rec: dict[str, Any] = {"tick": tick, "sim_time": round(sim_time, TIME_DIGITS)}
         if event is not None:
             rec["event"] = event
+        if tree is not None:
+            rec["tree"] = tree
         rec["nodes"] = changed
         rec["blackboard"] = board
+        if world is not None:
+            rec["world"] = world
         if wall_ms is not None:
             rec["wall_ms"] = round(wall_ms, 3)
         self.emit(rec)

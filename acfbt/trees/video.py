@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +79,8 @@ class VideoRecorder:
         self.fps = fps
         self._writer: Any = None
         self.frames = 0
+        self.sim_times: list[float] = []
+        """The simulated time of each frame (written beside the video by ``close``)."""
 
     def on_tick(self, info: Any) -> None:
         if info.tick % self.every:
@@ -98,11 +101,21 @@ class VideoRecorder:
             )
         self._writer.append_data(image)
         self.frames += 1
+        self.sim_times.append(round(float(info.sim_time), 6))
 
     def close(self) -> None:
         if self._writer is not None:
             self._writer.close()
             self._writer = None
+            timing = {"fps": self.fps, "sim_time": self.sim_times}
+            timing_path(self.path).write_text(json.dumps(timing), encoding="utf-8")
+
+
+def timing_path(video: str | Path) -> Path:
+    """Where a video's frame timing is written: ``VIDEO.json`` beside it (``fps`` and the
+    simulated time of each frame), so a run report can keep the video in step."""
+    video = Path(video)
+    return video.with_name(video.name + ".json")
 
 
 def _even(image: np.ndarray) -> np.ndarray:

@@ -301,3 +301,34 @@ def test_validate_json_reports_errors_as_json(app, runner, tmp_path, fixtures):
     assert err["message"].startswith("unknown node 'grap'")
     ok = runner.invoke(app, ["validate", str(fixtures / "retry.yaml"), "--json"])
     assert ok.exit_code == 0 and json.loads(ok.stdout)["errors"] == []
+
+
+def test_run_writes_a_report_and_report_run_rebuilds_it(app, runner, episodes, fixtures, tmp_path):
+    report = tmp_path / "out" / "run.html"
+    video = tmp_path / "out" / "run.mp4"
+    res = runner.invoke(
+        app,
+        ["run", str(fixtures / "timeout.yaml"), "--report", str(report), "--video", str(video)],
+    )
+    assert res.exit_code == 0, res.output
+    assert f"report: {report}" in res.stdout
+    trace = report.with_suffix(".trace.jsonl")  # beside the report unless --trace says
+    assert report.exists() and trace.exists()
+    assert '"src":"run.mp4"' in report.read_text()
+    again = tmp_path / "again.html"
+    res = runner.invoke(app, ["report-run", str(trace), "-o", str(again), "--video", str(video)])
+    assert res.exit_code == 0, res.output  # the tree comes from the trace's start record
+    assert '"src":"out/run.mp4"' in again.read_text()
+
+
+def test_report_mistakes_are_user_errors(app, runner, episodes, fixtures, tmp_path):
+    res = runner.invoke(
+        app, ["run", str(fixtures / "timeout.yaml"), "--report", str(tmp_path / "r.txt")]
+    )
+    assert res.exit_code == 2 and "end it in .html" in res.output
+    trace = tmp_path / "t.jsonl"
+    trace.write_text(
+        '{"tick": 0, "sim_time": 0.0, "event": "start", "nodes": [], "blackboard": {}}\n'
+    )
+    res = runner.invoke(app, ["report-run", str(trace), "-o", str(tmp_path / "r.html")])
+    assert res.exit_code == 2 and "does not name its tree file" in res.output

@@ -27,10 +27,16 @@ def _trace(spec, episode, max_sim_time=30.0) -> tuple[str, object]:
     """The trace without its wall times (the part that repeats), and the result."""
     buf = io.StringIO()
     result = run_tree(spec, episode, max_sim_time, trace=buf)
+    lines = []
+    for line in without_wall_time(buf.getvalue()).splitlines():
+        rec = json.loads(line)
+        if rec.get("event") == "start":  # names the tree file: this checkout's path
+            assert rec.pop("tree") == spec.file
+        lines.append(json.dumps(rec))
     for line in buf.getvalue().splitlines():  # every tick's line carries its wall time
         rec = json.loads(line)
         assert ("wall_ms" in rec) == ("event" not in rec), rec
-    return without_wall_time(buf.getvalue()), result
+    return "\n".join(lines) + "\n", result
 
 
 @pytest.mark.parametrize(
