@@ -5,6 +5,7 @@
     acfbt eval [TREE...] [--suite paper] [--trials N] [--seed S] [--perception NAME]
                [--workers K] [--backend local|ray] [--ray-address ADDR]
                [--out results.jsonl] [--resume] [--json] [--videos-of-failures DIR]
+               [--report eval.html]
                [--max-sim-time S]
 """
 
@@ -107,6 +108,11 @@ def eval_command(
     ),
     resume: bool = typer.Option(False, "--resume", help="run only the trials missing from --out"),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object with the table"),
+    html_report: Path | None = typer.Option(
+        None,
+        "--report",
+        help="write the evaluation as an HTML page (table, failure reasons, every trial)",
+    ),
     videos_of_failures: Path | None = typer.Option(
         None, "--videos-of-failures", help="keep an mp4 of every failed trial in DIR"
     ),
@@ -155,6 +161,15 @@ def eval_command(
             print(f"interrupted{where}", file=sys.stderr)
             raise typer.Exit(130) from None
     stats = summarize(rows, records, seed)
+    if html_report is not None:
+        from acfbt.run.eval_report import write_eval_report
+
+        planned = {t.key for t in plan}
+        write_eval_report(
+            stats, [r for r in records if r.key in planned], html_report,
+            perception=perception, seed=seed,
+        )  # fmt: skip
+        print(f"report: {html_report}", file=sys.stderr)
     if as_json:
         print(json.dumps(report.to_json(stats, perception, seed)))
     else:

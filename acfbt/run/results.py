@@ -31,7 +31,9 @@ class TrialRecord:
     evaluator's; ``failure_reason``: why the trial counts as failed (None on success), e.g.
     ``"root/grasp: no grasp found"``, ``"evaluator: object dropped"``, ``"timeout: root/pour"``,
     ``"crash: worker died (killed by signal 11 (SIGSEGV))"``. ``commit`` and ``machine``:
-    the code and the machine that produced the record (:mod:`acfbt.provenance`).
+    the code and the machine that produced the record (:mod:`acfbt.provenance`). ``video``
+    and ``report``: a failed trial's mp4 and HTML run report, where ``--videos-of-failures``
+    kept them.
     """
 
     row: str
@@ -47,6 +49,7 @@ class TrialRecord:
     ticks: int
     error: str | None = None
     video: str | None = None
+    report: str | None = None
     commit: str | None = None
     machine: dict[str, Any] | None = None
 
@@ -61,7 +64,7 @@ class TrialRecord:
 
     def to_json(self) -> dict[str, Any]:
         out = asdict(self)
-        for optional in ("video", "commit", "machine"):
+        for optional in ("video", "report", "commit", "machine"):
             if out[optional] is None:
                 del out[optional]
         return out

@@ -163,10 +163,18 @@ def run_trial(trial: Trial, worker: WorkerContext) -> TrialRecord:
         worker.release(episode)
     record = record_of(trial, result, trace.getvalue())
     if video is not None:
+        from acfbt.trees.video import timing_path
+
         if record.task_success or not video.exists():
             video.unlink(missing_ok=True)
-        else:
+            timing_path(video).unlink(missing_ok=True)
+        else:  # a failure: its video, its trace and its run report are kept
+            from acfbt.trees.run_report import write_run_report
+
             record.video = str(video)
+            kept = video.with_suffix(".trace.jsonl")
+            kept.write_text(trace.getvalue(), encoding="utf-8")
+            record.report = str(write_run_report(spec, kept, video.with_suffix(".html"), video))
     return record
 
 

@@ -121,3 +121,29 @@ def test_bad_input_exit_2(app, runner, fixtures, tmp_path, args, message):
     assert res.exit_code == 2, res.output
     assert message in res.stderr
     assert "Traceback" not in res.stderr + res.stdout
+
+
+def test_the_html_report_links_each_failed_trial_to_its_run_report_and_video(
+    app, runner, fixtures, tmp_path, calls
+):
+    page = tmp_path / "out" / "eval.html"
+    videos = tmp_path / "out" / "failures"
+    args = ["eval", str(fixtures / "drink_serve.yaml"), "--trials", "4", "--seed", "5", *FAKES]
+    args += ["--report", str(page), "--videos-of-failures", str(videos)]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 0, res.output + res.stderr
+    html = page.read_text()
+    assert "drink_serve" in html and "Wilson 95 %" in html
+    # seed 6 fails (the fake evaluator fails multiples of 3): its video, trace and run report
+    # are kept beside each other and linked from its row; the successes' are not kept
+    kept = sorted(p.name for p in videos.iterdir())
+    assert kept == [
+        "drink_serve_seed6.html", "drink_serve_seed6.mp4", "drink_serve_seed6.mp4.json",
+        "drink_serve_seed6.trace.jsonl",
+    ]  # fmt: skip
+    assert 'href="failures/drink_serve_seed6.html"' in html
+    assert 'href="failures/drink_serve_seed6.mp4"' in html
+    assert html.count("<td class='ok'>success</td>") == 3
+    assert "evaluator: fake verdict" in html  # the failure chart's reason
+    run_page = (videos / "drink_serve_seed6.html").read_text()
+    assert '"src":"drink_serve_seed6.mp4"' in run_page

@@ -51,7 +51,7 @@ class FakeProvider:
         if key not in self.envs:
             self.builds += 1
             self.envs[key] = self.builds
-        return FakeEpisode(success=seed % 3 != 0, reason="fake verdict")
+        return FakeEpisode(success=seed % 3 != 0, reason="fake verdict", camera=True)
 
     def release(self, episode) -> None:
         episode.close()
