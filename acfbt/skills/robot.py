@@ -74,6 +74,8 @@ class RobotSession:
     hold_q: np.ndarray | None = None
     motions: list[MotionRecord] = field(default_factory=list)
     camera_points: list[np.ndarray] = field(default_factory=list)
+    step_listeners: list = field(default_factory=list)
+    """Called after every control step (a video recorder's frames); they must not act."""
     _last_exclude: list = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -173,6 +175,8 @@ class RobotSession:
     # --- stepping ------------------------------------------------------------------------------
     def step(self, action: np.ndarray) -> None:
         self.env.step(action)
+        for listener in self.step_listeners:  # a video's frames, taken as the sim steps
+            listener()
 
     def hold_step(self) -> None:
         """One control step holding the arm at ``hold_q`` with the current gripper command."""

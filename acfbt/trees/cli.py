@@ -7,6 +7,7 @@ the behaviour is the same under ``acfbt.cli.main`` and typer's test runner.
 from __future__ import annotations
 
 import json
+import re
 import sys
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -60,6 +61,12 @@ def run_command(
     draw_acfs: bool = typer.Option(
         False, "--draw-acfs", help="draw the perceived ACFs as axes in the video"
     ),
+    video_fps: int = typer.Option(
+        20, "--video-fps", help="video frames per simulated second, played at that rate"
+    ),
+    video_size: str | None = typer.Option(
+        None, "--video-size", help="WIDTHxHEIGHT of the video frames (default the camera's)"
+    ),
     trace: Path | None = typer.Option(None, "--trace", help="write the JSON Lines trace"),
     report: Path | None = typer.Option(
         None,
@@ -91,6 +98,9 @@ def run_command(
             perception_spec = PerceptionSpec(name=perception)
         if max_sim_time <= 0:
             raise UserError("--max-sim-time must be > 0")
+        if video_fps <= 0:
+            raise UserError(f"--video-fps must be > 0, got {video_fps}")
+        size = _video_size(video_size)
         if report is not None:
             if report.suffix.lower() not in (".html", ".htm"):
                 raise UserError(f"{report}: the report is an HTML file (end it in .html)")
@@ -103,7 +113,9 @@ def run_command(
         if video is not None:
             from acfbt.trees.video import VideoRecorder
 
-            writer = VideoRecorder(video, episode, every=VIDEO_EVERY, acfs=draw_acfs)
+            writer = VideoRecorder(
+                video, episode, every=VIDEO_EVERY, fps=video_fps, acfs=draw_acfs, size=size
+            )
             callbacks.append(writer.on_tick)
         live = _live_display() if (sys.stdout.isatty() and not as_json) else None
         if live is not None:
@@ -144,6 +156,18 @@ def run_command(
     if report is not None:
         print(f"report: {report}", file=sys.stderr if as_json else sys.stdout)
     raise typer.Exit(0 if result.task_success else 1)
+
+
+def _video_size(text: str | None) -> tuple[int, int] | None:
+    """``WIDTHxHEIGHT`` as (width, height); a UserError naming the flag otherwise."""
+    if text is None:
+        return None
+    m = re.fullmatch(r"(\d+)x(\d+)", text.strip())
+    if m is None or not (16 <= int(m.group(1)) <= 4096 and 16 <= int(m.group(2)) <= 4096):
+        raise UserError(
+            f"--video-size must be WIDTHxHEIGHT (16-4096 each), such as 640x480; got {text!r}"
+        )
+    return int(m.group(1)), int(m.group(2))
 
 
 def report_run_command(

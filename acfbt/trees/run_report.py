@@ -226,7 +226,7 @@ const NS = "http://www.w3.org/2000/svg";
 function el(name, attrs, parent) { const e = document.createElementNS(NS, name); for (const k in attrs) e.setAttribute(k, attrs[k]); (parent || bars).appendChild(e); return e; }
 D.paths.forEach((p, row) => {
   const y = 10 + row * ROW;
-  const name = el("text", {x: 2, y: y + 8, "font-size": 9}); name.textContent = "  ".repeat(p.split("/").length - 1) + p.split("/").pop();
+  const name = el("text", {x: 2 + 8 * (p.split("/").length - 1), y: y + 8, "font-size": 9}); name.textContent = p.split("/").pop();
   let start = null, failed = false;
   for (const r of R) for (const n of r.nodes || []) {
     if (n.path !== p) continue;

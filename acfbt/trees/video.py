@@ -1,4 +1,5 @@
-"""Episode video: ``episode.frame()`` every few ticks, the active node overlaid, mp4 via imageio."""
+"""Episode video in real time: ``episode.frame()`` as the simulation steps, the time, the
+running node (and the perceived ACFs) overlaid, mp4 via imageio."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ import numpy as np
 
 from acfbt.trees.episode import Episode
 
-FPS = 10
+FPS = 20
+"""Frames per simulated second of a video, played at that rate: real time."""
 
 
 def overlay(frame: np.ndarray, lines: list[str]) -> np.ndarray:
@@ -67,31 +69,72 @@ def draw_acfs(
 
 
 class VideoRecorder:
-    """Collects overlaid frames during a run; ``close()`` writes them (nothing without frames)."""
+    """Collects overlaid frames during a run; ``close()`` writes them (nothing without frames)
+    and their timing beside the video.
+
+    ``fps``: frames per simulated second, played at that rate: real time (the default, 20).
+    Frames are taken as the simulation steps (the robot session's step listeners), so the
+    liquid can be followed; an episode without a robot session (a fake) gets one frame
+    every ``every`` ticks instead. ``size``: (width, height) of the written frames (the
+    human camera's own size by default). ``acfs``: draw the perceived ACFs as axes.
+    Rendering reads the simulator's state and changes nothing in it.
+    """
 
     def __init__(
-        self, path: str | Path, episode: Episode, every: int = 5, fps: int = FPS, acfs: bool = False
+        self,
+        path: str | Path,
+        episode: Episode,
+        every: int = 5,
+        fps: int = FPS,
+        acfs: bool = False,
+        size: tuple[int, int] | None = None,
     ) -> None:
+        if fps <= 0:
+            raise ValueError(f"video fps must be > 0, got {fps}")
         self.acfs = acfs
         self.path = Path(path)
         self.episode = episode
         self.every = max(1, every)
         self.fps = fps
+        self.size = size
         self._writer: Any = None
         self.frames = 0
         self.sim_times: list[float] = []
         """The simulated time of each frame (written beside the video by ``close``)."""
+        self._info: Any = None
+        self._next = 0.0
+        robot = getattr(episode.context, "robot", None)
+        self._listeners = getattr(robot, "step_listeners", None)
+        if self._listeners is not None:
+            self._listeners.append(self._on_step)
 
     def on_tick(self, info: Any) -> None:
-        if info.tick % self.every:
-            return
+        self._info = info  # what the overlay says runs
+        if self._listeners is None and info.tick % self.every == 0:
+            self._capture(info.sim_time)
+
+    def _on_step(self) -> None:
+        t = self.episode.sim_time()
+        if t + 1e-9 >= self._next:
+            self._capture(t)
+            self._next = t + 1.0 / self.fps
+
+    def _capture(self, sim_time: float) -> None:
         frame = self.episode.frame()
         if frame is None:
             return
         camera = getattr(self.episode, "frame_camera", None)
         if self.acfs and camera is not None:
             frame = draw_acfs(frame, self.episode.context.world.objects(), *camera())
-        image = _even(overlay(frame, [f"t={info.sim_time:.2f}s", f"{info.active}: {info.status}"]))
+        if self.size is not None:
+            import cv2
+
+            frame = cv2.resize(
+                np.ascontiguousarray(frame[..., :3]), self.size, interpolation=cv2.INTER_AREA
+            )
+        info = self._info
+        running = f"{info.active}: {info.status}" if info is not None else "starting"
+        image = _even(overlay(frame, [f"t={sim_time:.2f}s", running]))
         if self._writer is None:
             import imageio.v2 as imageio
 
@@ -101,9 +144,11 @@ class VideoRecorder:
             )
         self._writer.append_data(image)
         self.frames += 1
-        self.sim_times.append(round(float(info.sim_time), 6))
+        self.sim_times.append(round(float(sim_time), 6))
 
     def close(self) -> None:
+        if self._listeners is not None and self._on_step in self._listeners:
+            self._listeners.remove(self._on_step)
         if self._writer is not None:
             self._writer.close()
             self._writer = None

@@ -332,3 +332,18 @@ def test_report_mistakes_are_user_errors(app, runner, episodes, fixtures, tmp_pa
     )
     res = runner.invoke(app, ["report-run", str(trace), "-o", str(tmp_path / "r.html")])
     assert res.exit_code == 2 and "does not name its tree file" in res.output
+
+
+def test_video_options_are_checked(app, runner, episodes, fixtures, tmp_path):
+    tree = str(fixtures / "timeout.yaml")
+    res = runner.invoke(app, ["run", tree, "--video", str(tmp_path / "v.mp4"), "--video-size", "big"])
+    assert res.exit_code == 2 and "--video-size must be WIDTHxHEIGHT" in res.output
+    res = runner.invoke(app, ["run", tree, "--video", str(tmp_path / "v.mp4"), "--video-fps", "0"])
+    assert res.exit_code == 2 and "--video-fps must be > 0" in res.output
+    video = tmp_path / "small.mp4"
+    res = runner.invoke(app, ["run", tree, "--video", str(video), "--video-size", "64x48"])
+    assert res.exit_code == 0, res.output
+    import imageio.v2 as imageio
+
+    frame = imageio.get_reader(str(video)).get_data(0)
+    assert frame.shape[:2] == (48, 64)
