@@ -41,8 +41,9 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
         "ACF network inference milliseconds per frame",
     ),
     "episode": (
-        "acfbt.bench.episode:bench_episodes",
-        "simulated and wall seconds per episode of each paper task",
+        "acfbt.bench.episode:bench_episode",
+        "simulated and wall seconds per episode of each paper task; wall seconds a "
+        "real-time video adds per simulated second",
     ),
     "eval": (
         "acfbt.bench.eval:bench_eval_workers",

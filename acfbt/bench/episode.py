@@ -44,3 +44,46 @@ def bench_episodes(
     finally:
         pool.close()
     return out
+
+
+def bench_video_cost(tree: str = "grasp_mug", seed: int = 0) -> dict[str, Any]:
+    """Wall seconds a real-time video (20 frames per simulated second) adds per simulated
+    second: the same episode with and without it, in this run (renderer warmed first)."""
+    import tempfile
+
+    from acfbt.run.episode_factory import EpisodePool
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import load_tree
+    from acfbt.trees.video import VideoRecorder
+
+    spec = load_tree(LIBRARY / f"{tree}.yaml")
+    pool = EpisodePool()
+    walls, sims = {}, {}
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            for filmed in (False, True, False):  # plain twice: the first warms the renderer
+                episode = pool.get(spec.task, spec.perception, seed)
+                writer = VideoRecorder(Path(tmp) / "v.mp4", episode) if filmed else None
+                start = time.perf_counter()
+                result = run_tree(
+                    spec, episode, 150.0, seed=seed, on_tick=writer.on_tick if writer else None
+                )
+                if writer is not None:
+                    writer.close()
+                walls[filmed] = time.perf_counter() - start
+                sims[filmed] = result.sim_time
+    finally:
+        pool.close()
+    added = (walls[True] - walls[False]) / max(sims[True], 1e-9)
+    return {
+        f"video_{tree}_plain_wall_s": round(walls[False], 2),
+        f"video_{tree}_filmed_wall_s": round(walls[True], 2),
+        f"video_{tree}_sim_s": sims[True],
+        "video_added_wall_s_per_sim_s": round(added, 3),
+        "video_frames_per_sim_s": 20,
+    }
+
+
+def bench_episode(seeds: tuple[int, ...] = (0, 1)) -> dict[str, Any]:
+    """The paper tasks' episodes, and what a real-time video adds to one."""
+    return {**bench_episodes(seeds), **bench_video_cost()}

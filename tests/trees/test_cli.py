@@ -336,7 +336,9 @@ def test_report_mistakes_are_user_errors(app, runner, episodes, fixtures, tmp_pa
 
 def test_video_options_are_checked(app, runner, episodes, fixtures, tmp_path):
     tree = str(fixtures / "timeout.yaml")
-    res = runner.invoke(app, ["run", tree, "--video", str(tmp_path / "v.mp4"), "--video-size", "big"])
+    res = runner.invoke(
+        app, ["run", tree, "--video", str(tmp_path / "v.mp4"), "--video-size", "big"]
+    )
     assert res.exit_code == 2 and "--video-size must be WIDTHxHEIGHT" in res.output
     res = runner.invoke(app, ["run", tree, "--video", str(tmp_path / "v.mp4"), "--video-fps", "0"])
     assert res.exit_code == 2 and "--video-fps must be > 0" in res.output
