@@ -45,6 +45,10 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
         "simulated and wall seconds per episode of each paper task; wall seconds a "
         "real-time video adds per simulated second",
     ),
+    "report": (
+        "acfbt.bench.report:bench_report",
+        "a drink serve's run report: load time in headless Chromium, size with its video",
+    ),
     "eval": (
         "acfbt.bench.eval:bench_eval_workers",
         "evaluation trials per minute with 1 and 2 workers",
