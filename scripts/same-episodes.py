@@ -66,6 +66,7 @@ def _without_wall_time(text: str) -> str:
         rec.pop("wall_ms", None)
         rec.pop("world", None)
         rec.pop("tree", None)  # the tree file's path: another checkout's
+        rec.pop("metrics", None)  # the evaluator's measures (older checkouts write none)
         out.append(json.dumps(rec))
     return "\n".join(out) + ("\n" if out else "")
 

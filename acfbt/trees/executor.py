@@ -20,7 +20,7 @@ from acfbt.trees.builder import BuiltTree, build_tree
 from acfbt.trees.episode import Episode
 from acfbt.trees.ports import BlackboardKeyError
 from acfbt.trees.spec import TreeSpec
-from acfbt.trees.trace import TraceRecorder
+from acfbt.trees.trace import TraceRecorder, jsonable
 
 STALL_TICKS = 1000
 """Ticks in a row without simulated time advancing after which the episode is broken."""
@@ -150,16 +150,18 @@ def run_tree(
             ticks=ticks,
             error=error,
         )
-        recorder.emit(
-            {
-                "tick": ticks,
-                "sim_time": result.sim_time,
-                "event": "end",
-                "status": result.status,
-                "task_success": result.task_success,
-                "reason": result.reason,
-            }
-        )
+        end = {
+            "tick": ticks,
+            "sim_time": result.sim_time,
+            "event": "end",
+            "status": result.status,
+            "task_success": result.task_success,
+            "reason": result.reason,
+        }
+        measured = getattr(episode, "metrics", None)
+        if sink is not None and callable(measured):  # what the evaluator measured
+            end["metrics"] = jsonable(measured())
+        recorder.emit(end)
         return result
     finally:
         if owned and sink is not None:
