@@ -1,6 +1,7 @@
 """``acfbt eval ... --report out/eval.html``: the evaluation as one self-contained page.
 
-The success table with Wilson 95 % intervals; per row, a bar chart of its failure reasons;
+The success table with Wilson 95 % intervals; per row, a bar chart of its failure reasons
+(by the results page's classes, ``acfbt.run.taxonomy``);
 every trial a row (seed, outcome, reason, simulated and wall time) linking to its run
 report and video where ``--videos-of-failures`` kept them (paths relative to the page).
 No scripts, no network access.
@@ -15,6 +16,7 @@ from pathlib import Path
 
 from acfbt.run.results import TrialRecord
 from acfbt.run.stats import RowStats
+from acfbt.run.taxonomy import failure_class
 
 STYLE = """
 body{font:13px/1.4 Helvetica,Arial,sans-serif;margin:16px;color:#222}
@@ -91,7 +93,11 @@ def write_eval_report(
         )
     parts.append("</table>")
     for s in stats:
-        parts.append(f"<h2>{_e(s.name)}: failure reasons</h2>{_chart(s.failures)}")
+        classes: dict[str, int] = {}
+        for reason, n in s.failures.items():  # the results page's failure classes
+            key = failure_class(reason)
+            classes[key] = classes.get(key, 0) + n
+        parts.append(f"<h2>{_e(s.name)}: failure reasons</h2>{_chart(classes)}")
     parts.append(
         "<h2>Trials</h2><table><tr><th>row</th><th>perception</th><th>seed</th><th>outcome</th>"
         "<th>reason</th><th>sim s</th><th>wall s</th><th>run</th></tr>"
