@@ -22,6 +22,8 @@ from pydantic import BaseModel, ConfigDict, StringConstraints, ValidationError
 
 from acfbt.skills.context import SkillContext
 
+KEY_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+"""A blackboard key written plainly (an output's name, ``set``'s ``key``)."""
 REF_PATTERN = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_]*)\}$")
 
 Ref = Annotated[str, StringConstraints(pattern=REF_PATTERN.pattern)]

@@ -10,8 +10,6 @@ entry-point group (``name = "package.module:ConditionClass"``).
 
 from __future__ import annotations
 
-from typing import ClassVar
-
 import py_trees
 
 from acfbt.core.registry import BUILTIN, Registry
@@ -24,8 +22,6 @@ BUILTIN_MODULES = ("acfbt.skills.conditions",)
 
 class Condition(Skill):
     """Base class of condition nodes: subclasses implement :meth:`check`."""
-
-    is_condition: ClassVar[bool] = True
 
     def check(self) -> tuple[bool, str]:
         """(whether the condition holds, a short reason naming what was looked at)."""

@@ -15,11 +15,9 @@ from pydantic import Field, model_validator
 
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.vocabulary import Category, PartClass
-from acfbt.skills.api import Ref, SkillParams, ref_key
+from acfbt.skills.api import KEY_PATTERN, Ref, SkillParams, ref_key
 from acfbt.skills.condition import Condition, register_condition
 from acfbt.skills.world_model import anchor
-
-KEY_PATTERN = r"^[A-Za-z_][A-Za-z0-9_]*$"
 
 
 def _object_now(condition: Condition, ref: Any) -> ObjectACFs:
@@ -30,6 +28,11 @@ def _object_now(condition: Condition, ref: Any) -> ObjectACFs:
     if robot is not None and robot.held is not None and robot.held.object_id == obj.object_id:
         return robot.held_acfs_world()
     return obj
+
+
+def _object_id(ref: Any) -> str:
+    """The world-model id a reference names (an ``ObjectRef`` or a plain id)."""
+    return ref.object_id if hasattr(ref, "object_id") else str(ref)
 
 
 def _exactly_one(params: SkillParams, names: tuple[str, ...]) -> SkillParams:
@@ -67,8 +70,7 @@ class Holding(Condition):
             return False, "the gripper holds nothing"
         held = robot.held
         if self.params.object is not None:
-            ref = self.arg("object")
-            wanted = ref.object_id if hasattr(ref, "object_id") else str(ref)
+            wanted = _object_id(self.arg("object"))
             if held is None or held.object_id != wanted:
                 return (
                     False,
@@ -100,8 +102,7 @@ class Visible(Condition):
     def check(self) -> tuple[bool, str]:
         world = self.context.world
         if self.params.object is not None:
-            ref = self.arg("object")
-            oid = ref.object_id if hasattr(ref, "object_id") else str(ref)
+            oid = _object_id(self.arg("object"))
             seen = oid in world.last_seen
             return seen, f"{oid} {'seen' if seen else 'not seen'} by the latest detection"
         category = self.params.category.value
@@ -189,7 +190,7 @@ class GripperOpen(Condition):
 
 
 class CheckParams(SkillParams):
-    key: str = Field(pattern=KEY_PATTERN, description="the blackboard entry (a plain name)")
+    key: str = Field(pattern=KEY_PATTERN.pattern, description="the blackboard entry (a plain name)")
     equals: Any = Field(default=None, description="it equals this value")
     less: float | None = Field(default=None, description="it is a number below this")
     greater: float | None = Field(default=None, description="it is a number above this")

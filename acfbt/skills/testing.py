@@ -86,7 +86,10 @@ class DictPorts:
         self.values = dict(values)
 
     def read(self, key: str) -> Any:
-        return self.values[key]
+        try:
+            return self.values[key]
+        except KeyError:
+            raise KeyError(f"blackboard entry {key!r} was read before anything wrote it") from None
 
     def write(self, key: str, value: Any) -> None:
         self.values[key] = value

@@ -12,7 +12,7 @@ from py_trees.common import Status
 
 from acfbt.skills.api import ref_key
 from acfbt.skills.context import SkillContext
-from acfbt.trees.nodes import NODE_KINDS, NodeKind, Option
+from acfbt.trees.nodes import NODE_KINDS, NodeKind
 from acfbt.trees.ports import BlackboardKeyError, BlackboardPorts
 from acfbt.trees.spec import NodeSpec, Scope, TreeSpec
 
@@ -82,13 +82,9 @@ class _Builder:
         if kind == "call":
             self._seed_call(node)
         declared = NODE_KINDS[kind]
-        portable = dict(declared.attributes)
-        ported = {o: ref_key(v) for o, v in opts.items() if o in portable and ref_key(v)}
+        ported = {o: ref_key(v) for o, v in opts.items() if declared.attribute(o) and ref_key(v)}
         if ported:  # built with a stand-in, the entry's value set each time the node starts
-            opts = {
-                **opts,
-                **{o: _STAND_IN[_option(declared, o).kind] for o in ported},
-            }
+            opts = {**opts, **{o: _STAND_IN[declared.option(o).kind] for o in ported}}
         behaviour = declared.build(name, opts, children, self.context, self.ports(node.scope))
         if ported:
             bind_option_ports(behaviour, declared, ported, self.ports(node.scope), node)
@@ -106,17 +102,12 @@ class _Builder:
 _STAND_IN = {int: 1, float: 1.0}
 
 
-def _option(kind: NodeKind, name: str) -> Option:
-    return next(o for o in kind.options if o.name == name)
-
-
 def bind_option_ports(
     behaviour: Behaviour, kind: NodeKind, ported: dict[str, str], ports: Any, node: NodeSpec
 ) -> None:
     """Make ``behaviour`` read its ``"{key}"`` options each time it starts (status not
     RUNNING): each entry is read, checked like a literal and set on its attribute; a missing
     entry or a bad value stops the run with the node's place (``BlackboardKeyError``)."""
-    attributes = dict(kind.attributes)
     where = f"{node.file}:{node.line}: " if node.file else ""
     tick = behaviour.tick
 
@@ -127,12 +118,12 @@ def bind_option_ports(
                     value = ports.read(key)
                 except KeyError as exc:
                     raise BlackboardKeyError(f"{where}{kind.name} {option}: {exc}") from None
-                problem = _option(kind, option).check(value)
+                problem = kind.option(option).check(value)
                 if problem:
                     raise BlackboardKeyError(
                         f"{where}{kind.name}: {problem} (from blackboard entry {key!r})"
                     )
-                setattr(behaviour, attributes[option], value)
+                setattr(behaviour, kind.attribute(option), value)
         yield from tick()
 
     behaviour.tick = bound_tick

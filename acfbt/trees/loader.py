@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import importlib
 import os
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from pydantic import ValidationError
 
-from acfbt.skills.api import REF_PATTERN, ref_key
+from acfbt.skills.api import KEY_PATTERN, REF_PATTERN, ref_key
 from acfbt.skills.condition import broken_leaves, is_condition, leaf_nodes
 from acfbt.skills.registry import SkillEntry
 from acfbt.trees.errors import TreeError, TreeValidationError, suggest
@@ -46,7 +45,6 @@ TOP_KEYS = (
     "blackboard",
 )
 SUBTREE_KEYS = ("params", "tree", "description")
-KEY_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 NODE_HINT = "a node is a mapping with one key, its type (such as 'sequence: [...]' or 'detect: {}')"
 
 MAX_FILE_BYTES = 1_000_000
@@ -109,6 +107,10 @@ class _Ctx:
     reads: list[tuple[str, YNode, bool]] = field(default_factory=list)  # key, where, written before
     calls: dict[str, int] = field(default_factory=dict)
     subtree: str | None = None
+
+    def read(self, key: str, where: YNode) -> None:
+        """Note a read of ``key`` at ``where``, and whether something wrote it before."""
+        self.reads.append((key, where, key in self.writes))
 
 
 class _Validator:
@@ -431,9 +433,9 @@ class _Validator:
                 continue
             key = ref_key(node.value)
             kind_decl = NODE_KINDS.get(ALIASES.get(kind, kind))
-            if key is not None and kind_decl is not None and opt.name in dict(kind_decl.attributes):
+            if key is not None and kind_decl is not None and kind_decl.attribute(opt.name):
                 # a port: read when the node starts; checked now against a known initial value
-                ctx.reads.append((key, node, key in ctx.writes))
+                ctx.read(key, node)
                 if key in ctx.known:
                     problem = opt.check(ctx.known[key])
                     if problem:
@@ -624,7 +626,7 @@ class _Validator:
         val = self._subst(val, ctx)
         source = ref_key(val.value)
         if source is not None:
-            ctx.reads.append((source, val, source in ctx.writes))
+            ctx.read(source, val)
         else:
             ctx.known[key.value] = val.plain()  # a port reading it is type-checked against it
         ctx.writes.add(key.value)
@@ -687,9 +689,7 @@ class _Validator:
             )
             return None
         for key in inputs:
-            ctx.reads.append(
-                (key, self._field_with(fields, f"{{{key}}}", key_node), key in ctx.writes)
-            )
+            ctx.read(key, self._field_with(fields, f"{{{key}}}", key_node))
         for key in outputs:
             if not isinstance(key, str) or not KEY_PATTERN.match(key):
                 where = self._field_with(fields, key, key_node)
@@ -889,7 +889,7 @@ class _Validator:
             if p in child.writes:
                 ctx.writes.add(key)
             else:
-                ctx.reads.append((key, v, key in ctx.writes))
+                ctx.read(key, v)
         if body is None or not ok:
             return None
         return NodeSpec(

@@ -81,6 +81,15 @@ class NodeKind:
     """(option, attribute of the built behaviour) for options that may be ``"{key}"``
     ports: the entry is read, checked and set there each time the node starts."""
 
+    def option(self, name: str) -> Option:
+        """The declared option ``name``."""
+        return next(o for o in self.options if o.name == name)
+
+    def attribute(self, option: str) -> str | None:
+        """The behaviour attribute a ``"{key}"`` port of ``option`` sets, or None where
+        ``option`` cannot be a port."""
+        return dict(self.attributes).get(option)
+
 
 def _parallel(name: str, opts: dict[str, Any], children: list[Behaviour], *_: Any) -> Behaviour:
     policy = (

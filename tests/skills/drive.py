@@ -7,32 +7,15 @@ in ``tests/conftest.py``).
 
 from __future__ import annotations
 
-from typing import Any
-
 from py_trees.common import Status
 
 from acfbt.skills.registry import get_skill
+from acfbt.skills.testing import DictPorts
 from acfbt.trees.spec import PerceptionSpec
 
 BOTTLE = "ACF-GraspBottle-v1"
 MUG = "ACF-GraspMug-v1"
 ORACLE = PerceptionSpec("oracle")
-
-
-class DictPorts:
-    """The ``Ports`` protocol over a plain dict (no subtree scoping)."""
-
-    def __init__(self, **values: Any) -> None:
-        self.values = dict(values)
-
-    def read(self, key: str) -> Any:
-        try:
-            return self.values[key]
-        except KeyError:
-            raise KeyError(f"blackboard entry {key!r} was read before anything wrote it") from None
-
-    def write(self, key: str, value: Any) -> None:
-        self.values[key] = value
 
 
 def make(name: str, episode, ports: DictPorts | None = None, **params):

@@ -12,20 +12,10 @@ import pytest
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.skills.condition import conditions, is_condition
 from acfbt.skills.context import SkillContext
+from acfbt.skills.testing import DictPorts
 from acfbt.skills.world_model import ObjectRef, WorldModel
 
 S = py_trees.common.Status
-
-
-class DictPorts:
-    def __init__(self, **values) -> None:
-        self.values = dict(values)
-
-    def read(self, key):
-        return self.values[key]
-
-    def write(self, key, value) -> None:
-        self.values[key] = value
 
 
 def mug(object_id: str, at=(0.0, 0.0, 0.05), axis=(0.0, 0.0, 1.0)) -> ObjectACFs:
