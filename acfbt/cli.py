@@ -43,16 +43,37 @@ def _options(
 
 @app.command("tasks")
 def tasks_command(as_json: bool = typer.Option(False, "--json", help="print a JSON list")) -> None:
-    """List the registered ACF task ids with a one-line summary (without the simulator)."""
-    from acfbt.tasks.catalog import TASKS
+    """List every task (built-in and plugin) with its source, objects and goal in words
+    (task files are read; the simulator is not started)."""
+    from acfbt.tasks.registry import REGISTRY, get_task, task_ids
 
-    rows = dict(sorted(TASKS.items()))
+    rows = []
+    for task_id in task_ids():
+        try:
+            task = get_task(task_id)
+        except Exception as exc:  # a broken plugin is listed with its reason
+            rows.append({"id": task_id, "source": "broken plugin", "error": str(exc)})
+            continue
+        rows.append(
+            {
+                "id": task_id,
+                "source": task.source,
+                "file": task.file,
+                "description": task.description,
+                "objects": task.objects_in_words(),
+                "goal": task.goal.words(),
+                "max_sim_time": task.max_sim_time,
+            }
+        )
+    for name, why in REGISTRY.broken.items():
+        if not any(r["id"] == name for r in rows):
+            rows.append({"id": name, "source": "broken plugin", "error": why})
     if as_json:
-        print(json.dumps([{"id": k, "summary": v} for k, v in rows.items()], indent=2))
+        print(json.dumps(rows, indent=2))
         return
-    table = Table("id", "summary")
-    for k, v in rows.items():
-        table.add_row(k, v)
+    table = Table("id", "source", "objects", "goal")
+    for r in rows:
+        table.add_row(r["id"], r["source"], r.get("objects", r.get("error", "")), r.get("goal", ""))
     console.print(table)
 
 

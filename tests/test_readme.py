@@ -74,3 +74,20 @@ def test_the_node_table_documents_every_built_in_node_and_condition_with_an_exam
     for name in [*NODE_KINDS, *conditions()]:
         assert name in rows, f"README's node tables do not document {name!r}"
         assert rows[name].startswith("`"), f"{name!r} has no example in the README"
+
+
+def test_the_predicate_table_documents_every_built_in_predicate_and_its_parameters():
+    from acfbt.core.registry import BUILTIN
+    from acfbt.tasks.predicate import REGISTRY
+
+    rows = {}
+    for line in README.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("| `") and len(cells) == 3:
+            rows[cells[0].strip("`")] = cells[1]
+    for name, entry in REGISTRY.all().items():
+        if entry.source != BUILTIN:
+            continue
+        assert name in rows, f"README's predicate table does not document {name!r}"
+        for field, info in entry.obj.Params.model_fields.items():
+            assert f"`{info.alias or field}`" in rows[name], f"{name}: {field} undocumented"

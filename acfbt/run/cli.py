@@ -32,7 +32,7 @@ def _check_perception(name: str | None) -> None:
 
     known = loader.known_estimators()
     if known is not None and name not in known:
-        from acfbt.trees.errors import suggest
+        from acfbt.core.located import suggest
 
         raise UserError(f"unknown estimator {name!r}{suggest(name, known)}")
 
@@ -116,8 +116,10 @@ def eval_command(
     videos_of_failures: Path | None = typer.Option(
         None, "--videos-of-failures", help="keep an mp4 of every failed trial in DIR"
     ),
-    max_sim_time: float = typer.Option(
-        120.0, "--max-sim-time", help="simulated seconds per episode before giving up"
+    max_sim_time: float | None = typer.Option(
+        None,
+        "--max-sim-time",
+        help="simulated seconds per episode before giving up (default: each task's max_sim_time)",
     ),
     trial_fn: str = typer.Option(DEFAULT_TRIAL_FN, "--trial-fn", hidden=True),
     provider_fn: str = typer.Option(DEFAULT_PROVIDER_FN, "--provider-fn", hidden=True),

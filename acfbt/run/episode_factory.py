@@ -45,12 +45,12 @@ class SimEpisode:
     def sim_time(self) -> float:
         return self.u.sim_time
 
-    def evaluate(self) -> tuple[bool, str]:
-        success, reason, _ = self.u.task_result()
-        return bool(success), reason
-
-    def metrics(self) -> dict:
-        return self.u.task_result()[2]
+    def evaluate(self) -> tuple[bool, str, list[dict]]:
+        """The goal's verdict: success, each predicate's line joined, each predicate's value."""
+        value = self.u.goal_value()
+        if value is None:
+            return False, "this scene has no goal", []
+        return bool(value.ok), value.text, [leaf.to_json() for leaf in value.leaves()]
 
     def idle_step(self) -> None:
         self.robot.hold_step()
@@ -73,7 +73,9 @@ def _build(task_spec: TaskSpec):
 
     try:
         # the executor asks the evaluator once, at the end: no per-step info["success"]
-        env = make_env(task_spec.id, **{"evaluate_every_step": False, **dict(task_spec.options)})
+        env = make_env(
+            task_spec.resolve(), **{"evaluate_every_step": False, **dict(task_spec.options)}
+        )
     except ValueError as exc:
         raise UserError(f"task {task_spec.id}: {exc}") from None
     # the first picture in a process compiles the renderer's shaders (about 9 s on lavapipe,
@@ -96,7 +98,7 @@ class EpisodePool:
         self._cache: dict[str, tuple] = {}
 
     def get(self, task_spec: TaskSpec, perception_spec: PerceptionSpec, seed: int) -> SimEpisode:
-        key = repr((task_spec.id, sorted(dict(task_spec.options).items())))
+        key = repr((task_spec.id, task_spec.definition, sorted(dict(task_spec.options).items())))
         if key not in self._cache:
             self._cache[key] = _build(task_spec)
         env, robot = self._cache[key]

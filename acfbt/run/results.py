@@ -33,7 +33,8 @@ class TrialRecord:
     ``"crash: worker died (killed by signal 11 (SIGSEGV))"``. ``commit`` and ``machine``:
     the code and the machine that produced the record (:mod:`acfbt.provenance`). ``video``
     and ``report``: a failed trial's mp4 and HTML run report, where ``--videos-of-failures``
-    kept them.
+    kept them. ``goal``: each goal predicate's value (``predicate``, ``ok``, ``text``,
+    ``value``).
     """
 
     row: str
@@ -52,6 +53,7 @@ class TrialRecord:
     report: str | None = None
     commit: str | None = None
     machine: dict[str, Any] | None = None
+    goal: list[dict[str, Any]] | None = None
 
     @property
     def crashed(self) -> bool:
@@ -64,7 +66,7 @@ class TrialRecord:
 
     def to_json(self) -> dict[str, Any]:
         out = asdict(self)
-        for optional in ("video", "report", "commit", "machine"):
+        for optional in ("video", "report", "commit", "machine", "goal"):
             if out[optional] is None:
                 del out[optional]
         return out

@@ -62,7 +62,8 @@ class Trial:
     seed: int
     perception: str
     perception_override: str | None = None
-    max_sim_time: float = 120.0
+    max_sim_time: float | None = None
+    """None: the task's own ``max_sim_time``."""
     video_dir: str | None = None
 
     @property
@@ -148,11 +149,11 @@ def suite_rows(
 def plan_trials(
     rows: list[Row],
     seed: int = 0,
-    max_sim_time: float = 120.0,
+    max_sim_time: float | None = None,
     video_dir: str | Path | None = None,
 ) -> list[Trial]:
     """Every trial of every row, row after row."""
-    if max_sim_time <= 0:
+    if max_sim_time is not None and max_sim_time <= 0:
         raise UserError("--max-sim-time must be > 0")
     video = str(video_dir) if video_dir is not None else None
     return [

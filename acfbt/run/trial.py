@@ -154,7 +154,12 @@ def run_trial(trial: Trial, worker: WorkerContext) -> TrialRecord:
             on_tick = writer.on_tick
         try:
             result = run_tree(
-                spec, episode, trial.max_sim_time, seed=trial.seed, trace=trace, on_tick=on_tick
+                spec,
+                episode,
+                trial.max_sim_time or spec.task.max_sim_time(),
+                seed=trial.seed,
+                trace=trace,
+                on_tick=on_tick,
             )
         finally:
             if writer is not None:
@@ -197,6 +202,7 @@ def record_of(trial: Trial, result: RunResult, trace_text: str = "") -> TrialRec
         wall_time=result.wall_time,
         ticks=result.ticks,
         error=result.error,
+        goal=result.goal,
     )
 
 
@@ -204,13 +210,15 @@ def failure_reason(result: RunResult, trace_text: str = "") -> str:
     """Why a run counts as failed.
 
     Tree FAILURE: ``"<path>: <feedback>"`` of the last leaf (a skill, not a retry or a
-    sequence, whose "final failure" says nothing) that failed, from the trace; tree SUCCESS with the evaluator saying no: ``"evaluator: <reason>"``;
+    sequence, whose "final failure" says nothing) that failed, from the trace; tree SUCCESS
+    with the goal saying no: ``"evaluator: <the failing predicates' lines>"``;
     TIMEOUT: ``"timeout: <deepest running node>"``; an executor error: ``"error: <error>"``.
     """
     if result.error:
         return f"error: {result.error}"
     if result.status == "SUCCESS":
-        return f"evaluator: {result.reason}"
+        failing = [g["text"] for g in result.goal or () if not g.get("ok")]
+        return f"evaluator: {'; '.join(failing) or result.reason}"
     records = [json.loads(line) for line in trace_text.splitlines() if line.strip()]
     if result.status == "FAILURE":
         paths = {n["path"] for rec in records for n in rec.get("nodes", ())}

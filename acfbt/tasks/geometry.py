@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import sapien
 from scipy.spatial.transform import Rotation
+
+if TYPE_CHECKING:  # sapien is imported where shapes are built: checking a file needs none
+    import sapien
 
 
 def quat_wxyz_from_matrix(rotation: np.ndarray) -> np.ndarray:
@@ -23,6 +27,8 @@ def yaw_quat(yaw: float) -> np.ndarray:
 
 def pose(p=(0.0, 0.0, 0.0), rotation: np.ndarray | None = None) -> sapien.Pose:
     """A sapien.Pose from a position and an optional 3x3 rotation."""
+    import sapien
+
     q = quat_wxyz_from_matrix(rotation) if rotation is not None else [1.0, 0.0, 0.0, 0.0]
     return sapien.Pose(p=np.asarray(p, dtype=np.float32), q=np.asarray(q, dtype=np.float32))
 

@@ -1,25 +1,27 @@
-"""Task ids, summaries and construction, with clear errors for unknown ids or options.
+"""Tasks by id: the library's task files, plugins' task files, and env construction.
 
-Tasks are ManiSkill env classes registered by id in the project's one registry type
-(:class:`acfbt.core.registry.Registry`): built-ins with ``@register_task`` in
-``acfbt.tasks.envs.tasks``, plugins under the ``acfbt.tasks`` entry-point group
-(``"My-Task-v1" = "package.module:MyEnv"``). Each is registered with ManiSkill as it is
-added, so ``gym.make`` builds it. Importing this module loads neither ManiSkill nor the
-simulator; looking a task up does.
+Tasks are data (:mod:`acfbt.tasks.taskfile`). The built-ins are the files in
+``acfbt/tasks/library/``; a package adds its own under the ``acfbt.tasks`` entry-point
+group, ``"My-Task-v1" = "package.module:TASK_FILE"`` where ``TASK_FILE`` is the path of a
+task file (a ``str`` or ``Path``). Looking tasks up parses YAML only: neither ManiSkill nor
+the simulator is imported until :func:`make_env` builds one.
 """
 
 from __future__ import annotations
 
-import inspect
+import os
+from pathlib import Path
 from typing import Any
 
 from acfbt.core.registry import BUILTIN, Registry, RegistryError
 from acfbt.errors import UserError
+from acfbt.tasks.task import TaskDef
 
 ENTRY_POINT_GROUP = "acfbt.tasks"
-BUILTIN_MODULES = ("acfbt.tasks.envs.tasks",)
-MAX_EPISODE_STEPS = 100000
-"""ManiSkill's step limit for every task: episodes end by the tree's simulated-time limit."""
+BUILTIN_MODULES = ("acfbt.tasks.library",)
+LIBRARY = Path(__file__).parent / "library"
+SCENE_ENV_ID = "ACF-Scene-v1"
+"""The dataset scene env: random objects on the table and no goal (not a task)."""
 
 
 class TaskRegistryError(RegistryError):
@@ -27,65 +29,75 @@ class TaskRegistryError(RegistryError):
 
 
 def _check(obj: Any) -> str | None:
-    if not inspect.isclass(obj) or not callable(getattr(obj, "task_result", None)):
-        return "is not a task env class (an acfbt.tasks ACFTableEnv subclass with task_result())"
-    return None
+    if isinstance(obj, TaskDef | str | os.PathLike):
+        return None
+    return "is not a task file path (a str or Path naming a task YAML file) or a TaskDef"
 
 
-def _register_with_maniskill(task_id: str, cls: type) -> None:
-    from mani_skill.utils.registration import REGISTERED_ENVS, register_env
-
-    if task_id not in REGISTERED_ENVS or REGISTERED_ENVS[task_id].cls is not cls:
-        register_env(task_id, max_episode_steps=MAX_EPISODE_STEPS)(cls)
-
-
-REGISTRY: Registry[type] = Registry(
-    "task",
-    ENTRY_POINT_GROUP,
-    BUILTIN_MODULES,
-    check=_check,
-    on_add=_register_with_maniskill,
-    error=TaskRegistryError,
+REGISTRY: Registry[Any] = Registry(
+    "task", ENTRY_POINT_GROUP, BUILTIN_MODULES, check=_check, error=TaskRegistryError
 )
-"""Every task env class, built-in and plugin, by id."""
+"""Every task, built-in and plugin, by id: a ``TaskDef``, or a plugin's task-file path
+(parsed on first use by :func:`get_task`)."""
 
 
-def register_task(task_id: str, *, source: str = BUILTIN):
-    """Class decorator registering an ACF task env class as ``task_id``."""
-    return REGISTRY.decorator(task_id, source=source)
+def register_task_file(path: str | Path, source: str = BUILTIN) -> TaskDef:
+    """Parse a task file and register it under its ``id`` (its file stem without one)."""
+    from acfbt.tasks.taskfile import load_task_file
+
+    task = load_task_file(path, source)
+    REGISTRY.add(task.id, task, source)
+    return task
 
 
-def _env_classes() -> dict[str, type]:
-    return {task_id: entry.obj for task_id, entry in REGISTRY.all().items()}
+def get_task(task_id: str) -> TaskDef:
+    """The task registered as ``task_id``; a ``UserError`` naming the known ids otherwise
+    (a plugin's broken task file gives its located errors)."""
+    from acfbt.core.located import suggest
+    from acfbt.tasks.taskfile import load_task_file
+
+    try:
+        entry = REGISTRY.get(task_id)
+    except KeyError:
+        known = task_ids()
+        raise UserError(
+            f"unknown task {task_id!r}{suggest(task_id, known)}; known tasks: {', '.join(known)}"
+        ) from None
+    if isinstance(entry.obj, TaskDef):
+        return entry.obj
+    task = load_task_file(entry.obj, entry.source)
+    if task.id != task_id and task.id != Path(entry.obj).stem:
+        raise UserError(
+            f"plugin task {task_id!r} from {entry.source} points at {entry.obj}, whose id is {task.id!r}"
+        )
+    task = TaskDef(**{**task.__dict__, "id": task_id})
+    REGISTRY.entries[task_id] = type(entry)(task_id, task, entry.source)
+    return task
 
 
 def task_ids() -> list[str]:
-    """Every registered task id."""
-    return list(_env_classes())
+    """Every task id, built-in and plugin (plugins named, not imported)."""
+    return sorted(set(REGISTRY.all()) | REGISTRY.plugin_names())
 
 
-def task_summaries() -> dict[str, str]:
-    """Task id -> the first line of its docstring's task description."""
-    rows = {}
-    for task_id, cls in _env_classes().items():
-        doc = inspect.getdoc(cls) or ""
-        first = doc.split("\n\n")[0].replace("**Task:**", "").strip()
-        rows[task_id] = " ".join(first.split())
-    return rows
+def tasks() -> dict[str, TaskDef]:
+    """Every loadable task by id (a broken plugin's is left out; ``REGISTRY.broken`` says why)."""
+    return {task_id: get_task(task_id) for task_id in REGISTRY.all()}
 
 
-def make_env(task_id: str, **options):
-    """Build a task env (``gym.make``); unknown ids fail listing the known ones."""
+def make_env(task: str | TaskDef, **options):
+    """Build the env of a task (an id or a ``TaskDef``) with the tree's options (clutter,
+    split, num_distractors, num_particles, camera size, ...)."""
     import gymnasium as gym
 
-    classes = _env_classes()
-    if task_id not in classes:
-        import difflib
+    if task == SCENE_ENV_ID:
+        import acfbt.tasks.envs.scene  # noqa: F401  (registers the env with ManiSkill)
 
-        near = difflib.get_close_matches(task_id, classes, n=1)
-        hint = f"; did you mean {near[0]!r}?" if near else ""
-        raise UserError(f"unknown task {task_id!r}{hint} Known tasks: {', '.join(classes)}")
+        return gym.make(SCENE_ENV_ID, **options)
+    definition = task if isinstance(task, TaskDef) else get_task(task)
+    from acfbt.tasks.envs.task_env import ENV_ID
+
     try:
-        return gym.make(task_id, **options)
+        return gym.make(ENV_ID, task=definition, **options)
     except TypeError as exc:
-        raise UserError(f"bad option for task {task_id}: {exc}") from None
+        raise UserError(f"bad option for task {definition.id}: {exc}") from None

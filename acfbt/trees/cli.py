@@ -74,8 +74,10 @@ def run_command(
         help="write an HTML run report (tree, timeline, blackboard, video in step); the trace "
         "goes beside it unless --trace says where",
     ),
-    max_sim_time: float = typer.Option(
-        120.0, "--max-sim-time", help="simulated seconds before giving up"
+    max_sim_time: float | None = typer.Option(
+        None,
+        "--max-sim-time",
+        help="simulated seconds before giving up (default: the task's max_sim_time)",
     ),
     as_json: bool = typer.Option(False, "--json", help="print one JSON object with the outcome"),
 ) -> None:
@@ -92,10 +94,12 @@ def run_command(
         if perception is not None:
             known = known_estimators()
             if known is not None and perception not in known:
-                from acfbt.trees.errors import suggest
+                from acfbt.core.located import suggest
 
                 raise UserError(f"unknown estimator {perception!r}{suggest(perception, known)}")
             perception_spec = PerceptionSpec(name=perception)
+        if max_sim_time is None:
+            max_sim_time = spec.task.max_sim_time()
         if max_sim_time <= 0:
             raise UserError("--max-sim-time must be > 0")
         if video_fps <= 0:

@@ -30,8 +30,9 @@ class Episode(Protocol):
     def sim_time(self) -> float:
         """Simulated seconds since the reset."""
 
-    def evaluate(self) -> tuple[bool, str]:
-        """The task evaluator's verdict: (success, reason)."""
+    def evaluate(self) -> tuple[bool, str] | tuple[bool, str, list[dict]]:
+        """The task goal's verdict: (success, reason), optionally with each goal predicate's
+        value (``{"predicate", "ok", "text", "value"}``)."""
 
     def idle_step(self) -> None:
         """One control step with the robot holding still (a tick that sent no control step)."""

@@ -57,6 +57,8 @@ class RunResult:
     wall_time: float
     ticks: int
     error: str | None = None
+    goal: list[dict] | None = None
+    """Each goal predicate's value (``predicate``, ``ok``, ``text``, ``value``)."""
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -135,7 +137,9 @@ def run_tree(
             if root.status == Status.RUNNING:
                 root.stop(Status.INVALID)
             recorder.record(ticks, episode.sim_time(), event="halt")
-        success, reason = episode.evaluate()
+        verdict = episode.evaluate()
+        success, reason = verdict[0], verdict[1]
+        goal = jsonable(verdict[2]) if len(verdict) > 2 else None
         if error is not None and not reason:
             reason = error
         result = RunResult(
@@ -149,6 +153,7 @@ def run_tree(
             wall_time=round(time.perf_counter() - start_wall, 6),
             ticks=ticks,
             error=error,
+            goal=goal,
         )
         end = {
             "tick": ticks,
@@ -158,9 +163,8 @@ def run_tree(
             "task_success": result.task_success,
             "reason": result.reason,
         }
-        measured = getattr(episode, "metrics", None)
-        if sink is not None and callable(measured):  # what the evaluator measured
-            end["metrics"] = jsonable(measured())
+        if goal is not None:  # each goal predicate's value
+            end["goal"] = goal
         recorder.emit(end)
         return result
     finally:

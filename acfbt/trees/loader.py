@@ -15,10 +15,11 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from acfbt.core.located import TreeError, TreeValidationError, suggest
+from acfbt.core.yamlnodes import YamlLoadError, YNode, parse_yaml
 from acfbt.skills.api import KEY_PATTERN, REF_PATTERN, ref_key
 from acfbt.skills.condition import broken_leaves, is_condition, leaf_nodes
 from acfbt.skills.registry import SkillEntry
-from acfbt.trees.errors import TreeError, TreeValidationError, suggest
 from acfbt.trees.nodes import (
     ALIASES,
     BUILTIN_NODES,
@@ -32,7 +33,6 @@ from acfbt.trees.nodes import (
     literal_matches,
 )
 from acfbt.trees.spec import NodeSpec, PerceptionSpec, Scope, TaskSpec, TreeSpec
-from acfbt.trees.yamlnodes import YamlLoadError, YNode, parse_yaml
 
 TOP_KEYS = (
     "name",
@@ -66,7 +66,7 @@ def validate_file(path: str | os.PathLike[str]) -> list[TreeError]:
 
 def known_task_ids() -> set[str] | None:
     """Registered task ids, or None when the task registry is not importable."""
-    return _lazy_names("acfbt.tasks.catalog", "task_ids")
+    return _lazy_names("acfbt.tasks.registry", "task_ids")
 
 
 def known_estimators() -> set[str] | None:
@@ -271,7 +271,7 @@ class _Validator:
             self.errors.append(name.error("'name' must be a non-empty string"))
         description = v.get("description")
         blackboard = self._blackboard(v.get("blackboard"))
-        task = self._task(v["task"]) if "task" in v else None
+        task = self._task(v["task"], path) if "task" in v else None
         perception = self._perception(v["perception"]) if "perception" in v else PerceptionSpec()
         if "tree" not in v:
             if "subtrees" in v or "include" in v:
@@ -315,13 +315,36 @@ class _Validator:
             out[key] = value.plain()
         return out
 
-    def _task(self, node: YNode) -> TaskSpec | None:
+    def _task(self, node: YNode, path: str) -> TaskSpec | None:
+        """``task: ID``, ``task: {id: ID, <options>}``, or an inline task (``scene:`` and
+        ``goal:``, with options beside them)."""
+        from acfbt.tasks.taskfile import TASK_OPTIONS, check_options, parse_task
+        from acfbt.tasks.taskfile import TOP_KEYS as TASK_KEYS
+
         id_node, options = node, {}
+        if node.is_map and ("scene" in node.value or "goal" in node.value):
+            body = {k: n for k, n in node.value.items() if k not in TASK_OPTIONS}
+            rest = {k: n for k, n in node.value.items() if k in TASK_OPTIONS}
+            check_options(YNode(rest, node.file, node.line, node.col, node.keys), self.errors)
+            default_id = f"{Path(path).stem}-task"
+            inline = YNode(body, node.file, node.line, node.col, node.keys)
+            definition = parse_task(
+                inline, self.errors, base_dir=Path(path).parent, default_id=default_id, source=path
+            )
+            if definition is None:
+                return None
+            return TaskSpec(definition.id, {k: n.plain() for k, n in rest.items()}, definition)
         if node.is_map:
             if "id" not in node.value:
-                self.errors.append(node.error("'task' needs an 'id' (a registered task id)"))
+                self.errors.append(
+                    node.error(
+                        "'task' needs an 'id' (a registered task id), or 'scene' and 'goal' "
+                        f"(an inline task; keys: {', '.join(TASK_KEYS)})"
+                    )
+                )
                 return None
             id_node = node.value["id"]
+            check_options(node, self.errors)
             options = {k: n.plain() for k, n in node.value.items() if k != "id"}
         if not isinstance(id_node.value, str) or not id_node.value:
             self.errors.append(id_node.error("'task' must be a task id or a mapping with 'id'"))

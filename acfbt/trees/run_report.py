@@ -119,6 +119,7 @@ PAGE = r"""<!DOCTYPE html>
 body{font:13px/1.4 Helvetica,Arial,sans-serif;margin:0;color:#222}
 header{padding:8px 12px;background:#f4f4f4;border-bottom:1px solid #ddd}
 #verdict.ok{color:#17692b}#verdict.bad{color:#b3261e}
+#goal{margin:2px 0 0;padding-left:18px;font-size:13px}#goal li.ok{color:#17692b}#goal li.bad{color:#b3261e}
 main{display:grid;grid-template-columns:minmax(0,3fr) minmax(0,2fr);gap:8px;padding:8px}
 section{border:1px solid #ddd;border-radius:4px;padding:6px;overflow:auto}
 h2{font-size:13px;margin:0 0 4px}
@@ -130,7 +131,7 @@ table{border-collapse:collapse;width:100%}td,th{border-bottom:1px solid #eee;pad
 .failed{color:#b3261e}
 video{width:100%}
 </style></head><body>
-<header><b id="title"></b> &middot; <span id="verdict"></span></header>
+<header><b id="title"></b> &middot; <span id="verdict"></span><ul id="goal"></ul></header>
 <div id="controls"><button id="play">play</button>
 <input id="scrub" type="range" min="0" value="0" step="1">
 <span id="clock"></span></div>
@@ -165,9 +166,15 @@ const states = [];
 const end = D.end || {};
 document.getElementById("title").textContent = D.tree + (D.task ? " on " + D.task : "");
 const verdict = document.getElementById("verdict");
-const measured = Object.entries(end.metrics || {}).map(([k, v]) => k + " " + (typeof v === "number" ? +v.toFixed(4) : JSON.stringify(v))).join(", ");
-verdict.textContent = "tree " + (end.status || "?") + ", task " + (end.task_success ? "success" : "failure") + (end.reason ? ": " + end.reason : "") + (measured ? " (measured: " + measured + ")" : "");
+verdict.textContent = "tree " + (end.status || "?") + ", task " + (end.task_success ? "success" : "failure");
 verdict.className = end.task_success ? "ok" : "bad";
+// each goal predicate's value, one line each (a trace without them shows the reason)
+for (const g of end.goal || (end.reason ? [{text: end.reason, ok: !!end.task_success}] : [])) {
+  const li = document.createElement("li");
+  li.textContent = g.text;
+  li.className = g.ok ? "ok" : "bad";
+  document.getElementById("goal").appendChild(li);
+}
 const scrub = document.getElementById("scrub");
 scrub.max = Math.max(0, states.length - 1);
 const shapeOf = g => g ? g.querySelector("polygon, ellipse, path") : null;

@@ -10,14 +10,37 @@ from typing import Any
 
 from acfbt.skills.api import SkillParams
 from acfbt.skills.registry import SkillEntry
+from acfbt.tasks.task import TaskDef
+
+DEFAULT_MAX_SIM_TIME = 120.0
 
 
 @dataclass(frozen=True)
 class TaskSpec:
-    """``task:`` of a tree file: a registered task id and its options (clutter, ...)."""
+    """``task:`` of a tree file: a task id and its options (clutter, ...); ``definition``
+    holds an inline task (``scene:``/``goal:`` in the tree file), else the id is looked up
+    in the task registry when the env is built."""
 
     id: str
     options: dict[str, Any] = field(default_factory=dict)
+    definition: TaskDef | None = None
+
+    def resolve(self) -> TaskDef:
+        """The task's definition (inline, or registered under ``id``)."""
+        if self.definition is not None:
+            return self.definition
+        from acfbt.tasks.registry import get_task
+
+        return get_task(self.id)
+
+    def max_sim_time(self) -> float:
+        """The task's simulated-time limit; 120 s for an id no task file declares (an
+        episode factory of the caller's own, as in tests)."""
+        from acfbt.tasks.registry import REGISTRY
+
+        if self.definition is None and self.id not in REGISTRY.all():
+            return DEFAULT_MAX_SIM_TIME
+        return self.resolve().max_sim_time
 
 
 @dataclass(frozen=True)

@@ -8,9 +8,9 @@ One JSON object per line (node paths, no ids, no colours, rounded times)::
 A tick in which the world model changed (a detection) also carries ``world``: every
 object with its category, confidence and part frames.
 The first record (``"event": "start"``) names the tree file (``tree``); the last
-(``"event": "end"``) holds the tree's status, the evaluator's verdict and reason and, for a
-simulated episode, what the evaluator measured (``metrics``: a pour's particle counts and
-ratio, a lift's height).
+(``"event": "end"``) holds the tree's status, the goal's verdict and reason and, for a
+simulated episode, each goal predicate's value (``goal``: ``{"predicate", "ok", "text",
+"value"}`` with a pour's particle counts and ratio, a lift's height).
 
 Every field but ``wall_ms`` (the tick's wall-clock milliseconds: how long the tree took to
 answer) is the same for the same seed on the same machine; :func:`without_wall_time`

@@ -1,6 +1,6 @@
 # Grasp a spoon and scoop from a bowl (paper: the scoop action), with the acfbt-scoop plugin.
 name: scoop
-task: ACF-Stir-v1
+task: ACF-Scoop-v1
 perception: oracle
 tree:
   sequence:

@@ -76,6 +76,17 @@ def test_plugin_registers_scoop_and_its_tree_validates(installed_plugin) -> None
     assert checked.returncode == 0, checked.stdout + checked.stderr
 
 
+def test_plugin_adds_its_task_file_and_goal_predicate(installed_plugin) -> None:
+    listed = _acfbt("tasks", "--json")
+    assert listed.returncode == 0, listed.stderr
+    rows = {row["id"]: row for row in json.loads(listed.stdout)}
+    scoop = rows["ACF-Scoop-v1"]
+    assert scoop["source"] == "acfbt-scoop"
+    assert scoop["goal"].startswith("scooped(from=bowl, with=spoon")
+    assert scoop["objects"].startswith("spoon: spoon, bowl: bowl")
+    assert rows["ACF-Pour-v1"]["source"] == "built-in"
+
+
 @pytest.mark.slow
 def test_plugin_scoop_runs_in_simulation(installed_plugin, tmp_path) -> None:
     trace = tmp_path / "trace.jsonl"
@@ -83,12 +94,11 @@ def test_plugin_scoop_runs_in_simulation(installed_plugin, tmp_path) -> None:
     assert ran.stdout.strip(), ran.stderr
     result = json.loads(ran.stdout.strip().splitlines()[-1])
     assert result["status"] == "SUCCESS", result
+    assert result["task"] == "ACF-Scoop-v1" and result["goal"][0]["predicate"] == "scooped"
     final = {}
     for line in trace.read_text().splitlines():
         for node in json.loads(line).get("nodes", []):
             final[node["path"]] = node
     scoop = final["scoop/scoop"]
     assert scoop["status"] == "SUCCESS", scoop
-    # the count is simulator ground truth (particles near the held scoop keypoint), reported
-    # by the skill's feedback; seed 0 carries none (see examples/scoop-plugin/README.md)
-    assert re.fullmatch(r"scooped from \S+, carrying \d+ particles", scoop["feedback"]), scoop
+    assert re.fullmatch(r"scooped from \S+", scoop["feedback"]), scoop

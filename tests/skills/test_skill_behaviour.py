@@ -71,7 +71,7 @@ def test_mistyped_parameter_is_a_validation_error(tmp_path):
         ("missing", ("as",)),
     }
     # in a tree file the error names the valid parameters
-    from acfbt.trees.errors import TreeValidationError
+    from acfbt.core.located import TreeValidationError
     from acfbt.trees.loader import load_tree
 
     path = tmp_path / "bad.yaml"
@@ -162,7 +162,7 @@ def test_grasp_and_lift_mug_succeeds_and_held_acfs_follow_the_gripper(pool):
     assert run(lift, episode) == Status.SUCCESS, lift.feedback_message
     wait = make("wait", episode, ports, seconds=1.5)
     assert run(wait, episode) == Status.SUCCESS, wait.feedback_message
-    success, reason = episode.evaluate()
+    success, reason, _ = episode.evaluate()
     assert success, reason
 
     def assert_held_acfs_match_ground_truth():
@@ -333,7 +333,7 @@ def test_pour_goes_higher_when_no_pouring_pose_at_h_is_reachable(pool):
     held = robot.held_acfs_world().part("container").keypoint
     assert abs(held[2] - receiver[2] - 0.19) < 0.02, held[2] - receiver[2]
     assert run(make("wait", episode, DictPorts(), seconds=1.0), episode) == Status.SUCCESS
-    success, reason = episode.evaluate()
+    success, reason, _ = episode.evaluate()
     assert success, reason
 
 

@@ -1,48 +1,76 @@
-"""Tasks are registered by id in the one registry type: built-ins, plugins, duplicates."""
+"""Tasks are registered by id from task files: the library, plugins, duplicates, bad files."""
 
 from __future__ import annotations
 
 import pytest
 
+from acfbt.core.located import TreeValidationError
 from acfbt.core.registry import RegistryError
+from acfbt.errors import UserError
 from acfbt.tasks import registry
+from acfbt.tasks.registry import LIBRARY
+
+PAPER_TASKS = {
+    "ACF-GraspMug-v1",
+    "ACF-GraspBottle-v1",
+    "ACF-GraspSpoon-v1",
+    "ACF-Pour-v1",
+    "ACF-Stir-v1",
+    "ACF-DrinkServe-v1",
+}
 
 
-def test_every_built_in_task_is_registered_and_known_to_maniskill():
-    from mani_skill.utils.registration import REGISTERED_ENVS
-
-    from acfbt.tasks.catalog import TASKS
-
-    entries = registry.REGISTRY.all()
-    assert set(TASKS) <= set(entries)
-    for task_id, entry in entries.items():
-        assert entry.source == "built-in"
-        assert REGISTERED_ENVS[task_id].cls is entry.obj
-
-
-def test_a_new_task_class_is_registered_with_maniskill_and_a_second_use_of_its_id_refused():
-    from mani_skill.utils.registration import REGISTERED_ENVS
-
-    from acfbt.tasks.envs.tasks import GraspMugEnv
-
-    class HandleUpMugEnv(GraspMugEnv):
-        """**Task:** grasp a mug by its handle and lift it (a user's variant)."""
-
-    try:
-        with registry.REGISTRY.isolated(load_builtins=True):
-            registry.register_task("My-HandleUpMug-v1", source="mypkg")(HandleUpMugEnv)
-            assert "My-HandleUpMug-v1" in registry.task_ids()
-            assert REGISTERED_ENVS["My-HandleUpMug-v1"].cls is HandleUpMugEnv
-            assert registry.task_summaries()["My-HandleUpMug-v1"].startswith("grasp a mug")
-            with pytest.raises(
-                RegistryError, match="registered twice: by built-in .* and by mypkg"
-            ):
-                registry.register_task("ACF-GraspMug-v1", source="mypkg")(HandleUpMugEnv)
-    finally:
-        REGISTERED_ENVS.pop("My-HandleUpMug-v1", None)
+def test_the_paper_tasks_are_library_task_files():
+    tasks = registry.tasks()
+    assert PAPER_TASKS <= set(tasks)
+    for task_id in PAPER_TASKS:
+        task = tasks[task_id]
+        assert task.source == "built-in" and task.file.startswith(str(LIBRARY))
+    drink = tasks["ACF-DrinkServe-v1"]
+    assert [o.name for o in drink.scene.objects] == ["mug", "bottle", "receiver", "spoon"]
+    assert drink.goal.name == "all" and [c.name for c in drink.goal.children] == [
+        "poured",
+        "poured",
+        "stirred",
+    ]
 
 
-def test_an_object_that_is_not_a_task_env_is_refused():
+def test_a_task_file_registers_under_its_id_and_a_second_use_of_an_id_is_refused(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text(
+        "id: My-Lift-v1\nscene:\n  objects:\n    - {family: bowl, as: dish}\n"
+        "goal:\n  lifted: {object: dish, height: 0.05}\n"
+    )
+    clash = tmp_path / "clash.yaml"
+    clash.write_text(path.read_text().replace("My-Lift-v1", "ACF-GraspMug-v1"))
+    with registry.REGISTRY.isolated(load_builtins=True):
+        task = registry.register_task_file(path, source="mypkg")
+        assert registry.get_task("My-Lift-v1") is task and "My-Lift-v1" in registry.task_ids()
+        with pytest.raises(RegistryError, match="registered twice: by built-in .* and by mypkg"):
+            registry.register_task_file(clash, source="mypkg")
+
+
+def test_an_object_that_is_not_a_task_file_is_refused():
     with registry.REGISTRY.isolated():
-        with pytest.raises(RegistryError, match="is not a task env class"):
-            registry.register_task("Not-A-Task-v1")(object())
+        with pytest.raises(RegistryError, match="is not a task file path"):
+            registry.REGISTRY.decorator("Not-A-Task-v1")(object())
+
+
+def test_an_unknown_task_id_names_the_nearest():
+    with pytest.raises(UserError, match="did you mean 'ACF-Pour-v1'"):
+        registry.get_task("ACF-Poor-v1")
+
+
+def test_a_plugin_task_file_with_mistakes_reports_them_located(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        "scene:\n  objects:\n    - {family: mugg, as: cup}\ngoal:\n  lifted: {object: cup}\n"
+    )
+    with registry.REGISTRY.isolated(load_builtins=True):
+        registry.REGISTRY.add("Bad-v1", str(path), "mypkg")
+        with pytest.raises(TreeValidationError) as err:
+            registry.get_task("Bad-v1")
+    assert [str(e).split("/")[-1] for e in err.value.errors] == [
+        "bad.yaml:3:16: unknown family 'mugg'; did you mean 'mug'? (families: bottle, bowl, mug, "
+        "spoon, spatula, hammer; or 'mesh:' for a mesh file)"
+    ]

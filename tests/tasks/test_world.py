@@ -1,11 +1,10 @@
-"""The simulated world: stability, liquid, evaluators, cameras, determinism, bad input."""
+"""The simulated world: stability, liquid, goals on real states, cameras, determinism, bad input."""
 
 import numpy as np
 import pytest
 import sapien
 
 from acfbt.errors import UserError
-from acfbt.tasks.evaluators import GraspTracker, pour_result
 from acfbt.tasks.layout import (
     Footprint,
     PlacementError,
@@ -14,7 +13,7 @@ from acfbt.tasks.layout import (
     place_footprints,
 )
 from acfbt.tasks.objects import FAMILIES
-from acfbt.tasks.registry import make_env, task_ids, task_summaries
+from acfbt.tasks.registry import make_env, task_ids
 
 
 def _hold_still(env, steps):
@@ -69,7 +68,7 @@ def test_liquid_stays_in_a_resting_container(env_cache, task):
     env.reset(seed=2)
     u = env.unwrapped
     _hold_still(env, 100)  # 5 s of simulated time
-    for source in u.liquid_colors:
+    for source in u.fills:
         report = u.liquid_report(source)
         assert report[source] >= 0.98 * report["total"], report
 
@@ -86,34 +85,12 @@ def test_pour_ratio_from_moved_particles(env_cache):
         )
     for i, actor in enumerate(particles[20:25]):  # 5 spilled on the table, far away
         actor.set_pose(sapien.Pose(p=[0.3, 0.3 + 0.02 * i, 0.005]))
-    success, reason, metrics = u.task_result()
+    value = u.goal_value()
+    metrics = value.leaves()[0].measured
     assert metrics["lost"] == 25 and metrics["received"] == 20
     assert metrics["ratio"] == pytest.approx(0.8)
-    assert success, reason
-
-
-def test_pour_evaluator_rules():
-    assert pour_result("a", "b", 40, 40, 0)[0] is False  # nothing poured
-    ok, reason, m = pour_result("a", "b", 40, 10, 20)
-    assert not ok and m["ratio"] == pytest.approx(20 / 30, abs=1e-4) and "ratio 0.67" in reason
-    assert pour_result("a", "b", 40, 0, 36)[0] is True
-
-
-def test_grasp_tracker_needs_lift_and_one_second_of_holding():
-    t = GraspTracker(rest_z=0.0)
-    for i in range(10):
-        t.update(0.05 * i, 0.15, grasped=True)
-    assert not t.succeeded and "held only" in t.result("mug")[1]
-    for i in range(10, 25):
-        t.update(0.05 * i, 0.15, grasped=True)
-    assert t.succeeded
-    t2 = GraspTracker(rest_z=0.0)
-    t2.update(0.0, 0.15, True)
-    t2.update(0.05, 0.05, False)
-    assert t2.dropped and "dropped" in t2.result("mug")[1]
-    t3 = GraspTracker(rest_z=0.0)
-    t3.update(0.0, 0.04, True)
-    assert "not lifted" in t3.result("mug")[1]
+    assert value.ok, value.text
+    assert value.text == "poured: 20 of 25 particles from pourer in receiver (0.80 > 0.7) ok"
 
 
 def test_teleported_target_that_nobody_holds_is_no_grasp(env_cache):
@@ -124,8 +101,10 @@ def test_teleported_target_that_nobody_holds_is_no_grasp(env_cache):
     p = target.actor.pose.sp
     target.actor.set_pose(sapien.Pose(p=p.p + [0, 0, 0.15], q=p.q))
     _hold_still(env, 30)
-    success, reason, _ = u.task_result()
-    assert not success and ("dropped" in reason or "held only" in reason or "not lifted" in reason)
+    value = u.goal_value()
+    assert not value.ok and any(
+        why in value.text for why in ("dropped", "held only", "not lifted")
+    ), value.text
 
 
 def test_cameras_give_rgbd_with_correct_depth_and_part_masks(env_cache):
@@ -201,9 +180,9 @@ def test_task_listing_and_unknown_task():
         "ACF-Stir-v1",
         "ACF-DrinkServe-v1",
     ):
-        assert t in ids and task_summaries()[t]
+        assert t in ids
     with pytest.raises(
-        UserError, match="did you mean 'ACF-GraspMug-v1'.*Known tasks: ACF-DrinkServe-v1"
+        UserError, match="did you mean 'ACF-GraspMug-v1'.*known tasks: ACF-DrinkServe-v1"
     ):
         make_env("ACF-GraspMugg-v1")
 
@@ -226,12 +205,6 @@ def test_overfull_table_fails_clearly():
     for i in range(8):
         for j in range(i):
             assert not footprints_overlap(fps[i], centres[i], yaws[i], fps[j], centres[j], yaws[j])
-
-
-def test_catalog_matches_the_registered_envs():
-    from acfbt.tasks.catalog import TASKS
-
-    assert TASKS == task_summaries()
 
 
 def test_the_arm_starts_clear_of_a_tall_bottle_at_the_tables_centre(env_cache):
@@ -264,8 +237,8 @@ def test_the_ready_pose_holds_the_hand_above_the_tallest_object():
 
 
 def test_per_step_success_can_be_left_to_the_end(env_cache):
-    """The executor's envs skip ManiSkill's per-step info["success"]; the evaluator still
-    gives the same verdict when asked."""
+    """The executor's envs skip ManiSkill's per-step info["success"]; the goal still gives
+    the same verdict when asked."""
     every = env_cache("ACF-Pour-v1")
     lazy = env_cache("ACF-Pour-v1", evaluate_every_step=False)
     verdicts = []
@@ -273,6 +246,6 @@ def test_per_step_success_can_be_left_to_the_end(env_cache):
         env.reset(seed=3)
         q = env.unwrapped.agent.robot.get_qpos()[0].numpy()
         _, _, _, _, info = env.step(np.concatenate([q[:7], [0.04]]))
-        verdicts.append((("success" in info), env.unwrapped.task_result()[:2]))
+        verdicts.append((("success" in info), env.unwrapped.goal_value().text))
     assert verdicts[0][0] and not verdicts[1][0]
     assert verdicts[0][1] == verdicts[1][1]

@@ -56,6 +56,7 @@ def test_run_json(app, runner, episodes, fixtures, tmp_path):
         "wall_time",
         "ticks",
         "startup_s",
+        "goal",
     }
     # start-up: this test process's age when the tree started, beside the episode's wall time
     assert out["startup_s"] > 0

@@ -9,7 +9,7 @@ import os
 import pytest
 from py_trees.blackboard import Blackboard
 
-from acfbt.trees.errors import TreeValidationError
+from acfbt.core.located import TreeValidationError
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 from acfbt.trees.spec import Scope

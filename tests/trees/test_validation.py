@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from acfbt.trees.errors import TreeValidationError
+from acfbt.core.located import TreeValidationError
 from acfbt.trees.loader import load_tree, validate_file
 
 from .helpers import errors, write
@@ -394,6 +394,7 @@ def test_unknown_task_and_estimator(tmp_path, monkeypatch):
     """
     assert errors(tmp_path, text) == [
         "1:12: unknown task 'ACF-DrinkServ-v1'; did you mean 'ACF-DrinkServe-v1'?",
+        "1:39: unknown clutter level 3 (levels: uncluttered, cluttered)",
         "2:20: unknown estimator 'acfnt'; did you mean 'acfnet'?",
     ]
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import PANDA_READY_QPOS
 from acfbt.skills.api import SkillParams
 from acfbt.skills.motion.kinematics import Kinematics
@@ -288,6 +289,11 @@ class Release(ScriptedSkill):
         )
 
 
+def standing_point(obj: ObjectACFs) -> np.ndarray:
+    """Where an object stands on the table: under its container keypoint, else its anchor."""
+    return obj.part("container").keypoint if obj.has("container") else anchor(obj)
+
+
 NEARBY_RADII = (0.04, 0.08)
 """Rings (m) around where a held object was grasped on which a plain ``place`` may put it
 down when that very spot has no IK."""
@@ -337,6 +343,9 @@ class Place(ScriptedSkill):
         origin = anchor(robot.held.object_at_grasp)
         base = robot.base_position
         if self.params.at is not None:
+            # `at` is where the object stands: its container's axis (a mug's handle off to
+            # the side does not count), else its anchor
+            origin = standing_point(robot.held.object_at_grasp)
             spots = [np.asarray(self.params.at, dtype=np.float64)]
         elif self.params.keep_clear:
             others = [

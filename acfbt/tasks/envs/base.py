@@ -42,12 +42,26 @@ REACH = Workspace(x=(-0.14, 0.10), y=(-0.22, 0.22))
 
 @dataclass(frozen=True)
 class Role:
-    """One task object: a role name, the categories it may be, and an optional yaw range."""
+    """One task object: a role name, the categories it may be (or a mesh file with its ACF
+    sidecar), an optional yaw range, region and shape split."""
 
     name: str
     categories: tuple[str, ...]
     yaw: tuple[float, float] = (-np.pi, np.pi)
     region: Workspace = REACH
+    split: str | None = None
+    mesh: tuple[str, str, float] | None = None
+    """(mesh file, ACF sidecar, scale) of a mesh object."""
+
+    def build(self, rng: np.random.Generator, split: str) -> ObjectModel:
+        """This episode's model: a mesh object, or a category drawn and a shape sampled."""
+        if self.mesh is not None:
+            from acfbt.tasks.objects.mesh import load_mesh_object
+
+            return load_mesh_object(*self.mesh)
+        category = self.categories[int(rng.integers(len(self.categories)))]
+        family = get_family(category)
+        return family.build(family.sample(rng, self.split or split))
 
 
 @dataclass
@@ -95,8 +109,8 @@ class ACFTableEnv(BaseEnv):
     roles: tuple[Role, ...] = ()
     distractor_categories: tuple[str, ...] = tuple(FAMILIES)
     default_distractors: dict[str, tuple[int, int]] = {"uncluttered": (1, 2), "cluttered": (3, 5)}
-    liquid_colors: dict[str, tuple[float, float, float]] = {}
-    particles_per_pourer = 0
+    fills: dict[str, tuple[int, tuple[float, float, float]]] = {}
+    """Object name -> (particles spawned in it at reset, their colour)."""
 
     def __init__(
         self,
@@ -118,9 +132,8 @@ class ACFTableEnv(BaseEnv):
         self.clutter = clutter
         self.split = split
         self.num_distractors = num_distractors
-        self.num_particles = (
-            self.particles_per_pourer if num_particles is None else int(num_particles)
-        )
+        self.num_particles = num_particles
+        """Overrides every fill's particle count when set."""
         self.rig = CameraRig(width=camera_width, height=camera_height)
         self.plan: ScenePlan | None = None
         self.particles: dict[str, list] = {}
@@ -160,8 +173,7 @@ class ACFTableEnv(BaseEnv):
         regions: dict[int, Workspace] = {}
         yaw_ranges: list[tuple[float, float]] = []
         for role in self.roles:
-            category = role.categories[int(rng.integers(len(role.categories)))]
-            model = get_family(category).build(get_family(category).sample(rng, self.split))
+            model = role.build(rng, self.split)
             regions[len(objects)] = role.region
             objects.append(PlacedObject(role.name, role.name, model, np.zeros(2), 0.0, _color(rng)))
             yaw_ranges.append(role.yaw)
@@ -206,9 +218,10 @@ class ACFTableEnv(BaseEnv):
         for obj, xy in zip(objects, centres):
             obj.xy = xy
         liquids = []
-        if self.num_particles > 0:
-            for role_name, color in self.liquid_colors.items():
-                liquids.append(LiquidSpec(role_name, self.num_particles, color))
+        for name, (count, color) in self.fills.items():
+            count = count if self.num_particles is None else self.num_particles
+            if count > 0:
+                liquids.append(LiquidSpec(name, count, color))
         return ScenePlan(objects, liquids)
 
     def _load_scene(self, options: dict):
@@ -428,28 +441,24 @@ class ACFTableEnv(BaseEnv):
 
     # --- evaluation ----------------------------------------------------------------------
     def reset_trackers(self) -> None:
-        """Per-episode state of the success evaluator (overridden by tasks)."""
+        """Per-episode state of the goal (overridden by tasks)."""
 
     def _after_control_step(self):
         super()._after_control_step()
         self.track()
 
     def track(self) -> None:
-        """Update the evaluator's per-step state (overridden by tasks)."""
+        """Update the goal's per-step state (overridden by tasks)."""
 
-    def task_result(self) -> tuple[bool, str, dict]:
-        """(success, human-readable reason, metrics) of the episode so far."""
-        return False, "this scene has no task", {}
+    def goal_value(self):
+        """The goal's :class:`acfbt.tasks.predicate.Value` now (None: this scene has no goal)."""
+        return None
 
     def evaluate(self) -> dict:
         """ManiSkill's per-step ``info["success"]``; with ``evaluate_every_step=False`` none
-        (``task_result()`` is then asked once, at the end: counting particles in the
-        containers every control step cost a fifth of a drink-serving episode's wall time)."""
-        if not self.evaluate_every_step:
+        (the goal is then asked once, at the end: counting particles in the containers
+        every control step cost a fifth of a drink-serving episode's wall time)."""
+        if not self.evaluate_every_step or self.plan is None or not hasattr(self, "initial_inside"):
             return {}
-        success, _, _ = (
-            self.task_result()
-            if self.plan is not None and hasattr(self, "initial_inside")
-            else (False, "", {})
-        )
-        return {"success": torch.tensor([success])}
+        value = self.goal_value()
+        return {"success": torch.tensor([bool(value is not None and value.ok)])}

@@ -7,11 +7,14 @@ SAPIEN cylinders lie along their local x axis; ``cylinder_z`` stands one up alon
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import sapien
 
 from acfbt.tasks.geometry import X_TO_Z, pose, rot_z
+
+if TYPE_CHECKING:  # sapien is imported where shapes are built: checking a file needs none
+    import sapien
 
 
 @dataclass
@@ -124,6 +127,8 @@ class ShapeKit:
 
     def apply(self, builder) -> list[str]:
         """Add every primitive to ``builder``; returns the visual names in order."""
+        import sapien
+
         names = []
         for i, prim in enumerate(self.primitives):
             part = prim.part or "body"

@@ -22,8 +22,6 @@ from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
 
 UP = np.array([0.0, 0.0, 1.0])
 
-CARRY_RADIUS = 0.03
-"""Particles this close to the scoop keypoint after the lift count as carried (report only)."""
 
 ABOVE_RIM = 0.06
 """The scoop starts and ends its dip this far above the container's rim (m)."""
@@ -173,24 +171,5 @@ class Scoop(ScriptedSkill):
             Phase(f"lift the scoop {p.lift:.2f} m", timed("lift", p.speed), check=still_holding),
         ]
 
-    def carried_particles(self) -> int | None:
-        """Particles within CARRY_RADIUS of the held scoop keypoint, or None without liquid.
-
-        Simulator ground truth (the env's particle actors), used only for this skill's
-        feedback message and reports, never for control: a real robot could not know it.
-        """
-        env = getattr(self.context.env, "unwrapped", self.context.env)
-        spoon = self.robot.held_acfs_world()
-        if spoon is None or not spoon.has("scoop") or not hasattr(env, "particle_positions"):
-            return None
-        containers = list(getattr(env, "particles", {}))
-        if not containers:
-            return None
-        points = np.vstack([env.particle_positions(c) for c in containers])
-        distance = np.linalg.norm(points - spoon.part("scoop").keypoint, axis=1)
-        return int((distance < CARRY_RADIUS).sum())
-
     def done_message(self) -> str:
-        carried = self.carried_particles()
-        what = f", carrying {carried} particles" if carried is not None else ""
-        return f"scooped from {self._receiver}{what}"
+        return f"scooped from {self._receiver}"

@@ -1,4 +1,5 @@
-"""Located validation errors: ``FILE:LINE:COL: message``, all of a file's errors at once."""
+"""Located validation errors of YAML files (trees, tasks, sidecars): ``FILE:LINE:COL:
+message``, all of a file's errors at once."""
 
 from __future__ import annotations
 

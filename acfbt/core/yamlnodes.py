@@ -7,7 +7,7 @@ from typing import Any
 
 import yaml
 
-from acfbt.trees.errors import TreeError
+from acfbt.core.located import TreeError
 
 
 @dataclass(eq=False)

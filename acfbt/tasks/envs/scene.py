@@ -1,0 +1,33 @@
+"""``ACF-Scene-v1``: a tabletop of random ACF objects for perception datasets (no goal)."""
+
+from __future__ import annotations
+
+from mani_skill.utils.registration import register_env
+
+from acfbt.tasks.envs.base import ACFTableEnv, Role
+from acfbt.tasks.layout import clutter_spec
+
+ENV_ID = "ACF-Scene-v1"
+
+
+@register_env(ENV_ID, max_episode_steps=100000)
+class SceneEnv(ACFTableEnv):
+    """**Scene:** random ACF objects on the table, for datasets; it has no goal.
+
+    **Randomisations:** ``num_objects`` objects of any category (default 3-4 uncluttered,
+    5-7 cluttered), or exactly the listed ``categories``; shapes from the train or novel
+    split, colours, yaws, positions.
+    """
+
+    default_distractors = {"uncluttered": (3, 4), "cluttered": (5, 7)}
+
+    def __init__(
+        self, *args, num_objects: int | None = None, categories: list[str] | None = None, **kwargs
+    ):
+        anywhere = clutter_spec(kwargs.get("clutter", "uncluttered")).workspace
+        self.roles = tuple(
+            Role(f"object_{i}", (c,), region=anywhere) for i, c in enumerate(categories or ())
+        )
+        if categories is not None and num_objects is None:
+            num_objects = 0
+        super().__init__(*args, num_distractors=num_objects, **kwargs)

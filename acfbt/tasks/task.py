@@ -1,0 +1,107 @@
+"""A task as data: the scene (what is on the table) and the goal (what counts as done).
+
+Parsed from a task file or a tree file's inline ``task:`` by :mod:`acfbt.tasks.taskfile`;
+built into a ManiSkill env by :mod:`acfbt.tasks.envs.task_env`. Plain frozen dataclasses,
+picklable, so evaluation workers receive them as they are.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+REACH = ((-0.14, -0.22), (0.10, 0.22))
+"""Default region of a task's own objects: comfortably inside the Panda's reach."""
+DEFAULT_DISTRACTORS = {"uncluttered": (1, 2), "cluttered": (3, 5)}
+CYAN = (0.1, 0.75, 0.95)
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """One named object of the scene (``as:``): from a procedural family, or a mesh file."""
+
+    name: str
+    families: tuple[str, ...] = ()
+    """One is drawn per episode (``family: [mug, bottle]``); empty for a mesh object."""
+    mesh: str | None = None
+    acfs: str | None = None
+    scale: float = 1.0
+    split: str | None = None
+    """Shape range (train | novel); None: the task's ``split`` option."""
+    fill: int = 0
+    """Liquid particles spawned in its cavity at reset."""
+    liquid_color: tuple[float, float, float] = CYAN
+    yaw: tuple[float, float] | None = None
+    """Yaw range in radians; None: any yaw."""
+    region: tuple[tuple[float, float], tuple[float, float]] | None = None
+    """Where its centre may be placed ((x0, y0), (x1, y1)); None: the scene's region."""
+
+    @property
+    def is_mesh(self) -> bool:
+        return self.mesh is not None
+
+
+@dataclass(frozen=True)
+class Distractors:
+    """Extra random objects: how many per clutter level (a range), from which families."""
+
+    count: dict[str, tuple[int, int]] = field(default_factory=lambda: dict(DEFAULT_DISTRACTORS))
+    families: tuple[str, ...] = ()
+    """Empty: every family."""
+
+
+@dataclass(frozen=True)
+class Scene:
+    objects: tuple[SceneObject, ...] = ()
+    distractors: Distractors = field(default_factory=Distractors)
+    clutter: str = "uncluttered"
+    split: str = "train"
+    region: tuple[tuple[float, float], tuple[float, float]] = REACH
+
+    def object(self, name: str) -> SceneObject:
+        for obj in self.objects:
+            if obj.name == name:
+                return obj
+        raise KeyError(f"the scene has no object {name!r}")
+
+
+@dataclass(frozen=True)
+class GoalNode:
+    """A goal tree: a predicate with its (validated, YAML-named) parameters, or a combinator
+    (``all``, ``any``, ``not``) with children."""
+
+    name: str
+    params: dict[str, Any] = field(default_factory=dict)
+    children: tuple[GoalNode, ...] = ()
+
+    def words(self) -> str:
+        """The goal in one line (``all of: poured(from=pourer, into=cup), upright(...)``)."""
+        if self.name in ("all", "any"):
+            return f"{self.name} of: " + ", ".join(c.words() for c in self.children)
+        if self.name == "not":
+            return f"not {self.children[0].words()}"
+        args = ", ".join(f"{k}={v}" for k, v in self.params.items())
+        return f"{self.name}({args})"
+
+
+@dataclass(frozen=True)
+class TaskDef:
+    """One task: id, description, scene, goal and its simulated-time limit."""
+
+    id: str
+    scene: Scene
+    goal: GoalNode
+    description: str = ""
+    max_sim_time: float = 120.0
+    source: str = "built-in"
+    file: str = ""
+
+    def objects_in_words(self) -> str:
+        """``pourer: bottle (60 particles), cup: mug (novel)``."""
+        out = []
+        for o in self.scene.objects:
+            what = "/".join(o.families) if o.families else f"mesh {o.mesh}"
+            extra = [f"{o.fill} particles"] if o.fill else []
+            extra += [o.split] if o.split else []
+            out.append(f"{o.name}: {what}" + (f" ({', '.join(extra)})" if extra else ""))
+        return ", ".join(out)
