@@ -1,0 +1,55 @@
+"""A mesh object in a task: built from its file and sidecar, it settles upright on the
+table, the oracle sees its sidecar frames, and the robot grasps it by its handle."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from acfbt.trees.loader import load_tree
+
+ROOT = Path(__file__).resolve().parents[2]
+TREE = ROOT / "examples" / "meshes" / "grasp_jug.yaml"
+
+
+def test_a_mesh_object_settles_upright_and_carries_its_sidecar_frames():
+    from acfbt.tasks.registry import make_env
+
+    task = load_tree(TREE).task.resolve()
+    env = make_env(task, evaluate_every_step=False)
+    try:
+        env.reset(seed=3)
+        u = env.unwrapped
+        jug = u.object("jug")
+        assert jug.category == "mug" and jug.model.cavity is not None
+        q = u.agent.robot.get_qpos()[0].numpy()
+        for _ in range(30):  # 1.5 s holding still
+            env.step(np.concatenate([q[:7], [1.0]]))
+        pose = u.object_pose("jug")
+        assert pose[2, 2] > np.cos(np.deg2rad(3)), "the jug tipped over"
+        assert abs(pose[2, 3]) < 0.005, f"the jug is not on the table (z = {pose[2, 3]:.4f})"
+        acfs = {a["part"]: a for a in u.ground_truth_parts() if a["object_id"] == "jug"}
+        local = np.linalg.inv(pose) @ np.append(acfs["handle"]["keypoint"], 1.0)
+        np.testing.assert_allclose(local[:3], [0.076, 0.0, 0.055], atol=1e-3)
+    finally:
+        env.close()
+
+
+@pytest.mark.slow
+def test_the_robot_grasps_a_mesh_object_by_its_handle(tmp_path):
+    run = subprocess.run(
+        [sys.executable, "-m", "acfbt", "run", str(TREE), "--seed", "0", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        cwd=tmp_path,
+    )
+    result = json.loads(run.stdout.strip().splitlines()[-1])
+    assert result["task_success"], result
+    assert [g["predicate"] for g in result["goal"]] == ["lifted", "held"]
+    assert result["goal"][1]["value"] == "handle"
