@@ -4,10 +4,11 @@
     python scripts/same-episodes.py run CHECKOUT OUT.json --seeds 3,4
     python scripts/same-episodes.py compare BEFORE.json AFTER.json
 
-``run`` plays every library tree, with oracle and with acfnet perception, on the given
-development seeds in one process of CHECKOUT's code (env reused across seeds, as an
+``run`` plays the paper's six library trees, with oracle and with acfnet perception, on the
+given development seeds in one process of CHECKOUT's code (env reused across seeds, as an
 evaluation worker does) and writes each episode's trace, status, verdict, simulated time
-and ticks. ``compare`` says which episodes differ; it exits 1 if any does.
+and ticks. ``compare`` says which episodes differ (the verdict's wording aside); it exits 1
+if any does.
 """
 
 from __future__ import annotations
@@ -67,12 +68,22 @@ def _without_wall_time(text: str) -> str:
         rec.pop("world", None)
         rec.pop("tree", None)  # the tree file's path: another checkout's
         rec.pop("metrics", None)  # the evaluator's measures (older checkouts write none)
+        rec.pop("goal", None)  # each goal predicate's value (older checkouts write none)
+        if rec.get("event") == "end":
+            rec.pop("reason", None)  # the verdict's wording, not the episode
         out.append(json.dumps(rec))
     return "\n".join(out) + ("\n" if out else "")
 
 
+def _episode(result: dict) -> dict:
+    """What decides an episode: all but the verdict's wording (``reason``)."""
+    trace = _without_wall_time(result.get("trace", ""))
+    return {**{k: v for k, v in result.items() if k != "reason"}, "trace": trace}
+
+
 def compare(before: Path, after: Path) -> int:
-    a, b = json.loads(before.read_text()), json.loads(after.read_text())
+    a = {k: _episode(v) for k, v in json.loads(before.read_text()).items()}
+    b = {k: _episode(v) for k, v in json.loads(after.read_text()).items()}
     differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
     for k in differ:
         print(f"differs: {k}")

@@ -26,10 +26,29 @@ def generate_command(
     num_objects: int = typer.Option(
         None, "--num-objects", help="objects per scene (env default if omitted)"
     ),
+    task: str = typer.Option(
+        None,
+        "--task",
+        help="render this task's scenes (a task id or a task file; mesh objects included) "
+        "instead of ACF-Scene-v1's; --num-objects then sets its distractors",
+    ),
 ) -> None:
-    """Render scenes from ACF-Scene-v1 into OUT/SPLIT (resumes an interrupted run)."""
-    from acfbt.datasets.generate import generate_dataset
+    """Render scenes from ACF-Scene-v1 (or a task's) into OUT/SPLIT (resumes an interrupted run)."""
+    from acfbt.datasets.generate import TaskScenes, generate_dataset
+    from acfbt.errors import UserError
 
+    factory = None
+    if task is not None:
+        from acfbt.core.located import TreeValidationError
+        from acfbt.tasks.registry import get_task
+        from acfbt.tasks.taskfile import load_task_file
+
+        try:
+            definition = load_task_file(task) if Path(task).is_file() else get_task(task)
+        except (TreeValidationError, UserError) as exc:
+            console.print(f"[red]{exc}[/red]")
+            raise typer.Exit(2) from None
+        factory = TaskScenes(definition)
     d = generate_dataset(
         out,
         scenes=scenes,
@@ -38,6 +57,7 @@ def generate_command(
         clutter=clutter,
         workers=workers,
         num_objects=num_objects,
+        env_factory=factory,
     )
     console.print(f"dataset split written to {d}")
 

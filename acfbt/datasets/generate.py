@@ -43,6 +43,23 @@ def default_env_factory(**kwargs):
     return make_env(ENV_ID, **kwargs)
 
 
+class TaskScenes:
+    """An env factory giving a task's scenes (its objects, mesh objects included, and its
+    distractors) in place of ACF-Scene-v1's random ones; ``--num-objects`` sets the number
+    of distractors. Picklable, for worker processes."""
+
+    def __init__(self, task) -> None:
+        self.task = task
+
+    def __call__(self, **kwargs):
+        from acfbt.tasks.registry import make_env
+
+        count = kwargs.pop("num_objects", None)
+        if count is not None:
+            kwargs["num_distractors"] = count
+        return make_env(self.task, **kwargs)
+
+
 def scene_clutter(clutter: str, scene: int) -> str:
     """The clutter level of scene ``scene`` ("mixed" alternates, even scenes uncluttered)."""
     if clutter == "mixed":

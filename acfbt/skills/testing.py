@@ -43,7 +43,8 @@ class FakeEnv:
 
 
 class FakeEpisode:
-    """An episode for ``run_tree`` whose evaluator returns a fixed verdict."""
+    """An episode for ``run_tree`` whose goal returns a fixed verdict (with ``goal``: those
+    predicate values, ``{"predicate", "ok", "text", "value"}``, too)."""
 
     def __init__(
         self,
@@ -51,6 +52,7 @@ class FakeEpisode:
         reason: str = "fake verdict",
         camera: bool = False,
         robot: FakeRobot | None = None,
+        goal: list[dict] | None = None,
     ) -> None:
         env = FakeEnv()
         if robot is not None:
@@ -58,6 +60,7 @@ class FakeEpisode:
         self.context = SkillContext(env=env, robot=robot)
         self.success = success
         self.reason = reason
+        self.goal = goal
         self.camera = camera
         self.idle_steps = 0
         self.closed = False
@@ -65,7 +68,9 @@ class FakeEpisode:
     def sim_time(self) -> float:
         return self.context.env.sim_time
 
-    def evaluate(self) -> tuple[bool, str]:
+    def evaluate(self) -> tuple[bool, str] | tuple[bool, str, list[dict]]:
+        if self.goal is not None:
+            return self.success, self.reason, self.goal
         return self.success, self.reason
 
     def idle_step(self) -> None:

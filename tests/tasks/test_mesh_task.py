@@ -53,3 +53,27 @@ def test_the_robot_grasps_a_mesh_object_by_its_handle(tmp_path):
     assert result["task_success"], result
     assert [g["predicate"] for g in result["goal"]] == ["lifted", "held"]
     assert result["goal"][1]["value"] == "handle"
+
+
+def test_dataset_generation_renders_a_task_with_a_mesh_object(tmp_path):
+    from acfbt.datasets.generate import TaskScenes, generate_dataset
+    from acfbt.perception.storage import read_sample
+    from acfbt.tasks.taskfile import load_task_file
+
+    task = load_task_file(ROOT / "examples" / "meshes" / "jug_on_table.yaml")
+    split = generate_dataset(
+        tmp_path, scenes=1, clutter="uncluttered", env_factory=TaskScenes(task), progress=False
+    )
+    views = [read_sample(p) for p in sorted(split.glob("*.npz"))]
+    assert len(views) == 2
+    seen = set()
+    for sample in views:
+        frame = sample.frame
+        for sid, label in frame.part_labels.items():
+            if label.object_id == "jug" and (frame.part_seg == sid).sum() > 30:
+                seen.add(label.part)
+        assert {(p.object_id, p.part) for p in sample.parts} >= {
+            ("jug", "container"),
+            ("jug", "handle"),
+        }
+    assert seen == {"container", "handle"}

@@ -40,11 +40,17 @@ tree:
 """
 
 
+GOAL = [
+    {"predicate": "lifted", "ok": True, "text": "lifted: cup lifted 0.150 m >= 0.10 m ok"},
+    {"predicate": "upright", "ok": False, "text": "upright: cup tilted 31 deg > 10 no"},
+]
+
+
 def _run(tmp_path: Path, text: str = RECOVERING, video: bool = False):
     tree = write(tmp_path, text, "recovering.yaml")
     spec = load_tree(tree)
     trace = tmp_path / "run.trace.jsonl"
-    episode = FakeEpisode(camera=video)
+    episode = FakeEpisode(False, GOAL[1]["text"], camera=video, goal=GOAL)
     writer = VideoRecorder(tmp_path / "run.mp4", episode, every=1) if video else None
     run_tree(spec, episode, 30.0, trace=trace, on_tick=writer.on_tick if writer else None)
     if writer is not None:
@@ -106,6 +112,11 @@ def test_the_report_in_a_real_browser(tmp_path):
         page.goto(page_path.as_uri())
         page.wait_for_function("window.acfbtReport !== undefined")
         assert errors == []
+        # the verdict and each goal predicate's value, failing ones marked
+        assert page.locator("#verdict").text_content() == "tree SUCCESS, task failure"
+        lines = page.locator("#goal li")
+        assert lines.all_text_contents() == [g["text"] for g in GOAL]
+        assert [lines.nth(i).get_attribute("class") for i in range(2)] == ["ok", "bad"]
         # at the end the failed node is reset, but still drawn red with its reason
         fail_id = json.loads(page.locator("#data").text_content())["ids"][
             "recovering/selector/sequence[0]/fail"
