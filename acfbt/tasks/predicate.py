@@ -105,6 +105,8 @@ class Predicate:
 
     name: ClassVar[str] = ""
     tracks: ClassVar[bool] = False
+    phrase: ClassVar[str] = ""
+    """The goal in words, formatted with the YAML parameters (``{object} upright``)."""
 
     class Params(BaseModel):
         model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
@@ -129,6 +131,13 @@ class Predicate:
     def summary(cls) -> str:
         """The first line of the docstring."""
         return (inspect.getdoc(cls) or "").split("\n")[0].strip()
+
+    @classmethod
+    def words(cls, params: dict[str, Any]) -> str:
+        """This predicate with ``params`` in words (``acfbt tasks``)."""
+        if cls.phrase:
+            return cls.phrase.format(**params)
+        return f"{cls.name}(" + ", ".join(f"{k}={v}" for k, v in params.items()) + ")"
 
     @classmethod
     def complete(cls, params: dict[str, Any], scene: Any) -> dict[str, Any]:

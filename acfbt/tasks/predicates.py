@@ -30,6 +30,8 @@ class Lifted(Predicate):
     the gripper grasps the object (a toss does not count).
     """
 
+    phrase = "{object} lifted {height} m and held {hold_s} s"
+
     tracks = True
 
     class Params(Predicate.Params):
@@ -76,6 +78,10 @@ class Poured(Predicate):
     received / poured > 0.7), and at least ``min_poured`` of ``from``'s liquid left it (an
     untouched pourer is no pour)."""
 
+    phrase = (
+        "more than {ratio} of what leaves {from} (at least {min_poured} of it) poured into {into}"
+    )
+
     class Params(Predicate.Params):
         from_: ObjectRef = Field(alias="from")
         into: ObjectRef
@@ -103,6 +109,8 @@ class Spilled(Predicate):
     """At most ``max`` particles (of ``from``'s liquid, or of all) lie on the table, inside
     no container."""
 
+    phrase = "at most {max} particles spilled"
+
     class Params(Predicate.Params):
         max: int = Field(0, ge=0)
         from_: ObjectRef | None = Field(None, alias="from")
@@ -121,6 +129,8 @@ class Stirred(Predicate):
     """The utensil's head (``with``'s scoop keypoint) came within ``reach`` of ``in``'s
     container keypoint and moved inside its cavity: ``travel`` metres in all and at least
     ``strokes`` strokes (a stroke ends where the head turns back by more than 90 degrees)."""
+
+    phrase = "{with} stirred in {in}: {strokes}+ strokes, {travel} m"
 
     tracks = True
     STROKE_MIN = 0.01
@@ -199,6 +209,8 @@ class Stirred(Predicate):
 class Upright(Predicate):
     """At the end the object stands upright: its z axis within ``tol_deg`` of the world's."""
 
+    phrase = "{object} upright within {tol_deg} deg"
+
     class Params(Predicate.Params):
         object: ObjectRef
         tol_deg: float = Field(10.0, gt=0, le=180)
@@ -217,6 +229,8 @@ class Upright(Predicate):
 class At(Predicate):
     """At the end the object's frame origin lies within ``tolerance`` of ``position`` (world
     x, y in metres) on the table plane."""
+
+    phrase = "{object} within {tolerance} m of {position}"
 
     class Params(Predicate.Params):
         object: ObjectRef
@@ -240,6 +254,8 @@ class Inside(Predicate):
     """At the end a part keypoint of the object (a spoon's scoop, say) or its frame origin
     lies inside ``container``'s cavity (up to ``margin`` above the rim)."""
 
+    phrase = "{object} inside {container}"
+
     class Params(Predicate.Params):
         object: ObjectRef
         container: ObjectRef
@@ -262,6 +278,11 @@ class Inside(Predicate):
 class Held(Predicate):
     """At the end the gripper holds the object, by ``part`` when given (the part whose
     keypoint is nearest the gripper's tool centre point)."""
+
+    @classmethod
+    def words(cls, params: dict) -> str:
+        by = f" by its {params['part']}" if params.get("part") else ""
+        return f"{params['object']} in the gripper{by}"
 
     class Params(Predicate.Params):
         object: ObjectRef

@@ -75,13 +75,20 @@ class GoalNode:
     children: tuple[GoalNode, ...] = ()
 
     def words(self) -> str:
-        """The goal in one line (``all of: poured(from=pourer, into=cup), upright(...)``)."""
+        """The goal in one line (``more than 0.7 of what leaves pourer poured into cup, and
+        pourer upright within 10 deg``)."""
         if self.name in ("all", "any"):
-            return f"{self.name} of: " + ", ".join(c.words() for c in self.children)
+            joint = ", and " if self.name == "all" else ", or "
+            return joint.join(c.words() for c in self.children)
         if self.name == "not":
-            return f"not {self.children[0].words()}"
-        args = ", ".join(f"{k}={v}" for k, v in self.params.items())
-        return f"{self.name}({args})"
+            return f"not ({self.children[0].words()})"
+        from acfbt.tasks.predicate import predicate_classes
+
+        cls = predicate_classes().get(self.name)
+        if cls is None:
+            args = ", ".join(f"{k}={v}" for k, v in self.params.items())
+            return f"{self.name}({args})"
+        return cls.words(self.params)
 
 
 @dataclass(frozen=True)

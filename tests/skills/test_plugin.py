@@ -82,7 +82,7 @@ def test_plugin_adds_its_task_file_and_goal_predicate(installed_plugin) -> None:
     rows = {row["id"]: row for row in json.loads(listed.stdout)}
     scoop = rows["ACF-Scoop-v1"]
     assert scoop["source"] == "acfbt-scoop"
-    assert scoop["goal"].startswith("scooped(from=bowl, with=spoon")
+    assert scoop["goal"] == "1+ particles scooped out of bowl on spoon's scoop"
     assert scoop["objects"].startswith("spoon: spoon, bowl: bowl")
     assert rows["ACF-Pour-v1"]["source"] == "built-in"
 

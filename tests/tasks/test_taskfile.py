@@ -55,8 +55,8 @@ def test_an_inline_task_gives_the_tree_its_scene_and_goal(tmp_path):
     assert cup.yaw == pytest.approx((np.pi - np.deg2rad(110), np.pi + np.deg2rad(110)))
     assert task.scene.region == ((-0.22, -0.32), (0.16, 0.32))
     assert task.goal.words() == (
-        "all of: poured(from=pourer, into=cup, ratio=0.7, min_poured=0.3), "
-        "upright(object=pourer, tol_deg=10.0)"
+        "more than 0.7 of what leaves pourer (at least 0.3 of it) poured into cup, "
+        "and pourer upright within 10.0 deg"
     )
 
 

@@ -13,6 +13,8 @@ class Scooped(Predicate):
     scoop (within ``radius`` of its scoop keypoint) outside ``from``'s cavity: liquid was
     lifted out, not just stirred."""
 
+    phrase = "{min_particles}+ particles scooped out of {from} on {with}'s scoop"
+
     class Params(Predicate.Params):
         from_: ObjectRef = Field(alias="from")
         with_: ObjectRef = Field(alias="with")
