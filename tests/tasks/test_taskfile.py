@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from acfbt.core.located import TreeValidationError
+from acfbt.tasks.predicate import predicate_classes
 from acfbt.tasks.taskfile import load_task_file
 from acfbt.trees.loader import load_tree, validate_file
 
@@ -86,8 +87,8 @@ def test_every_mistake_of_a_task_is_located_with_a_hint(tmp_path):
         "9:14: unknown clutter level 'messy' (levels: uncluttered, cluttered)",
         "12:43: unknown parameter 'ration' of 'poured'; did you mean 'ratio'? (parameters: "
         "from, into, ratio, min_poured)",
-        "13:9: unknown goal predicate 'pourd'; did you mean 'poured'? (predicates: at, held, "
-        "inside, lifted, poured, spilled, stirred, upright, all, any, not)",
+        "13:9: unknown goal predicate 'pourd'; did you mean 'poured'? (predicates: "
+        f"{', '.join(sorted(predicate_classes()))}, all, any, not)",
         "14:41: 'upright' parameter 'tol_deg': Input should be greater than 0",
     ]
 
