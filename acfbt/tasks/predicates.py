@@ -228,25 +228,30 @@ class Upright(Predicate):
 @register_predicate("at")
 class At(Predicate):
     """At the end the object's frame origin lies within ``tolerance`` of ``position`` (world
-    x, y in metres) on the table plane."""
+    x, y in metres) on the table plane, and (``on_table``) the object rests on the table:
+    its origin within 1 cm of its rest height, not hanging above the spot."""
 
     phrase = "{object} within {tolerance} m of {position}"
+    REST = 0.01
 
     class Params(Predicate.Params):
         object: ObjectRef
         position: tuple[float, float]
         tolerance: float = Field(0.03, gt=0)
+        on_table: bool = True
 
     def value(self, state: SceneState) -> Value:
-        xy = state.pose(self.p.object)[:2, 3]
+        pose = state.pose(self.p.object)
+        xy = pose[:2, 3]
         d = float(np.linalg.norm(xy - np.asarray(self.p.position)))
-        ok = d <= self.p.tolerance
+        height = float(pose[2, 3] - state.rest_pose(self.p.object)[2, 3])
+        near = d <= self.p.tolerance
+        resting = not self.p.on_table or abs(height) <= self.REST
         where = f"({xy[0]:.3f}, {xy[1]:.3f})"
-        return self.result(
-            ok,
-            f"{self.p.object} at {where}, {d:.3f} m from the spot {'<=' if ok else '>'} {self.p.tolerance:g}",
-            round(d, 4),
-        )
+        text = f"{self.p.object} at {where}, {d:.3f} m from the spot {'<=' if near else '>'} {self.p.tolerance:g}"
+        if not resting:
+            text += f", {height:.3f} m above the table"
+        return self.result(near and resting, text, round(d, 4))
 
 
 @register_predicate("inside")

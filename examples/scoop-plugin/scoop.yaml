@@ -14,5 +14,6 @@ tree:
             - detect: {}
             - grasp: {object: "{spoon}", part: stir}
     - lift: {height: 0.15}
-    - scoop: {from: "{receiver}", tilt_deg: 45, lift: 0.12}
+    # a dip 1.8 cm below the bowl keypoint and a 6 cm sweep reach into the liquid
+    - scoop: {from: "{receiver}", tilt_deg: 45, depth: 0.018, sweep: 0.06, lift: 0.12}
     - wait: {seconds: 1.0}

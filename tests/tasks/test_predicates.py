@@ -218,6 +218,11 @@ def test_upright_at_inside_and_held_judge_the_end_state():
     near = goal({"at": {"object": "mug", "position": [0.12, 0.2], "tolerance": 0.03}})
     assert near.value(s).ok and near.value(s).measured == pytest.approx(0.02)
     assert not goal({"at": {"object": "mug", "position": [0.2, 0.2]}}).value(s).ok
+    s.poses["mug"] = pose(0.1, 0.2, z=0.08)  # over the spot, still in the hand
+    hanging = near.value(s)
+    assert not hanging.ok and hanging.text.endswith("0.080 m above the table no")
+    assert goal({"at": {"object": "mug", "position": [0.12, 0.2], "on_table": False}}).value(s).ok
+    s.poses["mug"] = pose(0.1, 0.2)
     inside = goal({"inside": {"object": "spoon", "container": "mug"}}).value(s)
     assert inside.ok and "spoon's origin, scoop inside mug" in inside.text
     s.poses["spoon"] = pose(0.5, 0.0)

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 from pydantic import Field
 
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import PANDA_READY_QPOS
 from acfbt.skills.api import SkillParams
+from acfbt.skills.motion.cartesian import rotate_pose_about_point, rotation_about
 from acfbt.skills.motion.kinematics import Kinematics
 from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
 from acfbt.skills.motion.stream import GRIPPER_OPEN
@@ -320,6 +323,13 @@ class PlaceParams(SkillParams):
         description="without `at`: put it down at the spot nearest where it was grasped that "
         "stands in no other known object's corridor from the robot (the next grasp's way)",
     )
+    turns_deg: list[Annotated[float, Field(ge=-180.0, le=180.0)]] = Field(
+        default=[0.0],
+        min_length=1,
+        description="turns of the object about its vertical axis (degrees) tried in this order "
+        "at each spot: the hand keeps its grip, the object lands turned (a far spot the "
+        "grasp's own heading cannot reach)",
+    )
 
 
 @register_skill("place")
@@ -335,9 +345,18 @@ class Place(ScriptedSkill):
             raise SkillFailure("place needs a held object; nothing is held")
         grasp_tcp = robot.held.grasp_tcp_world
 
-        def put_down(shift_xy) -> tuple[np.ndarray, np.ndarray]:
-            """The TCP poses putting it down shifted by ``shift_xy``, and 8 cm above."""
-            down = _translated(grasp_tcp, [*shift_xy, self.params.clearance])
+        def put_down(shift_xy, turn_deg: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+            """The TCP poses putting it down shifted by ``shift_xy`` and turned by
+            ``turn_deg`` about its vertical axis, and 8 cm above."""
+            turned = grasp_tcp
+            if turn_deg:
+                axis_point = np.array([*origin[:2], 0.0])
+                turned = rotate_pose_about_point(
+                    grasp_tcp,
+                    rotation_about(np.array([0.0, 0.0, 1.0]), np.deg2rad(turn_deg)),
+                    axis_point,
+                )
+            down = _translated(turned, [*shift_xy, self.params.clearance])
             return down, _translated(down, [0, 0, 0.08])
 
         origin = anchor(robot.held.object_at_grasp)
@@ -365,23 +384,26 @@ class Place(ScriptedSkill):
             Only the chosen spot's debris stays cleared."""
             seen = robot.camera_points
 
-            def cleared_at(spot) -> tuple[np.ndarray, np.ndarray]:
-                down, above = put_down(spot - origin[:2])
+            def cleared_at(spot, turn: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+                down, above = put_down(spot - origin[:2], turn)
                 if robot.camera_points is not seen:  # the last spot's clearing undone
                     robot.see(seen)
                     robot.set_obstacles()
                 robot.clear_debris_under(down)
                 return down, above
 
-            for spot in spots:
-                down, above = cleared_at(spot)
-                if all(robot.ik_from_here(pose) for pose in (down, above)):
-                    break
-            else:
-                spot = fallback
-                down, above = cleared_at(spot)
+            def first_reachable():
+                for spot in spots:
+                    for turn in self.params.turns_deg:
+                        down, above = cleared_at(spot, turn)
+                        if all(robot.ik_from_here(pose) for pose in (down, above)):
+                            return spot, turn, down, above
+                spot, turn = fallback, self.params.turns_deg[0]
+                return (spot, turn, *cleared_at(spot, turn))
+
+            spot, turn, down, above = first_reachable()
             chosen["down"] = down
-            self._where = self._describe(spot, origin)
+            self._where = self._describe(spot, origin) + (f", turned {turn:g} deg" if turn else "")
             return above
 
         def carry():

@@ -15,6 +15,7 @@ tree:
             - detect: {}
             - grasp: {object: "{mug}", part: handle}
     - lift: {height: 0.10}
-    - place: {at: "{spot}"}
+    # scenario "a spot the grasp's heading cannot reach": turn the mug about its axis
+    - place: {at: "{spot}", turns_deg: [0, 30, -30, 60, -60]}
     - release: {}
     - wait: {seconds: 1.0}
