@@ -255,3 +255,29 @@ def test_all_any_not_combine_and_list_every_predicate():
     either = goal({"any": [{"spilled": {"max": 5}}, {"spilled": {"max": 10}}]})
     assert either.value(s).ok
     assert goal({"not": {"spilled": {"max": 5}}}).value(s).ok
+
+
+def test_the_scoop_plugins_scooped_counts_particles_on_the_scoop_out_of_the_bowl():
+    import sys
+    from pathlib import Path
+
+    plugin = Path(__file__).resolve().parents[2] / "examples" / "scoop-plugin"
+    sys.path.insert(0, str(plugin))
+    try:
+        from acfbt_scoop.predicate import Scooped
+    finally:
+        sys.path.remove(str(plugin))
+    s = State()
+    s.add("bowl", cavity=CUP)
+    s.add("spoon", at=(0.0, 0.0), parts={"scoop": np.zeros(3), "stir": np.zeros(3)})
+    s.poses["spoon"] = pose(z=0.2)  # lifted out of the bowl
+    on_scoop = [[0.005, 0.0, 0.205], [-0.01, 0.005, 0.204]]
+    s.liquid["bowl"] = np.array([*on_scoop, [0.0, 0.0, 0.02], [0.01, 0.0, 0.02]])
+    s.start["bowl"] = 4
+    scooped = Scooped(
+        Scooped.Params.model_validate({"from": "bowl", "with": "spoon", "min_particles": 2})
+    )
+    v = scooped.value(s)
+    assert v.ok and v.measured == 2, v.text
+    s.poses["spoon"] = pose(z=0.03)  # back in the bowl: what it holds is in the bowl
+    assert not scooped.value(s).ok
