@@ -95,6 +95,7 @@ def test_plugin_scoop_runs_in_simulation(installed_plugin, tmp_path) -> None:
     result = json.loads(ran.stdout.strip().splitlines()[-1])
     assert result["status"] == "SUCCESS", result
     assert result["task"] == "ACF-Scoop-v1" and result["goal"][0]["predicate"] == "scooped"
+    assert result["task_success"], result  # development seed 0 carries liquid out
     final = {}
     for line in trace.read_text().splitlines():
         for node in json.loads(line).get("nodes", []):
