@@ -490,3 +490,24 @@ def load_task_file(path: str | Path, source: str = "built-in") -> TaskDef:
     if errors or task is None:
         raise TreeValidationError(errors or [TreeError(file, 1, 1, "not a task file")])
     return task
+
+
+def is_task_file(path: str | Path) -> bool:
+    """Whether a YAML file is a task file (``scene:``/``goal:`` at the top, no ``tree:``)
+    rather than a tree file; unreadable or invalid files are left to the tree validator."""
+    import yaml
+
+    try:
+        top = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError, UnicodeDecodeError):
+        return False
+    return isinstance(top, dict) and "tree" not in top and ("scene" in top or "goal" in top)
+
+
+def validate_task_file(path: str | Path) -> list[TreeError]:
+    """Every located error of a task file (an empty list when it is valid)."""
+    try:
+        load_task_file(path)
+    except TreeValidationError as exc:
+        return list(exc.errors)
+    return []

@@ -226,18 +226,20 @@ def _live_display() -> _LiveDisplay:
 
 
 def validate_command(
-    trees: list[Path] = typer.Argument(..., help="YAML tree files"),
+    trees: list[Path] = typer.Argument(..., help="YAML tree files (or task files)"),
     as_json: bool = typer.Option(
         False, "--json", help='print {"files": [...], "errors": [{file, line, col, message}]}'
     ),
 ) -> None:
-    """Validate tree files: "OK file" per valid file, every located error otherwise."""
+    """Validate tree files and task files: "OK file" per valid file, every located error
+    otherwise."""
+    from acfbt.tasks.taskfile import is_task_file, validate_task_file
     from acfbt.trees.loader import validate_file
 
     found = []
     with _user_errors():
         for path in trees:
-            errors = validate_file(path)
+            errors = validate_task_file(path) if is_task_file(path) else validate_file(path)
             found += errors
             if not as_json:
                 for e in errors:

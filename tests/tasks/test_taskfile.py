@@ -142,3 +142,21 @@ def test_a_task_file_on_its_own_and_its_errors(tmp_path):
         "3:1: unknown task key 'max_sim'; did you mean 'max_sim_time'? (keys: id, description, "
         "scene, goal, max_sim_time)",
     ]
+
+
+def test_acfbt_validate_checks_task_files_too(tmp_path):
+    from acfbt.tasks.registry import LIBRARY
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("scene:\n  objects: [{family: mug, as: cup}]\ngoal:\n  upright: {object: cop}\n")
+    run = subprocess.run(
+        [sys.executable, "-m", "acfbt", "validate", str(LIBRARY / "pour.yaml"), str(bad)],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert f"OK {LIBRARY / 'pour.yaml'}" in run.stdout
+    assert (
+        f"{bad}:4:21: 'upright' names object 'cop', which the scene does not declare; did you mean 'cup'?"
+        in run.stderr
+    )
