@@ -155,6 +155,17 @@ class Predicate:
         return out
 
 
+def default_object(
+    params: dict[str, Any], key: str, scene: Any, families: set[str]
+) -> dict[str, Any]:
+    """``params`` with ``key`` naming the scene's one object of ``families`` when the task
+    file leaves it out (and the scene has exactly one; else validation asks for it)."""
+    if key in params:
+        return params
+    names = [o.name for o in scene.objects if o.families and set(o.families) <= families]
+    return {**params, key: names[0]} if len(names) == 1 else params
+
+
 class All:
     """``all: [...]``: every child holds."""
 

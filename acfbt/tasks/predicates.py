@@ -11,7 +11,14 @@ import numpy as np
 from pydantic import Field
 
 from acfbt.core.vocabulary import OBJECT_PARTS, PartClass
-from acfbt.tasks.predicate import ObjectRef, Predicate, SceneState, Value, register_predicate
+from acfbt.tasks.predicate import (
+    ObjectRef,
+    Predicate,
+    SceneState,
+    Value,
+    default_object,
+    register_predicate,
+)
 
 UTENSILS = {c.value for c, parts in OBJECT_PARTS.items() if PartClass.STIR in parts}
 GRASP_CHECK_LIFT = 0.02
@@ -146,10 +153,7 @@ class Stirred(Predicate):
     @classmethod
     def complete(cls, params: dict, scene) -> dict:
         """``with`` defaults to the scene's one utensil (an object with a stir part)."""
-        if "with" in params:
-            return params
-        utensils = [o.name for o in scene.objects if o.families and set(o.families) <= UTENSILS]
-        return {**params, "with": utensils[0]} if len(utensils) == 1 else params
+        return default_object(params, "with", scene, UTENSILS)
 
     def reset(self, state: SceneState) -> None:
         self.closest, self.moved, self.count = np.inf, 0.0, 0

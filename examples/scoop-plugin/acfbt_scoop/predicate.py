@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from acfbt.tasks.predicate import ObjectRef, Predicate, SceneState, Value
+from acfbt.tasks.predicate import ObjectRef, Predicate, SceneState, Value, default_object
 
 
 class Scooped(Predicate):
@@ -24,10 +24,7 @@ class Scooped(Predicate):
     @classmethod
     def complete(cls, params: dict, scene) -> dict:
         """``with`` defaults to the scene's one spoon or spatula."""
-        if "with" in params:
-            return params
-        utensils = [o.name for o in scene.objects if set(o.families) & {"spoon", "spatula"}]
-        return {**params, "with": utensils[0]} if len(utensils) == 1 else params
+        return default_object(params, "with", scene, {"spoon", "spatula"})
 
     def value(self, state: SceneState) -> Value:
         points = state.particles(self.p.from_)
