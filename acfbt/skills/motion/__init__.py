@@ -1,37 +1,36 @@
 """The motion layer: mplib planning, toppra timing, trajectory streaming, obstacle clouds.
 
-``planner`` imports mplib lazily (at ``MotionPlanner`` construction), so importing this
-package is cheap.
+Names are loaded on first use (PEP 562), so importing one module of the package (say the
+``Kinematics`` protocol a skill's context names) does not import the planner; ``planner``
+imports mplib lazily too, at ``MotionPlanner`` construction.
 """
 
-from acfbt.skills.motion.planner import MotionPlanner, PlanningError, PlanResult
-from acfbt.skills.motion.stream import (
-    GRIPPER_CLOSED,
-    GRIPPER_OPEN,
-    TrajectoryStream,
-    hold_action,
-    make_action,
-)
-from acfbt.skills.motion.timing import (
-    PANDA_ACC_LIMITS,
-    PANDA_VEL_LIMITS,
-    TimingError,
-    Trajectory,
-    time_parameterize,
-)
+from __future__ import annotations
 
-__all__ = [
-    "GRIPPER_CLOSED",
-    "GRIPPER_OPEN",
-    "PANDA_ACC_LIMITS",
-    "PANDA_VEL_LIMITS",
-    "MotionPlanner",
-    "PlanResult",
-    "PlanningError",
-    "TimingError",
-    "Trajectory",
-    "TrajectoryStream",
-    "hold_action",
-    "make_action",
-    "time_parameterize",
-]
+import importlib
+from typing import Any
+
+_NAMES = {
+    "MotionPlanner": "planner",
+    "PlanningError": "planner",
+    "PlanResult": "planner",
+    "GRIPPER_CLOSED": "stream",
+    "GRIPPER_OPEN": "stream",
+    "TrajectoryStream": "stream",
+    "hold_action": "stream",
+    "make_action": "stream",
+    "PANDA_ACC_LIMITS": "timing",
+    "PANDA_VEL_LIMITS": "timing",
+    "TimingError": "timing",
+    "Trajectory": "timing",
+    "time_parameterize": "timing",
+}
+
+__all__ = sorted(_NAMES)
+
+
+def __getattr__(name: str) -> Any:
+    module = _NAMES.get(name)
+    if module is None:
+        raise AttributeError(f"module 'acfbt.skills.motion' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"acfbt.skills.motion.{module}"), name)
