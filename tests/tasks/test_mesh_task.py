@@ -11,16 +11,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from acfbt.trees.loader import load_tree
-
 ROOT = Path(__file__).resolve().parents[2]
 TREE = ROOT / "examples" / "meshes" / "grasp_jug.yaml"
 
 
-def test_a_mesh_object_settles_upright_and_carries_its_sidecar_frames():
+def test_a_mesh_object_settles_upright_keeps_its_liquid_and_carries_its_sidecar_frames():
     from acfbt.tasks.registry import make_env
+    from acfbt.tasks.taskfile import load_task_file
 
-    task = load_tree(TREE).task.resolve()
+    task = load_task_file(ROOT / "examples" / "meshes" / "jug_on_table.yaml")
     env = make_env(task, evaluate_every_step=False)
     try:
         env.reset(seed=3)
@@ -33,6 +32,8 @@ def test_a_mesh_object_settles_upright_and_carries_its_sidecar_frames():
         pose = u.object_pose("jug")
         assert pose[2, 2] > np.cos(np.deg2rad(3)), "the jug tipped over"
         assert abs(pose[2, 3]) < 0.005, f"the jug is not on the table (z = {pose[2, 3]:.4f})"
+        liquid = u.liquid_report("jug")
+        assert liquid["total"] == 20 and liquid["jug"] >= 19, liquid  # it holds its fill
         acfs = {a["part"]: a for a in u.ground_truth_parts() if a["object_id"] == "jug"}
         local = np.linalg.inv(pose) @ np.append(acfs["handle"]["keypoint"], 1.0)
         np.testing.assert_allclose(local[:3], [0.076, 0.0, 0.055], atol=1e-3)
