@@ -84,6 +84,19 @@ def test_mistyped_parameter_is_a_validation_error(tmp_path):
     assert "(parameters: height, draw_in, min_height)" in message
 
 
+def test_an_unknown_grasp_strategy_is_a_located_error_naming_the_valid_ones(tmp_path):
+    from acfbt.trees.loader import validate_file
+
+    path = tmp_path / "strategy.yaml"
+    path.write_text(
+        "name: s\ntree:\n  sequence:\n    - detect: {}\n    - select: {category: mug, as: mug}\n"
+        '    - grasp: {object: "{mug}", candidates: [primary, turned_60]}\n'
+    )
+    (error,) = validate_file(path)
+    assert (error.line, error.col) == (6, 54), error  # at the unknown name itself
+    assert "'primary', 'turned_30' or 'turned_45'" in error.message, error.message
+
+
 # --- preconditions -----------------------------------------------------------------------------
 def test_grasp_without_a_detected_object_says_what_is_missing(pool):
     episode = pool.get(TaskSpec(BOTTLE), ORACLE, 0)
@@ -206,19 +219,18 @@ def test_grasp_hold_end_takes_the_spoon_toward_its_handle_end(pool):
     assert along < -0.02, along
 
 
-def test_a_spoon_between_two_containers_is_pinched_turned_and_its_frames_follow(pool, monkeypatch):
+def test_a_spoon_between_two_containers_is_pinched_turned_and_its_frames_follow(pool):
     # a spoon between two containers: the bowl and the mug stand 12-15 cm to either side of
     # the handle, across it, where the 20 cm wide hand of every straight pinch goes
     # (development seed 1060 of the drink serve lays the table out so)
-    import acfbt.skills.builtin.grasp as grasp_module
-
     episode = pool.get(TaskSpec("ACF-DrinkServe-v1"), ORACLE, 1060)
     ports = perceive(episode, "spoon")
-    with monkeypatch.context() as m:  # without the turned pinches: no grasp
-        m.setattr(grasp_module, "fallback_grasp_candidates", lambda *a, **k: [])
-        grasp = make("grasp", episode, ports, object="{obj}", part="stir", hold="end")
-        assert run(grasp, episode) == Status.FAILURE
-        assert "no reachable grasp" in grasp.feedback_message, grasp.feedback_message
+    # without the turned pinches (the primary set only): no grasp
+    grasp = make(
+        "grasp", episode, ports, object="{obj}", part="stir", hold="end", candidates=["primary"]
+    )
+    assert run(grasp, episode) == Status.FAILURE
+    assert "no reachable grasp" in grasp.feedback_message, grasp.feedback_message
     robot = episode.context.robot
     grasp = make("grasp", episode, ports, object="{obj}", part="stir", hold="end")
     assert run(grasp, episode) == Status.SUCCESS, grasp.feedback_message

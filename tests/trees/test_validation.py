@@ -516,3 +516,4 @@ def test_an_unknown_node_says_how_a_plugin_would_provide_it(tmp_path):
         "1:8: unknown node 'sweep_table' (if a plugin provides it, install its package:"
         " 'acfbt skills' lists the skills and conditions installed)"
     ]
+

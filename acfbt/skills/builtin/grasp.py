@@ -20,9 +20,9 @@ from acfbt.core.robot import PANDA_REST_QPOS
 from acfbt.core.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.grasping import (
+    CANDIDATE_SETS,
     above_table,
-    fallback_grasp_candidates,
-    grasp_candidates,
+    candidate_set,
     rank_candidates,
 )
 from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
@@ -50,6 +50,14 @@ class GraspParams(SkillParams):
     pre_distance: float = Field(
         default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)"
     )
+    candidates: list[Literal["primary", "turned_30", "turned_45"]] = Field(
+        default=list(CANDIDATE_SETS),
+        min_length=1,
+        description="candidate sets to try, in this order, each ranked once the one before "
+        "has none left that is reachable or holds: the part's own (primary), a utensil's "
+        "pinches turned 30 or 45 degrees about the approach (the handle squares up between "
+        "the pads; empty for other parts)",
+    )
     hold: Literal["any", "end"] = Field(
         default="any",
         description="end: take a utensil toward its handle's end first (candidates offset "
@@ -71,10 +79,16 @@ class Grasp(ScriptedSkill):
         ref = self.arg("object")
         obj = world.get(ref)
         self._object = obj
-        candidates = grasp_candidates(obj, self.params.part, pre_distance=self.params.pre_distance)
-        fallback = fallback_grasp_candidates(
-            obj, self.params.part, pre_distance=self.params.pre_distance
-        )
+        sets = [
+            candidate_set(obj, self.params.part, name, pre_distance=self.params.pre_distance)
+            for name in dict.fromkeys(self.params.candidates)
+        ]
+        if not any(sets):
+            raise SkillFailure(
+                f"no candidates in the sets {', '.join(self.params.candidates)} for "
+                f"{obj.object_id}'s {self.params.part or 'grasp'} part"
+            )
+        candidates, fallback = sets[0], [s for s in sets[1:] if s]
         if robot.table_top_z is not None:
             candidates = above_table(candidates, robot.table_top_z)
             fallback = [above_table(f, robot.table_top_z) for f in fallback]

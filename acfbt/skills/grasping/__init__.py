@@ -1,10 +1,12 @@
 """Grasp poses from ACFs: the paper's per-part rules (frames) and candidate sets."""
 
 from acfbt.skills.grasping.candidates import (
+    CANDIDATE_SETS,
     GraspCandidate,
     RankedCandidate,
     above_table,
     bottle_candidates,
+    candidate_set,
     fallback_grasp_candidates,
     grasp_candidates,
     mug_candidates,
@@ -21,12 +23,14 @@ from acfbt.skills.grasping.frames import (
 )
 
 __all__ = [
+    "CANDIDATE_SETS",
     "GraspCandidate",
     "GraspGeometryError",
     "RankedCandidate",
     "above_table",
     "bottle_candidates",
     "bottle_frame",
+    "candidate_set",
     "fallback_grasp_candidates",
     "grasp_candidates",
     "mug_candidates",

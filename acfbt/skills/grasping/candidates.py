@@ -257,13 +257,29 @@ def _grasp_part(obj: ObjectACFs, part: PartClass | str | None) -> PartClass:
 def fallback_grasp_candidates(
     obj: ObjectACFs, part: PartClass | str | None = None, **kwargs
 ) -> list[list[GraspCandidate]]:
-    """Candidate sets to try, in turn, when none of :func:`grasp_candidates` works: for a
-    utensil's stir part the turned pinches (:func:`turned_spoon_candidates`), the smaller
-    turn first; none for other parts."""
+    """The sets after ``primary``, in order: for a utensil's stir part the turned pinches
+    (:func:`turned_spoon_candidates`), the smaller turn first; none for other parts."""
+    sets = [candidate_set(obj, part, name, **kwargs) for name in CANDIDATE_SETS[1:]]
+    return [s for s in sets if s]
+
+
+CANDIDATE_SETS = ("primary", "turned_30", "turned_45")
+"""The candidate sets a ``grasp`` may try, by name: the part's own (``primary``), and a
+utensil's pinches turned 30 or 45 degrees about the approach (empty for other parts)."""
+
+
+def candidate_set(
+    obj: ObjectACFs, part: PartClass | str | None, name: str, **kwargs
+) -> list[GraspCandidate]:
+    """The candidate set called ``name`` (one of :data:`CANDIDATE_SETS`) for ``obj``'s part."""
+    if name == "primary":
+        return grasp_candidates(obj, part, **kwargs)
+    if name not in CANDIDATE_SETS:
+        raise ValueError(f"unknown candidate set {name!r}; sets: {', '.join(CANDIDATE_SETS)}")
     if _grasp_part(obj, part) != PartClass.STIR:
         return []
-    stir = obj.part(PartClass.STIR)
-    return [turned_spoon_candidates(stir, turns_deg=turns, **kwargs) for turns in SPOON_TURNS_DEG]
+    turns = SPOON_TURNS_DEG[CANDIDATE_SETS.index(name) - 1]
+    return turned_spoon_candidates(obj.part(PartClass.STIR), turns_deg=turns, **kwargs)
 
 
 def grasp_candidates(
