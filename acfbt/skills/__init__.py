@@ -7,8 +7,7 @@ They are imported on first use, so ``import acfbt.skills`` stays cheap.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from acfbt.core.lazy import lazy_attributes
 
 _PUBLIC = {
     "Skill": "acfbt.skills.api",
@@ -40,8 +39,4 @@ _PUBLIC = {
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    module = _PUBLIC.get(name)
-    if module is None:
-        raise AttributeError(f"module 'acfbt.skills' has no attribute {name!r}")
-    return getattr(importlib.import_module(module), name)
+__getattr__ = lazy_attributes(__name__, _PUBLIC)

@@ -7,30 +7,25 @@ imports mplib lazily too, at ``MotionPlanner`` construction.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from acfbt.core.lazy import lazy_attributes
 
 _NAMES = {
-    "MotionPlanner": "planner",
-    "PlanningError": "planner",
-    "PlanResult": "planner",
-    "GRIPPER_CLOSED": "stream",
-    "GRIPPER_OPEN": "stream",
-    "TrajectoryStream": "stream",
-    "hold_action": "stream",
-    "make_action": "stream",
-    "PANDA_ACC_LIMITS": "timing",
-    "PANDA_VEL_LIMITS": "timing",
-    "TimingError": "timing",
-    "Trajectory": "timing",
-    "time_parameterize": "timing",
+    "MotionPlanner": "acfbt.skills.motion.planner",
+    "PlanningError": "acfbt.skills.motion.planner",
+    "PlanResult": "acfbt.skills.motion.planner",
+    "GRIPPER_CLOSED": "acfbt.skills.motion.stream",
+    "GRIPPER_OPEN": "acfbt.skills.motion.stream",
+    "TrajectoryStream": "acfbt.skills.motion.stream",
+    "hold_action": "acfbt.skills.motion.stream",
+    "make_action": "acfbt.skills.motion.stream",
+    "PANDA_ACC_LIMITS": "acfbt.skills.motion.timing",
+    "PANDA_VEL_LIMITS": "acfbt.skills.motion.timing",
+    "TimingError": "acfbt.skills.motion.timing",
+    "Trajectory": "acfbt.skills.motion.timing",
+    "time_parameterize": "acfbt.skills.motion.timing",
 }
 
 __all__ = sorted(_NAMES)
 
 
-def __getattr__(name: str) -> Any:
-    module = _NAMES.get(name)
-    if module is None:
-        raise AttributeError(f"module 'acfbt.skills.motion' has no attribute {name!r}")
-    return getattr(importlib.import_module(f"acfbt.skills.motion.{module}"), name)
+__getattr__ = lazy_attributes(__name__, _NAMES)
