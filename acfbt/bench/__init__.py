@@ -45,6 +45,10 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
         "simulated and wall seconds per episode of each paper task; wall seconds a "
         "real-time video adds per simulated second",
     ),
+    "phases": (
+        "acfbt.bench.phases:bench_phases",
+        "a drink serve's simulated and wall seconds per skill phase (where the time goes)",
+    ),
     "report": (
         "acfbt.bench.report:bench_report",
         "a drink serve's run report: load time in headless Chromium, size with its video",

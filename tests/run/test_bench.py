@@ -33,3 +33,15 @@ def test_cpu_reference_does_a_fixed_amount_of_work_per_process():
 
 def test_bench_eval_workers_skips_without_tree(tmp_path):
     assert "skipped" in bench_eval_workers(2, tree=tmp_path / "none.yaml")
+
+
+def test_a_tick_is_charged_to_the_running_skill_and_its_phase():
+    from acfbt.bench.phases import phase_of
+
+    assert phase_of("drink_serve/pour_into[0]/pour", "tilt 130 deg to pour") == (
+        "pour: tilt N deg to pour"
+    )
+    assert phase_of("t/grasp", "move to pre-grasp (mug handle yaw +20 tilt 0)") == (
+        "grasp: move to pre-grasp"
+    )
+    assert phase_of("t/wait[2]", "") == "wait"
