@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from acfbt.core.angles import angle_deg
 from acfbt.core.vocabulary import PartClass
 
 THRESHOLDS: dict[str, tuple[float, float]] = {
@@ -43,10 +44,8 @@ def voc_ap(tp: Sequence[bool], num_gt: int) -> float | None:
     return float(np.sum((recall[steps] - recall[steps - 1]) * precision[steps]))
 
 
-def axis_angle_deg(a: np.ndarray, b: np.ndarray) -> float:
-    """Angle between directed axes, degrees."""
-    c = float(np.dot(a, b) / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-12))
-    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+axis_angle_deg = angle_deg
+"""Angle between directed axes, degrees (:func:`acfbt.core.angles.angle_deg`)."""
 
 
 @dataclass

@@ -14,6 +14,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from acfbt.core.acf import ObjectACFs
+from acfbt.core.angles import lean_deg
 from acfbt.core.vocabulary import Category, PartClass
 from acfbt.skills.api import KEY_PATTERN, Ref, SkillParams, ref_key
 from acfbt.skills.condition import Condition, register_condition
@@ -126,7 +127,7 @@ class Upright(Condition):
     def check(self) -> tuple[bool, str]:
         obj = _object_now(self, self.arg("object"))
         axis = _axis(obj)
-        lean = float(np.degrees(np.arccos(np.clip(axis[2] / np.linalg.norm(axis), -1.0, 1.0))))
+        lean = lean_deg(axis)
         ok = lean <= self.params.tol_deg
         return (
             ok,

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from acfbt.core.angles import lean_deg
 from acfbt.core.vocabulary import OBJECT_PARTS, PartClass
 from acfbt.tasks.predicate import (
     ObjectRef,
@@ -23,10 +24,6 @@ from acfbt.tasks.predicate import (
 UTENSILS = {c.value for c, parts in OBJECT_PARTS.items() if PartClass.STIR in parts}
 GRASP_CHECK_LIFT = 0.02
 """Below this lift the grasp is not asked for (an object resting on the table is not held)."""
-
-
-def _tilt_deg(pose: np.ndarray) -> float:
-    return float(np.degrees(np.arccos(np.clip(pose[2, 2], -1.0, 1.0))))
 
 
 @register_predicate("lifted")
@@ -220,7 +217,7 @@ class Upright(Predicate):
         tol_deg: float = Field(10.0, gt=0, le=180)
 
     def value(self, state: SceneState) -> Value:
-        tilt = _tilt_deg(state.pose(self.p.object))
+        tilt = lean_deg(state.pose(self.p.object)[:3, 2])
         ok = tilt <= self.p.tol_deg
         return self.result(
             ok,
