@@ -78,8 +78,8 @@ class OldJudge:
                 "the pourer",
                 "the bowl",
                 spec.count,
-                u.count_inside("pourer", points),
-                u.count_inside("receiver", points),
+                int(u.in_cavity("pourer", points).sum()),
+                int(u.in_cavity("receiver", points).sum()),
             )[:2]
         if self.task == "ACF-Stir-v1":
             return self.stir.result("the spoon", "the bowl")[:2]
@@ -90,8 +90,8 @@ class OldJudge:
                 source,
                 "bowl",
                 u.num_particles or 40,
-                u.count_inside(source, points),
-                u.count_inside("receiver", points),
+                int(u.in_cavity(source, points).sum()),
+                int(u.in_cavity("receiver", points).sum()),
             )
             ok &= s
             reasons.append(r)

@@ -81,6 +81,10 @@ def parse_category(value: str | Category) -> Category:
         raise ValueError(f"unknown object category {value!r}; expected one of: {valid}") from None
 
 
+SPLITS = ("train", "novel")
+"""Shape splits of the object families: the training ranges and the held-out ("novel") ones."""
+
+
 def category_from_parts(parts: set[PartClass]) -> list[Category]:
     """Categories whose part set equals ``parts`` (several when geometry must decide)."""
     return [c for c, p in OBJECT_PARTS.items() if set(p) == set(parts)]

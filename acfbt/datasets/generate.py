@@ -26,7 +26,6 @@ from acfbt.perception.storage import (
 
 SPLITS = ("train", "val", "test", "novel")
 CLUTTER = ("uncluttered", "cluttered", "mixed")
-ENV_ID = "ACF-Scene-v1"
 
 EnvFactory = Callable[..., object]
 
@@ -34,13 +33,14 @@ EnvFactory = Callable[..., object]
 def default_env_factory(**kwargs):
     """``acfbt.tasks.registry.make_env("ACF-Scene-v1", **kwargs)``."""
     try:
+        from acfbt.tasks.envs.scene import ENV_ID as SCENE_ENV_ID
         from acfbt.tasks.registry import make_env
     except ImportError as exc:
         raise UserError(
             f"the simulated world is not available (acfbt.tasks.registry: {exc})"
         ) from exc
 
-    return make_env(ENV_ID, **kwargs)
+    return make_env(SCENE_ENV_ID, **kwargs)
 
 
 class TaskScenes:

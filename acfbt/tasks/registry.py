@@ -10,6 +10,7 @@ the simulator is imported until :func:`make_env` builds one.
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -20,8 +21,6 @@ from acfbt.tasks.task import TaskDef
 ENTRY_POINT_GROUP = "acfbt.tasks"
 BUILTIN_MODULES = ("acfbt.tasks.library",)
 LIBRARY = Path(__file__).parent / "library"
-SCENE_ENV_ID = "ACF-Scene-v1"
-"""The dataset scene env: random objects on the table and no goal (not a task)."""
 
 
 class TaskRegistryError(RegistryError):
@@ -70,7 +69,7 @@ def get_task(task_id: str) -> TaskDef:
         raise UserError(
             f"plugin task {task_id!r} from {entry.source} points at {entry.obj}, whose id is {task.id!r}"
         )
-    task = TaskDef(**{**task.__dict__, "id": task_id})
+    task = replace(task, id=task_id)
     REGISTRY.entries[task_id] = type(entry)(task_id, task, entry.source)
     return task
 
@@ -90,9 +89,9 @@ def make_env(task: str | TaskDef, **options):
     split, num_distractors, num_particles, camera size, ...)."""
     import gymnasium as gym
 
-    if task == SCENE_ENV_ID:
-        import acfbt.tasks.envs.scene  # noqa: F401  (registers the env with ManiSkill)
+    from acfbt.tasks.envs.scene import ENV_ID as SCENE_ENV_ID  # the dataset scene: no goal
 
+    if task == SCENE_ENV_ID:
         return gym.make(SCENE_ENV_ID, **options)
     definition = task if isinstance(task, TaskDef) else get_task(task)
     from acfbt.tasks.envs.task_env import ENV_ID

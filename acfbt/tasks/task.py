@@ -14,6 +14,8 @@ REACH = ((-0.14, -0.22), (0.10, 0.22))
 """Default region of a task's own objects: comfortably inside the Panda's reach."""
 DEFAULT_DISTRACTORS = {"uncluttered": (1, 2), "cluttered": (3, 5)}
 CYAN = (0.1, 0.75, 0.95)
+DEFAULT_MAX_SIM_TIME = 120.0
+"""Simulated seconds an episode of a task runs before it times out, unless it says otherwise."""
 
 
 @dataclass(frozen=True)
@@ -99,7 +101,7 @@ class TaskDef:
     scene: Scene
     goal: GoalNode
     description: str = ""
-    max_sim_time: float = 120.0
+    max_sim_time: float = DEFAULT_MAX_SIM_TIME
     source: str = "built-in"
     file: str = ""
 

@@ -33,16 +33,24 @@ import numpy as np
 from pydantic import ValidationError
 
 from acfbt.core.located import TreeError, TreeValidationError, suggest
-from acfbt.core.vocabulary import OBJECT_PARTS, Category, PartClass
+from acfbt.core.vocabulary import OBJECT_PARTS, SPLITS, Category, PartClass
 from acfbt.core.yamlnodes import YamlLoadError, YNode, parse_yaml
 from acfbt.tasks.layout import CLUTTER_LEVELS
 from acfbt.tasks.predicate import COMBINATORS, predicate_classes
-from acfbt.tasks.task import CYAN, REACH, Distractors, GoalNode, Scene, SceneObject, TaskDef
+from acfbt.tasks.task import (
+    CYAN,
+    DEFAULT_MAX_SIM_TIME,
+    REACH,
+    Distractors,
+    GoalNode,
+    Scene,
+    SceneObject,
+    TaskDef,
+)
 
 TOP_KEYS = ("id", "description", "scene", "goal", "max_sim_time")
 SCENE_KEYS = ("objects", "distractors", "clutter", "split", "region")
 OBJECT_KEYS = ("family", "mesh", "acfs", "as", "scale", "split", "fill", "yaw", "region")
-SPLITS = ("train", "novel")
 FAMILIES = tuple(c.value for c in Category)
 CONTAINERS = {c.value for c, parts in OBJECT_PARTS.items() if PartClass.CONTAINER in parts}
 TASK_OPTIONS: dict[str, str] = {
@@ -74,6 +82,27 @@ def _int(node: YNode, lo: int = 0) -> bool:
     return isinstance(node.value, int) and not isinstance(node.value, bool) and node.value >= lo
 
 
+def _check_clutter(node: YNode, errors: list[TreeError]) -> bool:
+    """Whether ``node`` names a clutter level; a located error with the levels if not."""
+    if node.value in CLUTTER_LEVELS:
+        return True
+    errors.append(
+        node.error(
+            f"unknown clutter level {node.value!r}{suggest(str(node.value), CLUTTER_LEVELS)} "
+            f"(levels: {', '.join(CLUTTER_LEVELS)})"
+        )
+    )
+    return False
+
+
+def _check_split(node: YNode, errors: list[TreeError]) -> bool:
+    """Whether ``node`` names a shape split; a located error with the splits if not."""
+    if node.value in SPLITS:
+        return True
+    errors.append(node.error(f"unknown split {node.value!r}; expected: {' or '.join(SPLITS)}"))
+    return False
+
+
 def check_options(node: YNode, errors: list[TreeError], skip: tuple[str, ...] = ("id",)) -> None:
     """Located errors for unknown or ill-typed task options of a tree's ``task:``."""
     for key, value in node.value.items():
@@ -86,19 +115,12 @@ def check_options(node: YNode, errors: list[TreeError], skip: tuple[str, ...] = 
                     f"unknown task option {key!r}{suggest(key, known)} (options: {', '.join(TASK_OPTIONS)})"
                 )
             )
-        elif key == "clutter" and value.value not in CLUTTER_LEVELS:
-            errors.append(
-                value.error(
-                    f"unknown clutter level {value.value!r}{suggest(str(value.value), CLUTTER_LEVELS)} "
-                    f"(levels: {', '.join(CLUTTER_LEVELS)})"
-                )
-            )
-        elif key == "split" and value.value not in SPLITS:
-            errors.append(value.error(f"unknown split {value.value!r}; expected: train or novel"))
+        elif key == "clutter":
+            _check_clutter(value, errors)
+        elif key == "split":
+            _check_split(value, errors)
         elif key.startswith("num_") and not _int(value):
-            errors.append(
-                value.error(f"{key} must be {TASK_OPTIONS[key].split(' (')[0]} (an integer >= 0)")
-            )
+            errors.append(value.error(f"{key} must be {TASK_OPTIONS[key]}"))
         elif key.startswith("camera_") and not _int(value, 16):
             errors.append(value.error(f"{key} must be an integer >= 16"))
 
@@ -130,7 +152,7 @@ class _Parser:
                 self.err(node, f"a task needs '{key}'")
         scene = self.scene(v["scene"]) if "scene" in v else None
         goal = self.goal(v["goal"], scene) if "goal" in v and scene is not None else None
-        limit = 120.0
+        limit = DEFAULT_MAX_SIM_TIME
         if "max_sim_time" in v:
             if not _number(v["max_sim_time"]) or v["max_sim_time"].value <= 0:
                 self.err(v["max_sim_time"], "'max_sim_time' must be a positive number of seconds")
@@ -149,16 +171,10 @@ class _Parser:
         _unknown_keys(node, SCENE_KEYS, "scene", self.errors)
         v = node.value
         clutter, split, region = "uncluttered", "train", REACH
-        if "clutter" in v:
+        if "clutter" in v and _check_clutter(v["clutter"], self.errors):
             clutter = v["clutter"].value
-            if clutter not in CLUTTER_LEVELS:
-                self.err(
-                    v["clutter"],
-                    f"unknown clutter level {clutter!r}{suggest(str(clutter), CLUTTER_LEVELS)} "
-                    f"(levels: {', '.join(CLUTTER_LEVELS)})",
-                )
-        if "split" in v:
-            split = self.split(v["split"]) or split
+        if "split" in v and _check_split(v["split"], self.errors):
+            split = v["split"].value
         if "region" in v:
             region = self.region(v["region"]) or region
         objects: list[SceneObject] = []
@@ -182,12 +198,6 @@ class _Parser:
                 objects.append(obj)
         distractors = self.distractors(v["distractors"]) if "distractors" in v else Distractors()
         return Scene(tuple(objects), distractors or Distractors(), clutter, split, region)
-
-    def split(self, node: YNode) -> str | None:
-        if node.value not in SPLITS:
-            self.err(node, f"unknown split {node.value!r}; expected: train or novel")
-            return None
-        return node.value
 
     def region(self, node: YNode):
         value = node.plain()
@@ -249,8 +259,8 @@ class _Parser:
                     self.err(v[key], f"'{key}' belongs to mesh objects ('mesh:'), not to a family")
         else:
             kw.update(self.mesh(v, name))
-        if "split" in v:
-            kw["split"] = self.split(v["split"])
+        if "split" in v and _check_split(v["split"], self.errors):
+            kw["split"] = v["split"].value
         if "region" in v:
             kw["region"] = self.region(v["region"])
         if "yaw" in v:

@@ -10,9 +10,7 @@ from typing import Any
 
 from acfbt.skills.api import SkillParams
 from acfbt.skills.registry import SkillEntry
-from acfbt.tasks.task import TaskDef
-
-DEFAULT_MAX_SIM_TIME = 120.0
+from acfbt.tasks.task import DEFAULT_MAX_SIM_TIME, TaskDef
 
 
 @dataclass(frozen=True)

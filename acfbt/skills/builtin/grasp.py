@@ -21,6 +21,7 @@ from acfbt.core.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams
 from acfbt.skills.grasping import (
     CANDIDATE_SETS,
+    CandidateSet,
     above_table,
     candidate_set,
     rank_candidates,
@@ -50,7 +51,7 @@ class GraspParams(SkillParams):
     pre_distance: float = Field(
         default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)"
     )
-    candidates: list[Literal["primary", "turned_30", "turned_45"]] = Field(
+    candidates: list[CandidateSet] = Field(
         default=list(CANDIDATE_SETS),
         min_length=1,
         description="candidate sets to try, in this order, each ranked once the one before "

@@ -2,6 +2,7 @@
 
 from acfbt.skills.grasping.candidates import (
     CANDIDATE_SETS,
+    CandidateSet,
     GraspCandidate,
     RankedCandidate,
     above_table,
@@ -24,6 +25,7 @@ from acfbt.skills.grasping.frames import (
 
 __all__ = [
     "CANDIDATE_SETS",
+    "CandidateSet",
     "GraspCandidate",
     "GraspGeometryError",
     "RankedCandidate",

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -263,9 +264,10 @@ def fallback_grasp_candidates(
     return [s for s in sets if s]
 
 
-CANDIDATE_SETS = ("primary", "turned_30", "turned_45")
+CandidateSet = Literal["primary", "turned_30", "turned_45"]
 """The candidate sets a ``grasp`` may try, by name: the part's own (``primary``), and a
 utensil's pinches turned 30 or 45 degrees about the approach (empty for other parts)."""
+CANDIDATE_SETS: tuple[str, ...] = get_args(CandidateSet)
 
 
 def candidate_set(

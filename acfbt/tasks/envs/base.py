@@ -36,6 +36,8 @@ OBJECT_FRICTION = 1.0
 WALL_FRICTION = 0.05
 """Container walls: PhysX averages frictions, so low-friction particles flow only off
 low-friction walls (the Panda's fingers, at 2.0, still grip them)."""
+MAX_EPISODE_STEPS = 100000
+"""ManiSkill's step limit for every ACF env: episodes end by the tree's simulated-time limit."""
 REACH = Workspace(x=(-0.14, 0.10), y=(-0.22, 0.22))
 """Where task objects (not distractors) are placed: comfortably inside the Panda's reach."""
 
@@ -357,23 +359,30 @@ class ACFTableEnv(BaseEnv):
             return np.zeros((0, 3))
         return np.stack([a.pose.sp.p for a in actors]).astype(np.float64)
 
-    def count_inside(self, container: str, points: np.ndarray) -> int:
-        obj = self.object(container)
-        if obj.model.cavity is None or len(points) == 0:
-            return 0
-        return int(inside_mask(points, self.object_pose(container), obj.model.cavity).sum())
+    def in_cavity(self, container: str, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
+        """Per world point: inside ``container``'s cavity, up to ``margin`` above its rim
+        (all False for an object without a cavity)."""
+        cavity = self.object(container).model.cavity
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        if cavity is None or len(points) == 0:
+            return np.zeros(len(points), dtype=bool)
+        return inside_mask(points, self.object_pose(container), cavity, margin=margin)
+
+    def on_table(self, points: np.ndarray) -> np.ndarray:
+        """Per world point: lying on the table inside no container (spilled)."""
+        inside = np.zeros(len(points), dtype=bool)
+        for obj in self.plan.objects:
+            inside |= self.in_cavity(obj.name, points)
+        return spilled_mask(points, inside)
 
     def liquid_report(self, source: str) -> dict[str, int]:
         """Where the liquid that started in ``source`` is now: in each container, spilled."""
         points = self.particle_positions(source)
         report = {"total": len(points)}
-        inside_any = np.zeros(len(points), dtype=bool)
         for obj in self.plan.objects:
             if obj.model.cavity is not None:
-                m = inside_mask(points, self.object_pose(obj.name), obj.model.cavity)
-                report[obj.name] = int(m.sum())
-                inside_any |= m
-        report["spilled"] = int(spilled_mask(points, inside_any).sum())
+                report[obj.name] = int(self.in_cavity(obj.name, points).sum())
+        report["spilled"] = int(self.on_table(points).sum())
         return report
 
     # --- cameras -------------------------------------------------------------------------

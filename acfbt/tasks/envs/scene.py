@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from mani_skill.utils.registration import register_env
 
-from acfbt.tasks.envs.base import ACFTableEnv, Role
+from acfbt.tasks.envs.base import MAX_EPISODE_STEPS, ACFTableEnv, Role
 from acfbt.tasks.layout import clutter_spec
 
 ENV_ID = "ACF-Scene-v1"
 
 
-@register_env(ENV_ID, max_episode_steps=100000)
+@register_env(ENV_ID, max_episode_steps=MAX_EPISODE_STEPS)
 class SceneEnv(ACFTableEnv):
     """**Scene:** random ACF objects on the table, for datasets; it has no goal.
 

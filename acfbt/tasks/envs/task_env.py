@@ -12,10 +12,9 @@ import numpy as np
 from mani_skill.utils.registration import register_env
 
 from acfbt.core.acf import ObjectACFs
-from acfbt.tasks.envs.base import ACFTableEnv, Role
+from acfbt.tasks.envs.base import MAX_EPISODE_STEPS, ACFTableEnv, Role
 from acfbt.tasks.geometry import pose_matrix
 from acfbt.tasks.layout import Workspace
-from acfbt.tasks.liquid import inside_mask, spilled_mask
 from acfbt.tasks.objects import FAMILIES
 from acfbt.tasks.predicate import Value, build_goal, predicates_in
 from acfbt.tasks.task import SceneObject, TaskDef
@@ -60,11 +59,7 @@ class EnvState:
         return self.env.object_acfs(self.env.object(name))
 
     def in_cavity(self, container: str, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
-        cavity = self.env.object(container).model.cavity
-        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        if cavity is None or len(points) == 0:
-            return np.zeros(len(points), dtype=bool)
-        return inside_mask(points, self.pose(container), cavity, margin=margin)
+        return self.env.in_cavity(container, points, margin)
 
     def particles(self, source: str | None = None) -> np.ndarray:
         sources = [source] if source is not None else list(self.env.particles)
@@ -75,10 +70,7 @@ class EnvState:
         return sum(spec.count for spec in self.env.plan.liquids if spec.container == source)
 
     def on_table(self, points: np.ndarray) -> np.ndarray:
-        inside = np.zeros(len(points), dtype=bool)
-        for obj in self.env.plan.objects:
-            inside |= self.in_cavity(obj.name, points)
-        return spilled_mask(points, inside)
+        return self.env.on_table(points)
 
     def grasping(self, name: str) -> bool:
         return bool(self.env.agent.is_grasping(self.env.object(name).actor)[0])
@@ -87,7 +79,7 @@ class EnvState:
         return np.asarray(self.env.agent.tcp.pose.sp.p, dtype=np.float64)
 
 
-@register_env(ENV_ID, max_episode_steps=100000)
+@register_env(ENV_ID, max_episode_steps=MAX_EPISODE_STEPS)
 class TaskEnv(ACFTableEnv):
     """**Task:** the one a task file declares (``task=TaskDef``).
 

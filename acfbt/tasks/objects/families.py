@@ -18,10 +18,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from acfbt.core.vocabulary import SPLITS
 from acfbt.tasks.objects.shapes import ShapeKit
 
 Range = tuple[float, float]
-SPLITS = ("train", "novel")
 
 
 @dataclass(frozen=True)

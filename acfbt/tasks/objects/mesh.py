@@ -122,8 +122,7 @@ class _Prepared:
 
 def check_mesh_object(mesh: str | Path, acfs: str | Path, scale: float = 1.0) -> list[TreeError]:
     """Every located error of the sidecar ``acfs`` and of ``mesh`` against it (empty when the
-    object loads). Runs no decomposition and imports neither coacd nor the simulator (though
-    the ``acfbt.tasks.objects`` package's procedural families import sapien today)."""
+    object loads). Runs no decomposition and imports neither coacd nor the simulator."""
     _check_scale(scale)
     return _prepare(Path(mesh), Path(acfs))[1]
 
