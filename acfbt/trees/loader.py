@@ -733,6 +733,16 @@ class _Validator:
             line=key_node.line,
         )
 
+    def _output_writers(self, name: str) -> list[str]:
+        """Skills with an output parameter spelled ``name`` in YAML (``select``'s ``as``)."""
+        writers = []
+        for skill, entry in sorted(self.skills.items()):
+            fields = entry.cls.Params.model_fields
+            outputs = getattr(entry.cls, "output_fields", ())
+            if any((fields[f].alias or f) == name for f in outputs if f in fields):
+                writers.append(skill)
+        return writers
+
     @staticmethod
     def _field_with(fields: dict[str, YNode], value: Any, default: YNode) -> YNode:
         for node in fields.values():
@@ -758,15 +768,26 @@ class _Validator:
             loc = err.get("loc", ())
             field_name = str(loc[0]) if loc else ""
             etype = err.get("type", "")
+            kind = "condition" if is_condition(entry.cls) else "skill"
             if etype == "extra_forbidden":
                 node = mapping.key_node(field_name)
-                msg = (
-                    f"unknown parameter {field_name!r} for skill {entry.name!r}"
-                    f"{suggest(field_name, names)} (parameters: {', '.join(names) or 'none'})"
-                )
+                writers = self._output_writers(field_name) if kind == "condition" else []
+                if writers:  # a condition asked for what only a skill's output gives
+                    msg = (
+                        f"condition {entry.name!r} writes no blackboard entry: it answers "
+                        f"SUCCESS or FAILURE in the tick it is ticked; {field_name!r} is an "
+                        f"output of {', '.join(repr(w) for w in writers[:3])} (e.g. "
+                        f"'{writers[0]}: {{..., {field_name}: KEY}}'), so name the object with "
+                        f"that skill and check it with {entry.name!r} after"
+                    )
+                else:
+                    msg = (
+                        f"unknown parameter {field_name!r} for {kind} {entry.name!r}"
+                        f"{suggest(field_name, names)} (parameters: {', '.join(names) or 'none'})"
+                    )
             elif etype == "missing" and len(loc) == 1:
                 node = key_node
-                msg = f"missing required parameter {field_name!r} for skill {entry.name!r}"
+                msg = f"missing required parameter {field_name!r} for {kind} {entry.name!r}"
             else:
                 node = (
                     _follow(fields.get(field_name), loc[1:]) if field_name in fields else key_node
@@ -784,7 +805,19 @@ class _Validator:
                 key = (ports or {}).get(field_name)
                 if key is not None:  # a port checked against the entry's initial value
                     got = f"{got}, the initial value of blackboard entry {key!r}"
-                msg = f"skill {entry.name!r}{where}: {detail} (got {got})"
+                msg = f"{kind} {entry.name!r}{where}: {detail} (got {got})"
+                value = err.get("input")
+                inner = (
+                    next(iter(value), None) if isinstance(value, dict) and len(value) == 1 else None
+                )
+                if inner in self.skills and is_condition(self.skills[inner].cls):
+                    msg = (
+                        f"{kind} {entry.name!r}{where}: {inner!r} is a condition, which answers "
+                        f"SUCCESS or FAILURE and gives no value; the parameter takes a value or a "
+                        f'blackboard reference such as "{{target}}" written by a skill\'s output '
+                        f"('select: {{..., as: target}}'); to check {inner!r} first, put it "
+                        f"before {entry.name!r} in a sequence"
+                    )
             k = (node.line, node.col, node.file)
             located[k] = node
             grouped.setdefault(k, [])

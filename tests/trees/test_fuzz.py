@@ -78,8 +78,8 @@ def test_mutated_sketch_never_tracebacks(tmp_path_factory, mutations, raw_cut):
     for path, op, value, name in mutations:
         try:
             _mutate(doc, path, op, value, name)
-        except (KeyError, IndexError, TypeError):
-            pass  # the path no longer exists after an earlier mutation
+        except (KeyError, IndexError, TypeError, AttributeError):
+            pass  # the path no longer exists after an earlier mutation (or is now a scalar)
     text = yaml.safe_dump(doc, sort_keys=False)
     if raw_cut % 7 == 0:  # sometimes also break the YAML text itself
         text = text[: raw_cut % max(1, len(text))] + "{[\n"

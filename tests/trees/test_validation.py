@@ -280,7 +280,7 @@ CASES = {
           check: {key: n, less: 3, greater: 0}
         """,
         [
-            "3:3: skill 'check': Value error, give exactly one of 'equals', 'less', 'greater',"
+            "3:3: condition 'check': Value error, give exactly one of 'equals', 'less', 'greater',"
             " 'exists' (got {'key': 'n', 'less': 3, 'greater': 0})"
         ],
     ),
@@ -305,12 +305,36 @@ CASES = {
             " output (such as 'select: {..., as: KEY}') or under 'blackboard:')"
         ],
     ),
+    "condition_given_a_skill_output": (
+        """\
+        tree:
+          sequence: [visible: {category: mug, as: target}]
+        """,
+        [
+            "2:39: condition 'visible' writes no blackboard entry: it answers SUCCESS or"
+            " FAILURE in the tick it is ticked; 'as' is an output of 'select' (e.g. 'select:"
+            " {..., as: KEY}'), so name the object with that skill and check it with 'visible'"
+            " after"
+        ],
+    ),
+    "condition_where_a_value_is_expected": (
+        """\
+        tree:
+          grasp: {object: {holding: {}}}
+        """,
+        [
+            "2:19: skill 'grasp' parameter 'object': 'holding' is a condition, which answers"
+            " SUCCESS or FAILURE and gives no value; the parameter takes a value or a blackboard"
+            ' reference such as "{target}" written by a skill\'s output (\'select: {..., as:'
+            " target}'); to check 'holding' first, put it before 'grasp' in a sequence"
+        ],
+    ),
     "visible_with_neither": (
         """\
         tree:
           visible: {}
         """,
-        ["2:3: skill 'visible': Value error, give exactly one of 'category' or 'object' (got {})"],
+        ["2:3: condition 'visible': Value error, give exactly one of 'category' or 'object' (got {})"],
     ),
 }
 
