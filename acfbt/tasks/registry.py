@@ -10,6 +10,7 @@ the simulator is imported until :func:`make_env` builds one.
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -47,6 +48,19 @@ def register_task_file(path: str | Path, source: str = BUILTIN) -> TaskDef:
     task = load_task_file(path, source)
     REGISTRY.add(task.id, task, source)
     return task
+
+
+_ID_LINE = re.compile(r"^id:\s*['\"]?([^\s'\"#]+)", re.MULTILINE)
+
+
+def register_task_path(path: str | Path, source: str = BUILTIN) -> str:
+    """Register a task file by path, unparsed, under the id its top-level ``id:`` line
+    names (its file stem without one); :func:`get_task` parses it on first use."""
+    path = Path(path)
+    match = _ID_LINE.search(path.read_text(encoding="utf-8"))
+    task_id = match.group(1) if match else path.stem
+    REGISTRY.add(task_id, path, source)
+    return task_id
 
 
 def get_task(task_id: str) -> TaskDef:
