@@ -1,8 +1,9 @@
 """The skill API: a skill is a py_trees behaviour with a pydantic ``Params`` model.
 
-Lifecycle (py_trees): ``initialise()`` reads frames and plans; ``update()`` sends a bounded
-chunk of control steps and returns RUNNING / SUCCESS / FAILURE; ``terminate()`` on
-interruption leaves the arm holding still. ``feedback_message`` always says what the skill
+Lifecycle (py_trees): ``initialise()`` starts the work (planning as a background job,
+:mod:`acfbt.skills.background`); ``update()`` returns at once: RUNNING while the job runs,
+then a bounded chunk of control steps per tick, then SUCCESS / FAILURE; ``terminate()`` on
+interruption cancels the job and leaves the arm holding still. ``feedback_message`` always says what the skill
 is doing or why it failed.
 
 Parameters may be blackboard references written ``"{key}"`` (BehaviorTree.CPP style); a

@@ -8,14 +8,17 @@ when done. A failing phase either fails the skill with a reason or, through
 
 from __future__ import annotations
 
+import functools
 import re
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import py_trees
 
+from acfbt.skills import background
 from acfbt.skills.api import Skill
 from acfbt.skills.motion.planner import FREE
 from acfbt.skills.motion.stream import make_action
@@ -69,7 +72,14 @@ class Phase:
 
 
 class ScriptedSkill(Skill):
-    """Base of skills that run a list of phases; subclasses implement ``script()``."""
+    """Base of skills that run a list of phases; subclasses implement ``script()``.
+
+    The thinking (``script()``, and between two streams the finished phase's ``check()``,
+    ``recover()`` and the next phase's ``start()``) runs as a background job
+    (:mod:`acfbt.skills.background`): a tick that would wait for it returns RUNNING at once,
+    and the simulation waits until it is done. Only streaming a motion steps the simulation,
+    at most ``context.steps_per_tick`` control steps per tick.
+    """
 
     def script(self) -> list[Phase]:
         raise NotImplementedError
@@ -87,68 +97,86 @@ class ScriptedSkill(Skill):
 
     def initialise(self) -> None:
         self._stream = None
-        self._failed: str | None = None
+        self._phase: Phase | None = None
+        self._phases: list[Phase] = []
+        self._job = background.submit(self._prepare, f"{self.skill_name}: script")
+        self.feedback_message = "planning"
+
+    # --- the thinking, in the worker thread (touches no simulator state but reads) --------
+    def _prepare(self) -> tuple[str, Any]:
         try:
-            self._phases = list(self.script())
+            phases = list(self.script())
         except SkillFailure as exc:
-            self._phases = []
-            self._failed = str(exc)
+            return "fail", str(exc)
         except (KeyError, ValueError) as exc:  # unresolved references, bad frames
-            self._phases = []
-            self._failed = str(exc).strip("'\"")
-        self.feedback_message = (
-            self._phases[0].label if self._phases else (self._failed or "nothing to do")
-        )
+            return "fail", str(exc).strip("'\"")
+        if not phases:
+            return "fail", "nothing to do"
+        return self._advance(phases, None)
 
-    def _fail_phase(self, phase: Phase, message: str) -> str | None:
-        replacement = self.recover(phase, message)
-        if replacement is None:
-            return message
-        self._phases = list(replacement)
-        self._stream = None
-        return None
+    def _advance(self, phases: list[Phase], finished: Phase | None) -> tuple[str, Any]:
+        """Between two streams: check the ``finished`` phase, then start the next of
+        ``phases`` (a failure hands over to ``recover()``). ``("stream", (phase, stream,
+        rest))``, ``("done", None)`` or ``("fail", reason)``."""
+        if finished is not None and finished.check is not None:
+            error = finished.check()
+            if error is not None:
+                phases = self.recover(finished, error)
+                if phases is None:
+                    return "fail", error
+        while phases:
+            phase = phases[0]
+            try:
+                stream = phase.start()
+            except SkillFailure as exc:
+                replacement = self.recover(phase, str(exc))
+                if replacement is None:
+                    return "fail", str(exc)
+                phases = list(replacement)
+                continue
+            return "stream", (phase, stream, phases[1:])
+        return "done", None
 
+    # --- the tick --------------------------------------------------------------------------
     def update(self) -> py_trees.common.Status:
-        if self._failed is not None:
-            return self.fail(self._failed)
         budget = self.context.steps_per_tick
         sent = 0
         while True:
-            if not self._phases:
-                return self.succeed(self.done_message())
-            phase = self._phases[0]
-            if self._stream is None:
-                self.feedback_message = phase.label
-                try:
-                    self._stream = phase.start()
-                except SkillFailure as exc:
-                    error = self._fail_phase(phase, str(exc))
-                    if error is not None:
-                        self._failed = error
-                        return self.fail(error)
-                    continue
-                if phase.gripper is not None:
-                    self.robot.gripper = phase.gripper
+            if self._job is not None:
+                if not self._job.done():
+                    return self.running(self.feedback_message)
+                outcome, value = self._job.result()
+                self._job = None
+                if outcome == "fail":
+                    return self.fail(value)
+                if outcome == "done":
+                    return self.succeed(self.done_message())
+                self._phase, self._stream, self._phases = value
+                self.feedback_message = self._phase.label
+                if self._phase.gripper is not None:
+                    self.robot.gripper = self._phase.gripper
             if sent >= budget:
-                return self.running(phase.label)
+                return self.running(self._phase.label)
             chunk = self._stream.next_chunk(budget - sent)
             for action in chunk:
                 self.robot.step(action)
                 self.robot.hold_q = np.asarray(action[:7], dtype=np.float64)
             sent += len(chunk)
             if self._stream.done:
-                self._stream = None
-                self._phases.pop(0)
-                error = phase.check() if phase.check is not None else None
-                if error is not None:
-                    error = self._fail_phase(phase, error)
-                    if error is not None:
-                        self._failed = error
-                        return self.fail(error)
-            elif not chunk:
-                return self.running(phase.label)
+                finished, rest, self._stream = self._phase, list(self._phases), None
+                self._job = background.submit(
+                    functools.partial(self._advance, rest, finished),
+                    f"{self.skill_name}: after {finished.label}",
+                )
+                # the next phase starts from this state, in a later tick
+                return self.running(finished.label)
+            if not chunk:
+                return self.running(self._phase.label)
 
     def terminate(self, new_status: py_trees.common.Status) -> None:
+        if getattr(self, "_job", None) is not None:  # halted while thinking: the search
+            self._job.cancel()  # stops at its next checkpoint, its result is dropped
+            self._job = None
         if new_status == py_trees.common.Status.INVALID and self.context.robot is not None:
             self.robot.hold_here()  # interrupted: hold still where the arm is
             self._stream = None

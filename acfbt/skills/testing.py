@@ -21,6 +21,7 @@ import numpy as np
 import py_trees
 
 from acfbt.core.robot import PANDA_REST_QPOS, ROBOT_BASE
+from acfbt.skills import background
 from acfbt.skills.context import SkillContext
 from acfbt.skills.motion.plan_result import SUCCESS, PlanResult
 from acfbt.skills.motion.stream import GRIPPER_OPEN
@@ -197,9 +198,16 @@ class FakeRobot:
 
 
 def tick_until_done(behaviour: py_trees.behaviour.Behaviour, max_ticks: int = 10_000):
-    """Tick ``behaviour`` until it is no longer RUNNING; its final status."""
-    for _ in range(max_ticks):
+    """Tick ``behaviour`` until it is no longer RUNNING; its final status. Between ticks it
+    waits for the skills' background work as the executor does (those ticks not counted)."""
+    ticks = 0
+    while ticks < max_ticks:
+        thinking = background.outstanding()
         behaviour.tick_once()
         if behaviour.status != py_trees.common.Status.RUNNING:
             return behaviour.status
+        if background.outstanding():
+            background.wait(0.02)
+        if not (thinking and thinking == background.outstanding()):
+            ticks += 1
     raise AssertionError(f"{behaviour.name} still RUNNING after {max_ticks} ticks")

@@ -16,6 +16,7 @@ from typing import Any, TextIO
 from py_trees.blackboard import Blackboard
 from py_trees.common import Status
 
+from acfbt.skills import background
 from acfbt.trees.builder import BuiltTree, build_tree
 from acfbt.trees.episode import Episode
 from acfbt.trees.ports import BlackboardKeyError
@@ -24,6 +25,10 @@ from acfbt.trees.trace import TraceRecorder, jsonable
 
 STALL_TICKS = 1000
 """Ticks in a row without simulated time advancing after which the episode is broken."""
+WAIT_S = 0.02
+"""The pause between two ticks while a skill thinks (the tree is ticked at about 50 Hz)."""
+MAX_THINK_S = 900.0
+"""Wall seconds a skill may think without the world moving before the run is stopped."""
 
 
 @dataclass(frozen=True)
@@ -36,7 +41,10 @@ class TickInfo:
     status: str
     feedback: str
     wall_ms: float = 0.0
-    """Wall-clock milliseconds the tick took (the tree's answer, and an idle step)."""
+    """Wall-clock milliseconds the tick took (the tree's answer, and an idle step or the
+    pause while a skill thinks)."""
+    waiting: bool = False
+    """The tree only polled a skill's background work: not counted in ``tick``."""
 
 
 @dataclass
@@ -87,6 +95,7 @@ def run_tree(
     recorder = TraceRecorder(built.nodes, built.write_log, Blackboard.storage, sink=sink)
     paths = built.path_of() if on_tick is not None else {}
     ticks, stall, error = 0, 0, None
+    thought: float | None = None  # wall clock when the current thinking began
     world = episode.context.world
     world_version = world.version
     try:
@@ -95,6 +104,7 @@ def run_tree(
         while episode.sim_time() < max_sim_time:
             before = episode.sim_time()
             tick_start = time.perf_counter()
+            thinking = background.outstanding()
             try:
                 root.tick_once()
             except BlackboardKeyError as exc:
@@ -103,13 +113,30 @@ def run_tree(
                 outcome = "FAILURE"
                 ticks += 1
                 break
-            ticks += 1
             finished = root.status in (Status.SUCCESS, Status.FAILURE)
-            if not finished and episode.sim_time() == before:
-                episode.idle_step()
-                stall = stall + 1 if episode.sim_time() == before else 0
-                if stall >= STALL_TICKS:
-                    raise RuntimeError(f"simulated time stuck at {before} for {stall} ticks")
+            advanced = episode.sim_time() != before
+            still = background.outstanding()
+            # a wait: the tree only polled a skill's background work (the same jobs before
+            # and after, the world not stepped); not counted, so a seed's ticks and trace do
+            # not depend on how long the thinking takes
+            waiting = bool(thinking) and thinking == still and not advanced and not finished
+            if not waiting:
+                ticks += 1
+            if not finished and not advanced:
+                if still:  # the world waits while the robot thinks
+                    thought = thought or tick_start
+                    if time.perf_counter() - thought > MAX_THINK_S:
+                        raise RuntimeError(
+                            f"a skill thought for over {MAX_THINK_S:.0f} s of wall time"
+                        )
+                    background.wait(WAIT_S)
+                else:
+                    episode.idle_step()
+                    stall = stall + 1 if episode.sim_time() == before else 0
+                    if stall >= STALL_TICKS:
+                        raise RuntimeError(f"simulated time stuck at {before} for {stall} ticks")
+            if not still:
+                thought = None
             wall_ms = (time.perf_counter() - tick_start) * 1000
             if sink is not None:
                 objects = None
@@ -128,6 +155,7 @@ def run_tree(
                         tip.status.name,
                         tip.feedback_message,
                         wall_ms,
+                        waiting,
                     )
                 )
             if finished:
@@ -168,6 +196,7 @@ def run_tree(
         recorder.emit(end)
         return result
     finally:
+        background.drain()  # a halted skill's search ends before the next episode plans
         if owned and sink is not None:
             sink.close()
 

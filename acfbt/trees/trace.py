@@ -14,7 +14,9 @@ simulated episode, each goal predicate's value (``goal``: ``{"predicate", "ok", 
 
 Every field but ``wall_ms`` (the tick's wall-clock milliseconds: how long the tree took to
 answer) is the same for the same seed on the same machine; :func:`without_wall_time`
-drops it to compare two traces.
+drops it to compare two traces. Ticks that only polled a skill's background work (how many
+depends on how long it thinks) are not counted in ``tick`` and, changing nothing, leave no
+record.
 """
 
 from __future__ import annotations

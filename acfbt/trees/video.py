@@ -110,7 +110,8 @@ class VideoRecorder:
 
     def on_tick(self, info: Any) -> None:
         self._info = info  # what the overlay says runs
-        if self._listeners is None and info.tick % self.every == 0:
+        waiting = getattr(info, "waiting", False)  # the same picture as the last tick's
+        if self._listeners is None and not waiting and info.tick % self.every == 0:
             self._capture(info.sim_time)
 
     def _on_step(self) -> None:

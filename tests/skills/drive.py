@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from acfbt.skills import background
 from acfbt.skills.registry import get_skill
 from acfbt.skills.testing import DictPorts
 from acfbt.trees.spec import PerceptionSpec
@@ -25,21 +26,27 @@ def make(name: str, episode, ports: DictPorts | None = None, **params):
 
 
 def tick(skill, episode) -> Status:
-    """One executor-style tick: a tick that sent no control step is followed by an idle step."""
+    """One executor-style tick: a tick that sent no control step is followed by an idle
+    step, or, while the skill thinks in the background, by a pause (the world waits)."""
     before = episode.sim_time()
     skill.tick_once()
     if skill.status == Status.RUNNING:
         assert isinstance(skill.feedback_message, str) and skill.feedback_message.strip(), (
             f"{skill.name} RUNNING without feedback"
         )
-        if episode.sim_time() == before:
+        if background.outstanding():
+            background.wait(0.02)
+        elif episode.sim_time() == before:
             episode.idle_step()
     return skill.status
 
 
 def run(skill, episode, max_ticks: int = 2000) -> Status:
-    for _ in range(max_ticks):
+    ticks = 0
+    while ticks < max_ticks:
+        thinking = background.outstanding()
         status = tick(skill, episode)
+        ticks += not (thinking and thinking == background.outstanding())
         if status != Status.RUNNING:
             assert skill.feedback_message.strip()
             return status

@@ -10,6 +10,7 @@ import py_trees
 from pydantic import Field, model_validator
 
 from acfbt.core.vocabulary import PART_ACTIONS, Action, Category, PartClass
+from acfbt.skills import background
 from acfbt.skills.api import Skill, SkillParams
 from acfbt.skills.registry import register_skill
 from acfbt.skills.robot import camera_points
@@ -31,10 +32,29 @@ class Detect(Skill):
     summary = "perceive ACFs from both RGB-D cameras and update the world model"
     Params = DetectParams
 
+    def initialise(self) -> None:
+        self._frames: dict = {}
+        self._to_render = list(dict.fromkeys(self.params.cameras))
+        self._hold = background.hold("detect: cameras")  # the world waits for the pictures
+        self._job = None
+
     def update(self) -> py_trees.common.Status:
         ctx = self.context
-        frames = ctx.env.observe(tuple(self.params.cameras))
-        detections = ctx.estimator.estimate(frames, env=ctx.env)
+        if self._to_render:  # one camera rendered per tick
+            camera = self._to_render.pop(0)
+            self._frames.update(ctx.env.observe((camera,)))
+            if self._to_render:
+                return self.running(f"took the {camera} picture")
+            frames = dict(self._frames)
+            self._job = background.submit(
+                lambda: ctx.estimator.estimate(frames, env=ctx.env), "detect: estimate"
+            )
+            self._hold.release()
+            return self.running("estimating the ACFs")
+        if not self._job.done():
+            return self.running("estimating the ACFs")
+        detections, self._job = self._job.result(), None
+        frames = self._frames
         robot = ctx.robot
         keep = set()
         if robot is not None:
@@ -52,6 +72,14 @@ class Detect(Skill):
         counts = Counter(ctx.world.get(i).category.value for i in ids)
         summary = ", ".join(f"{n} {c}" for c, n in sorted(counts.items()))
         return self.succeed(f"detected {len(ids)} objects: {summary}")
+
+    def terminate(self, new_status: py_trees.common.Status) -> None:
+        hold, job = getattr(self, "_hold", None), getattr(self, "_job", None)
+        if hold is not None:
+            hold.release()
+        if job is not None and new_status == py_trees.common.Status.INVALID:
+            job.cancel()
+            self._job = None
 
 
 class SelectParams(SkillParams):

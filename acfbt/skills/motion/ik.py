@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from acfbt.skills import background
 from acfbt.skills.motion.poses import to_pose7
 from acfbt.skills.motion.scene import PlanningScene
 
@@ -37,16 +38,21 @@ def solve_ik(
     else:
         scene.world.set_use_point_cloud(False)
         scene.world.set_use_attach(False)
+
     # mplib's IK: CLIK from the seed then random restarts, wraps revolute joints,
     # rejects joint-limit violations and collisions (collide_full: self + world).
-    mp = scene.mp
+    def request(restarts: int):
+        background.checkpoint()  # a halted skill's search stops here
+        scene.ik_solves += 1
+        return scene.mp.IK(goal, seed.copy(), n_init_qpos=restarts, threshold=threshold)
+
     sols = []
     if nearest:
-        status, sols = mp.IK(goal, seed.copy(), n_init_qpos=1, threshold=threshold)
+        status, sols = request(1)
     if not sols:
-        status, sols = mp.IK(goal, seed.copy(), n_init_qpos=n_seeds, threshold=threshold)
+        status, sols = request(n_seeds)
     if not sols and retry:
-        status, sols = mp.IK(goal, seed.copy(), n_init_qpos=2 * n_seeds, threshold=threshold)
+        status, sols = request(2 * n_seeds)
     arm = [np.asarray(s)[scene.arm_indices].copy() for s in sols]
     seed_arm = seed[scene.arm_indices]
     arm.sort(key=lambda q: float(np.linalg.norm(q - seed_arm)))

@@ -25,6 +25,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from acfbt.core.robot import ROBOT_BASE
+from acfbt.skills import background
 from acfbt.skills.motion.ik import solve_ik
 from acfbt.skills.motion.plan_result import SUCCESS, PlanResult
 from acfbt.skills.motion.poses import (
@@ -151,6 +152,7 @@ class MotionPlanner(PlanningScene):
         t0 = time.perf_counter()
         tried: list[str] = []
         for name in planners:
+            background.checkpoint()  # a halted skill's search stops between planners
             status, method, path = PLANNERS[name](self, target_world, q_full, attempts)
             tried.append(method)
             if status == SUCCESS:
@@ -170,6 +172,7 @@ class MotionPlanner(PlanningScene):
         goal = np.asarray(q_goal, dtype=np.float64).reshape(-1)[:ARM_DOF]
         attempts: list[str] = []
         t0 = time.perf_counter()
+        background.checkpoint()
         if not self.within_limits(goal):
             return PlanResult("Goal outside the joint limits", "rrt", attempts=attempts)
         fingers = q_full[ARM_DOF] if self.n_joints > ARM_DOF else None

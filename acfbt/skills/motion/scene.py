@@ -85,6 +85,9 @@ class PlanningScene:
         self.vel_limits = np.asarray(vel_limits, dtype=np.float64)
         self.acc_limits = np.asarray(acc_limits, dtype=np.float64)
         self.point_radius = float(point_radius)
+        self.ik_solves = 0
+        """mplib IK requests made on this scene (each CLIK from the seed plus its restarts);
+        read by ``acfbt bench episode``."""
 
         self.mp = mplib.Planner(
             urdf=urdf_path,
