@@ -42,6 +42,11 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     ),
     "episode": (
         "acfbt.bench.episode:bench_episode",
+        "drink serve on fixed development seeds: simulated time per skill, wall time against "
+        "the physics floor, its tail, IK solves, tick wall time, start-up, pour ratio",
+    ),
+    "tasks": (
+        "acfbt.bench.tasks:bench_tasks",
         "simulated and wall seconds per episode of each paper task; wall seconds a "
         "real-time video adds per simulated second",
     ),

@@ -13,7 +13,7 @@ import time
 from collections import defaultdict
 from typing import Any
 
-from acfbt.bench.episode import LIBRARY
+from acfbt.bench.tasks import LIBRARY
 
 TOP = 12
 """Phases listed, longest simulated time first; the rest are summed as ``other``."""

@@ -1,4 +1,5 @@
-"""``acfbt bench episode``: simulated and wall seconds per episode of each paper task."""
+"""``acfbt bench tasks``: simulated and wall seconds per episode of each paper task, and what
+a real-time video adds to one."""
 
 from __future__ import annotations
 
@@ -84,6 +85,6 @@ def bench_video_cost(tree: str = "grasp_mug", seed: int = 0) -> dict[str, Any]:
     }
 
 
-def bench_episode(seeds: tuple[int, ...] = (0, 1)) -> dict[str, Any]:
+def bench_tasks(seeds: tuple[int, ...] = (0, 1)) -> dict[str, Any]:
     """The paper tasks' episodes, and what a real-time video adds to one."""
     return {**bench_episodes(seeds), **bench_video_cost()}

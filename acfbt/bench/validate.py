@@ -1,5 +1,6 @@
-"""``acfbt bench validate``: ``acfbt validate`` of the tree library in a fresh process (wall
-time, peak memory, heavy modules loaded) beside a process that only loads numpy."""
+"""``acfbt bench validate``: ``acfbt validate`` of one library tree (``wall_s``, ``rss_mb``: the
+speed target's figures) and of the whole tree library, each in a fresh process, beside a
+process that only loads numpy."""
 
 from __future__ import annotations
 
@@ -7,11 +8,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from acfbt.bench.episode import LIBRARY
+from acfbt.bench.tasks import LIBRARY
 from acfbt.trees.loader import validate_file
 
 HEAVY_MODULES = ("sapien", "mani_skill", "torch", "mplib")
 """What a YAML check must not load: the simulator, the network, the planner."""
+
+ONE_TREE = "drink_serve.yaml"
+"""The library tree whose validation alone is timed too (the speed target: 0.5 s)."""
 
 _COMMAND_PROBE = """
 import json, resource, sys, time
@@ -50,9 +54,10 @@ def run_command_probe(*args: str) -> dict[str, Any]:
 def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, Any]:
     """``acfbt validate`` of the whole tree library in a fresh process (wall time with the
     imports, peak memory, which heavy modules it loaded) beside a process that only loads
-    numpy, measured in the same run; then each file's validation time in this process."""
+    numpy, measured in the same run; ``acfbt validate`` of one library tree alone; then each file's validation time in this process."""
     paths = sorted(LIBRARY.glob("*.yaml")) if paths is None else paths
     command = run_command_probe("validate", *map(str, paths))
+    one = run_command_probe("validate", str(LIBRARY / ONE_TREE))
     reference = run_command_probe("--numpy-only")
     per_file: dict[str, float] = {}
     invalid = 0
@@ -64,13 +69,16 @@ def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, A
         invalid += bool(errors)
     total = (time.perf_counter() - start_all) * 1e3
     return {
-        "wall_s": round(command["wall_s"], 3),
-        "rss_mb": round(command["rss_mb"], 1),
-        "heavy_modules_loaded": command["heavy"],
+        "tree": ONE_TREE,
+        "wall_s": round(one["wall_s"], 3),
+        "rss_mb": round(one["rss_mb"], 1),
+        "library_wall_s": round(command["wall_s"], 3),
+        "library_rss_mb": round(command["rss_mb"], 1),
+        "heavy_modules_loaded": sorted(set(command["heavy"]) | set(one["heavy"])),
         "numpy_process_wall_s": round(reference["wall_s"], 3),
         "numpy_process_rss_mb": round(reference["rss_mb"], 1),
-        "wall_ratio_to_numpy_process": round(command["wall_s"] / reference["wall_s"], 2),
-        "rss_ratio_to_numpy_process": round(command["rss_mb"] / reference["rss_mb"], 2),
+        "wall_ratio_to_numpy_process": round(one["wall_s"] / reference["wall_s"], 2),
+        "rss_ratio_to_numpy_process": round(one["rss_mb"] / reference["rss_mb"], 2),
         "files": len(per_file),
         "invalid": invalid,
         "total_ms": round(total, 3),

@@ -16,6 +16,7 @@ def test_bench_validate_library(fixtures):
     paths = sorted(fixtures.glob("*.yaml"))
     out = bench_validate_library(paths)
     assert out["files"] == len(paths) and out["invalid"] == 0
+    assert out["wall_s"] > 0 and out["rss_mb"] > 0 and out["heavy_modules_loaded"] == []
 
 
 def test_live_display_updates():
