@@ -325,7 +325,7 @@ CASES = {
         [
             "2:19: skill 'grasp' parameter 'object': 'holding' is a condition, which answers"
             " SUCCESS or FAILURE and gives no value; the parameter takes a value or a blackboard"
-            ' reference such as "{target}" written by a skill\'s output (\'select: {..., as:'
+            " reference such as \"{target}\" written by a skill's output ('select: {..., as:"
             " target}'); to check 'holding' first, put it before 'grasp' in a sequence"
         ],
     ),
@@ -334,7 +334,9 @@ CASES = {
         tree:
           visible: {}
         """,
-        ["2:3: condition 'visible': Value error, give exactly one of 'category' or 'object' (got {})"],
+        [
+            "2:3: condition 'visible': Value error, give exactly one of 'category' or 'object' (got {})"
+        ],
     ),
 }
 
@@ -540,4 +542,3 @@ def test_an_unknown_node_says_how_a_plugin_would_provide_it(tmp_path):
         "1:8: unknown node 'sweep_table' (if a plugin provides it, install its package:"
         " 'acfbt skills' lists the skills and conditions installed)"
     ]
-
