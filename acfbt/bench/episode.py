@@ -96,7 +96,7 @@ def bench_episode(
             sims.append(result.sim_time)
             iks.append(planner.ik_solves - ik_before)
             successes += bool(result.task_success)
-            ratios += [g["value"] for g in result.goal or [] if g["predicate"] == "poured"]
+            ratios += [g["value"]["ratio"] for g in result.goal or [] if g["predicate"] == "poured"]
             floors.append(floor_wall_s(pool.get(spec.task, perceive, seed), result.sim_time))
     finally:
         pool.close()

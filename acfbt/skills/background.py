@@ -14,14 +14,21 @@ can interrupt a search.
 
 from __future__ import annotations
 
+import sys
 import threading
+import time
+from collections import deque
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from concurrent.futures import wait as wait_futures
 from typing import Any
 
+SWITCH_INTERVAL_S = 0.001
+"""Python's thread switch interval once a worker exists (its default is 5 ms)."""
+
 _executor: ThreadPoolExecutor | None = None
 _outstanding: set[Job | Hold] = set()
+_main_calls: deque[tuple[Callable[[], Any], Future]] = deque()
 _state = threading.local()
 
 
@@ -77,6 +84,9 @@ class Hold:
 def _pool() -> ThreadPoolExecutor:
     global _executor
     if _executor is None:
+        # the worker's Python (IK restarts, candidate loops) hands the interpreter back to
+        # the ticking thread every millisecond instead of every 5 ms
+        sys.setswitchinterval(SWITCH_INTERVAL_S)
         _executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="acfbt-skill")
     return _executor
 
@@ -97,19 +107,56 @@ def outstanding() -> frozenset[Job | Hold]:
     return frozenset(_outstanding)
 
 
+def on_main(fn: Callable[[], Any]) -> Any:
+    """``fn()`` on the ticking thread: a job's rendering (a C++ call that keeps the
+    interpreter for ~75 ms a camera) is done between two ticks, one call per pause, instead
+    of stalling a tick. Outside a job it simply calls ``fn()``."""
+    if not in_job():
+        return fn()
+    request: Future = Future()
+    _main_calls.append((fn, request))
+    return request.result()
+
+
+def _serve_main() -> bool:
+    """Run one queued :func:`on_main` call here; whether there was one."""
+    if not _main_calls:
+        return False
+    fn, request = _main_calls.popleft()
+    try:
+        request.set_result(fn())
+    except BaseException as exc:  # handed to the job that asked
+        request.set_exception(exc)
+    return True
+
+
 def wait(timeout: float) -> None:
-    """Block up to ``timeout`` seconds until an outstanding job is done (the executor's
-    pause between ticks while the robot thinks, instead of spinning)."""
+    """The pause between two ticks while the robot thinks: serve one :func:`on_main` call
+    if a job asked for one, else block up to ``timeout`` seconds until an outstanding job
+    is done or asks (instead of spinning)."""
+    if _serve_main():
+        return
     futures = [job._future for job in _outstanding if isinstance(job, Job)]
-    if futures:
-        wait_futures(futures, timeout=timeout, return_when="FIRST_COMPLETED")
+    end = time.perf_counter() + timeout
+    while futures and not _main_calls:
+        left = end - time.perf_counter()
+        if left <= 0:
+            return
+        done, _ = wait_futures(futures, timeout=min(left, 0.002), return_when="FIRST_COMPLETED")
+        if done:
+            return
 
 
-def drain(timeout: float | None = None) -> None:
-    """Block until every job submitted so far (abandoned ones too) has finished: after an
-    episode, before the next one uses the planning scene."""
+def drain(timeout: float = 600.0) -> None:
+    """Block until every job submitted so far (abandoned ones too) has finished, serving
+    their :func:`on_main` calls: after an episode, before the next one plans."""
     marker = _pool().submit(lambda: None)
-    marker.result(timeout=timeout)
+    end = time.perf_counter() + timeout
+    while not marker.done():
+        if not _serve_main():
+            wait_futures([marker], timeout=0.002)
+        if time.perf_counter() > end:
+            raise TimeoutError("a skill's background work did not finish")
 
 
 def checkpoint() -> None:

@@ -84,7 +84,7 @@ class SkillContext:
     robot: Robot | None = None
     estimator: Estimator | None = None
     world: WorldModel = field(default_factory=WorldModel)
-    steps_per_tick: int = 5
+    steps_per_tick: int = 2
     seed: int = 0
 
     @property

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from acfbt.core.acf import ObjectACFs
+from acfbt.skills import background
 from acfbt.skills.motion.collision import (
     build_obstacle_cloud,
     remove_held_object_points,
@@ -313,7 +314,11 @@ class RobotSession:
     def refresh_cloud(self) -> None:
         """Take new depth pictures for the collision world (not for the ACFs, which come
         from the world model): the scene may have changed since the last ``detect``."""
-        frames = self.u.observe()
+        from acfbt.tasks.cameras import RGBD_CAMERAS  # imports ManiSkill: not at validation
+
+        frames: dict = {}
+        for camera in RGBD_CAMERAS:  # one picture per pause between ticks when thinking
+            frames.update(background.on_main(lambda camera=camera: self.u.observe((camera,))))
         self.camera_points = [camera_points(f) for f in frames.values()]
         if self.held is not None:
             pose, half = held_box_in_tcp(self.held)
