@@ -199,9 +199,13 @@ def report_command(
     chart: Path | None = typer.Option(
         None, "--chart", help="the success-rate PNG (default: OUT's folder/OUT's stem/)"
     ),
+    bench: list[Path] = typer.Option(
+        [], "--bench", help="an `acfbt bench ... --json` output: its figures (repeatable)"
+    ),
 ) -> None:
     """Write the results page from trial records: a table per perception with Wilson
-    intervals, failure classes, commits, seeds and machine, a chart, perception accuracy.
+    intervals, failure classes, commits, seeds and machine, a chart, perception accuracy,
+    the speed figures of benchmark runs.
 
     Problems in the inputs (a missing file, a malformed line) are reported with their file
     and line, and the page is still written from every complete record (exit 2); a torn
@@ -209,7 +213,7 @@ def report_command(
     from acfbt.run.page import write_page
 
     err = Console(stderr=True)
-    inputs = write_page(results, out, accuracy, chart)
+    inputs = write_page(results, out, accuracy, chart, bench)
     for message in inputs.warnings:
         err.print(f"warning: {message}", highlight=False, soft_wrap=True)
     for message in inputs.errors:

@@ -67,6 +67,8 @@ class Inputs:
     files: list[tuple[str, int]]
     measured: list[str] = field(default_factory=list)
     """The ``acfbt eval`` command that reproduces each results file's records."""
+    bench: list[tuple[str, dict[str, Any]]] = field(default_factory=list)
+    """``acfbt bench ... --json`` outputs: (file, data)."""
 
 
 PAPER_ROWS = {Path(f).stem: (name, rate, i) for i, (name, f, rate, _) in enumerate(PAPER_SUITE)}
@@ -88,7 +90,11 @@ def _row_name(record: TrialRecord) -> tuple[str, float | None, int]:
     return record.row or tree.stem, None, len(PAPER_SUITE)
 
 
-def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = ()) -> Inputs:
+def load_inputs(
+    results: Sequence[str | Path],
+    accuracy: Sequence[str | Path] = (),
+    bench: Sequence[str | Path] = (),
+) -> Inputs:
     """Read every results and accuracy file, keeping what parsed. Of several records of one
     (row, perception, seed) the last read wins (a crash that ``--resume`` ran again), except
     that a crash never hides an outcome; two outcomes of one trial are warned about."""
@@ -133,7 +139,20 @@ def load_inputs(results: Sequence[str | Path], accuracy: Sequence[str | Path] = 
             errors.append(f"{path}:{line or 1}: {exc}")
             continue
         acc.append((Path(path).stem, data))
-    return Inputs(rows, acc, errors, warns, files, measured)
+    benches = []
+    for path in bench:
+        try:
+            data = json.loads(Path(path).read_text(encoding="utf-8"))
+            if not (isinstance(data, dict) and {"machine", "date"} <= set(data)):
+                raise ValueError("not the output of `acfbt bench ... --json`")
+        except FileNotFoundError:
+            errors.append(f"{path}: no such benchmark file")
+            continue
+        except (OSError, ValueError) as exc:
+            errors.append(f"{path}:{getattr(exc, 'lineno', None) or 1}: {exc}")
+            continue
+        benches.append((str(path), data))
+    return Inputs(rows, acc, errors, warns, files, measured, benches)
 
 
 def _check_accuracy(data: Any) -> None:
@@ -286,6 +305,39 @@ def _accuracy(acc: list[tuple[str, dict[str, Any]]]) -> list[str]:
     return out + [""]
 
 
+def _figure(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.3g}" if abs(value) < 1000 else f"{value:.0f}"
+    if isinstance(value, dict):
+        return ", ".join(f"{k} {_figure(v)}" for k, v in value.items())
+    if isinstance(value, list):
+        return ", ".join(_figure(v) for v in value) or "none"
+    return str(value)
+
+
+def _speed(bench: list[tuple[str, dict[str, Any]]]) -> list[str]:
+    """One table per ``acfbt bench --json`` file: every figure it measured."""
+    if not bench:
+        return []
+    lines = ["## Speed", ""]
+    for path, data in bench:
+        names = [k for k, v in data.items() if isinstance(v, dict)]
+        lines += [
+            f"`acfbt bench {' '.join(names)} --json > {path}` on {data['machine']}, "
+            f"{data['date']}:",
+            "",
+        ]
+        for name in names:
+            lines += [f"| {name} | value |", "|---|---|"]
+            lines += [
+                f"| {k} | {_figure(v)} |"
+                for k, v in data[name].items()
+                if k not in ("per_file_ms", "bench_wall_s")
+            ]
+            lines.append("")
+    return lines
+
+
 def render(inputs: Inputs, command: str, chart: str | None) -> str:
     """The page's Markdown."""
     rows = inputs.rows
@@ -330,6 +382,7 @@ def render(inputs: Inputs, command: str, chart: str | None) -> str:
     if chart:
         lines += [f"![success rates with 95 % Wilson intervals]({chart})", ""]
     lines += _accuracy(inputs.accuracy)
+    lines += _speed(inputs.bench)
     lines += ["## Records", ""]
     lines += [
         f"- `{path}`: " + (f"{n} records" if n >= 0 else "missing") for path, n in inputs.files
@@ -381,11 +434,15 @@ def chart_png(rows: list[Row], path: Path) -> None:
     plt.close(fig)
 
 
-def command_line(results: Sequence[str], accuracy: Sequence[str], out: str) -> str:
+def command_line(
+    results: Sequence[str], accuracy: Sequence[str], out: str, bench: Sequence[str] = ()
+) -> str:
     """The ``acfbt report`` command that rebuilds the page from the same files."""
     parts = ["acfbt", "report", *results]
     for a in accuracy:
         parts += ["--accuracy", a]
+    for b in bench:
+        parts += ["--bench", b]
     parts += ["-o", out]
     return " ".join(shlex.quote(str(p)) for p in parts)
 
@@ -401,10 +458,11 @@ def build_page(
     out: str | Path,
     accuracy: Sequence[str | Path] = (),
     chart: str | Path | None = None,
+    bench: Sequence[str | Path] = (),
 ) -> tuple[str, Inputs]:
     """The page's text for these inputs (the chart is linked, not drawn)."""
     out = Path(out)
-    inputs = load_inputs(results, accuracy)
+    inputs = load_inputs(results, accuracy, bench)
     link = None
     if any(r.trials for r in inputs.rows):
         where = chart_path_for(out, chart).resolve()
@@ -412,7 +470,9 @@ def build_page(
             link = where.relative_to(out.resolve().parent).as_posix()
         except ValueError:
             link = where.as_posix()
-    command = command_line([str(p) for p in results], [str(a) for a in accuracy], str(out))
+    command = command_line(
+        [str(p) for p in results], [str(a) for a in accuracy], str(out), [str(b) for b in bench]
+    )
     return render(inputs, command, link), inputs
 
 
@@ -421,11 +481,12 @@ def write_page(
     out: str | Path,
     accuracy: Sequence[str | Path] = (),
     chart: str | Path | None = None,
+    bench: Sequence[str | Path] = (),
 ) -> Inputs:
     """Write the page and its chart from the complete records; returns the inputs with the
     problems found in them."""
     out = Path(out)
-    text, inputs = build_page(results, out, accuracy, chart)
+    text, inputs = build_page(results, out, accuracy, chart, bench)
     if any(r.trials for r in inputs.rows):
         chart_png(inputs.rows, chart_path_for(out, chart))
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -88,11 +88,13 @@ def test_docs_results_is_what_acfbt_report_builds_from_its_records(monkeypatch):
     m = re.search(r"```sh\n(acfbt report .*?)\n```", page)
     assert m, "docs/results.md names the acfbt report command that built it"
     argv = shlex.split(m.group(1))[2:]
-    results, accuracy, out, chart = [], [], None, None
+    results, accuracy, bench, out, chart = [], [], [], None, None
     it = iter(argv)
     for a in it:
         if a == "--accuracy":
             accuracy.append(next(it))
+        elif a == "--bench":
+            bench.append(next(it))
         elif a in ("-o", "--out"):
             out = next(it)
         elif a == "--chart":
@@ -101,10 +103,10 @@ def test_docs_results_is_what_acfbt_report_builds_from_its_records(monkeypatch):
             results.append(a)
     assert out == "docs/results.md"
     monkeypatch.chdir(ROOT)
-    text, inputs = build_page(results, out, accuracy, chart)
+    text, inputs = build_page(results, out, accuracy, chart, bench)
     assert not inputs.errors and not inputs.warnings
     assert text == page
-    cited = {Path(p).name for p in results + accuracy}
+    cited = {Path(p).name for p in results + accuracy + bench}
     kept = {
         p.name for p in (ROOT / "docs" / "results").iterdir() if p.suffix in (".jsonl", ".json")
     }
@@ -128,3 +130,26 @@ def test_a_crash_never_hides_an_outcome_and_user_trees_keep_their_names(app, rec
         "| my grasp | 1/1 | 100.0 % |" in page
         and "| my grasp | 1/1 | 100.0 % | 20.7-100.0 % | 1.0 | 1.0 | 5.0 | - |" in page
     )
+
+
+def test_the_page_shows_the_figures_of_a_benchmark_run(app, records):
+    import json
+
+    bench = {
+        "machine": "box x86_64",
+        "date": "2026-12-18",
+        "validate": {"tree": "drink_serve.yaml", "wall_s": 0.431, "rss_mb": 80.2},
+        "episode": {"seeds": [0, 1], "sim_time_per_skill_s": {"pour": 30.5, "grasp": 7.25}},
+    }
+    (records / "bench.json").write_text(json.dumps(bench))
+    (records / "broken.json").write_text('{"validate": {}}')
+    res = _report(
+        app, "oracle.jsonl", "--bench", "bench.json", "--bench", "broken.json", "-o", "p.md"
+    )
+    assert res.exit_code == 2
+    assert "broken.json:1: not the output of `acfbt bench ... --json`" in res.stderr
+    page = (records / "p.md").read_text()
+    assert "`acfbt bench validate episode --json > bench.json` on box x86_64, 2026-12-18:" in page
+    assert "| wall_s | 0.431 |" in page and "| seeds | 0, 1 |" in page
+    assert "| sim_time_per_skill_s | pour 30.5, grasp 7.25 |" in page
+    assert "--bench bench.json" in page  # the command that rebuilds the page

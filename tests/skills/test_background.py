@@ -115,3 +115,21 @@ def test_a_failing_script_fails_in_a_later_tick_with_its_reason():
     skill = Fails(name="fails", params={}, context=episode.context, ports=DictPorts())
     assert tick_until_done(skill) == Status.FAILURE
     assert skill.feedback_message == "no reachable pose" and episode.sim_time() == 0.0
+
+
+def test_a_job_renders_on_the_ticking_thread_between_ticks():
+    """Rendering asked for inside a job (``robot.refresh_cloud``) runs on the thread that
+    ticks, in the pause between two ticks, and the job gets the pictures."""
+    ticking = threading.current_thread()
+    ran_on = []
+
+    def render():
+        ran_on.append(threading.current_thread())
+        return "picture"
+
+    job = background.submit(lambda: [background.on_main(render), background.on_main(render)])
+    while not job.done():
+        background.wait(0.02)  # the executor's pause: serves one call per pause
+    assert job.result() == ["picture", "picture"]
+    assert ran_on == [ticking, ticking]
+    assert background.on_main(render) == "picture"  # outside a job: called at once
