@@ -2,13 +2,16 @@
 """Do two checkouts of acfbt give the same episodes? (A refactoring must not change one.)
 
     python scripts/same-episodes.py run CHECKOUT OUT.json --seeds 3,4
-    python scripts/same-episodes.py compare BEFORE.json AFTER.json
+    python scripts/same-episodes.py compare BEFORE.json AFTER.json [--outcomes]
 
 ``run`` plays the paper's six library trees, with oracle and with acfnet perception, on the
 given development seeds in one process of CHECKOUT's code (env reused across seeds, as an
 evaluation worker does) and writes each episode's trace, status, verdict, simulated time
 and ticks. ``compare`` says which episodes differ (the verdict's wording aside); it exits 1
-if any does.
+if any does. ``--outcomes`` compares what a change of tick boundaries leaves alone (how
+many control steps a tick streams, where a skill's thinking pauses the tree): each node's
+SUCCESS and FAILURE in order with its feedback, the blackboard writes in order, the
+simulated time, the tree's status and the verdict with its measured values.
 """
 
 from __future__ import annotations
@@ -91,12 +94,40 @@ def compare(before: Path, after: Path) -> int:
     return 1 if differ else 0
 
 
+def _outcomes(result: dict) -> dict:
+    """What an episode did, whatever its tick boundaries (see ``--outcomes``)."""
+    ends, writes = [], []
+    for line in result.get("trace", "").splitlines():
+        rec = json.loads(line)
+        for node in rec.get("nodes", []):
+            if node["status"] in ("SUCCESS", "FAILURE"):
+                ends.append((node["path"], node["status"], node["feedback"]))
+        writes += [(k, json.dumps(v)) for k, v in rec.get("blackboard", {}).items()]
+    keep = ("status", "task_success", "reason", "sim_time")
+    return {**{k: result.get(k) for k in keep}, "ends": ends, "writes": writes}
+
+
+def compare_outcomes(before: Path, after: Path) -> int:
+    a = {k: _outcomes(v) for k, v in json.loads(before.read_text()).items()}
+    b = {k: _outcomes(v) for k, v in json.loads(after.read_text()).items()}
+    differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+    for k in differ:
+        print(f"differs: {k}")
+    print(
+        f"{len(a) - len(differ)} of {len(a)} episodes with the same outcomes (node results and "
+        "feedback, blackboard writes, simulated time, status, verdict and its measures)"
+    )
+    return 1 if differ else 0
+
+
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "run":
         seeds = [0, 1]
         if "--seeds" in sys.argv:
             seeds = [int(s) for s in sys.argv[sys.argv.index("--seeds") + 1].split(",")]
         run(Path(sys.argv[2]), Path(sys.argv[3]), seeds)
+    elif len(sys.argv) == 5 and sys.argv[1] == "compare" and sys.argv[4] == "--outcomes":
+        sys.exit(compare_outcomes(Path(sys.argv[2]), Path(sys.argv[3])))
     elif len(sys.argv) == 4 and sys.argv[1] == "compare":
         sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3])))
     else:
