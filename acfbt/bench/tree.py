@@ -147,27 +147,34 @@ def bench_tree_overhead(ticks: int = 2000, repeats: int = 5) -> dict[str, float]
 
 def bench_tick_wall_time(tree: str = "drink_serve", seed: int = 0) -> dict[str, Any]:
     """Wall milliseconds of each tick of one library episode (oracle perception, a
-    development seed, the renderer warmed): p50 / p99 / max and how many ticks took longer
-    than 100 ms (a tree ticked at 10 Hz waits for those)."""
+    development seed, the renderer warmed), the ticks that only polled a thinking skill
+    included: p50 / p99 / max and how many ticks took longer than 100 ms (a tree ticked at
+    10 Hz waits for those)."""
     import numpy as np
 
-    from acfbt.bench.episode import LIBRARY
+    from acfbt.bench.tasks import LIBRARY
     from acfbt.run.episode_factory import EpisodePool
     from acfbt.trees.executor import run_tree
 
     spec = load_tree(LIBRARY / f"{tree}.yaml")
     pool = EpisodePool()
     walls: list[float] = []
+    waits = 0
     try:
         episode = pool.get(spec.task, spec.perception, seed)
-        result = run_tree(
-            spec, episode, 150.0, seed=seed, on_tick=lambda t: walls.append(t.wall_ms)
-        )
+
+        def on_tick(t) -> None:
+            nonlocal waits
+            walls.append(t.wall_ms)
+            waits += t.waiting
+
+        result = run_tree(spec, episode, 150.0, seed=seed, on_tick=on_tick)
     finally:
         pool.close()
     ms = np.asarray(walls)
     return {
         f"{tree}_ticks": len(ms),
+        f"{tree}_ticks_waiting_for_a_skill": waits,
         f"{tree}_tick_wall_ms_p50": round(float(np.percentile(ms, 50)), 2),
         f"{tree}_tick_wall_ms_p99": round(float(np.percentile(ms, 99)), 2),
         f"{tree}_tick_wall_ms_max": round(float(ms.max()), 2),
