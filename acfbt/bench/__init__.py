@@ -95,9 +95,12 @@ def bench(
     for n in selected:
         if n not in BENCHMARKS:
             raise UserError(f"unknown benchmark {n!r}; known: {', '.join(BENCHMARKS)}")
+    from acfbt import provenance
+
     results = {
         "machine": f"{platform.node()} {platform.processor() or platform.machine()}",
         "date": time.strftime("%Y-%m-%d"),
+        "commit": provenance.commit(),
     }
     console = Console(stderr=as_json)
     for n in selected:

@@ -324,7 +324,7 @@ def _speed(bench: list[tuple[str, dict[str, Any]]]) -> list[str]:
         names = [k for k, v in data.items() if isinstance(v, dict)]
         lines += [
             f"`acfbt bench {' '.join(names)} --json > {path}` on {data['machine']}, "
-            f"{data['date']}:",
+            f"{data['date']}, at {_short(data.get('commit'))}:",
             "",
         ]
         for name in names:

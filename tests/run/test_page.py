@@ -138,6 +138,7 @@ def test_the_page_shows_the_figures_of_a_benchmark_run(app, records):
     bench = {
         "machine": "box x86_64",
         "date": "2026-12-18",
+        "commit": "0123456789abcdef0123456789abcdef01234567",
         "validate": {"tree": "drink_serve.yaml", "wall_s": 0.431, "rss_mb": 80.2},
         "episode": {"seeds": [0, 1], "sim_time_per_skill_s": {"pour": 30.5, "grasp": 7.25}},
     }
@@ -149,7 +150,10 @@ def test_the_page_shows_the_figures_of_a_benchmark_run(app, records):
     assert res.exit_code == 2
     assert "broken.json:1: not the output of `acfbt bench ... --json`" in res.stderr
     page = (records / "p.md").read_text()
-    assert "`acfbt bench validate episode --json > bench.json` on box x86_64, 2026-12-18:" in page
+    assert (
+        "`acfbt bench validate episode --json > bench.json` on box x86_64, 2026-12-18, at"
+        " `0123456`:" in page
+    )
     assert "| wall_s | 0.431 |" in page and "| seeds | 0, 1 |" in page
     assert "| sim_time_per_skill_s | pour 30.5, grasp 7.25 |" in page
     assert "--bench bench.json" in page  # the command that rebuilds the page
