@@ -84,13 +84,22 @@ def _episode(result: dict) -> dict:
     return {**{k: v for k, v in result.items() if k != "reason"}, "trace": trace}
 
 
-def compare(before: Path, after: Path) -> int:
-    a = {k: _episode(v) for k, v in json.loads(before.read_text()).items()}
-    b = {k: _episode(v) for k, v in json.loads(after.read_text()).items()}
+def compare(before: Path, after: Path, outcomes: bool = False) -> int:
+    """Print the episodes that differ and a count; 1 if any does. ``outcomes``: compare
+    only what a change of tick boundaries leaves alone."""
+    key = _outcomes if outcomes else _episode
+    a = {k: key(v) for k, v in json.loads(before.read_text()).items()}
+    b = {k: key(v) for k, v in json.loads(after.read_text()).items()}
     differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
     for k in differ:
         print(f"differs: {k}")
-    print(f"{len(a) - len(differ)} of {len(a)} episodes identical (trace byte for byte, verdict)")
+    what = (
+        "with the same outcomes (node results and feedback, blackboard writes, simulated "
+        "time, status, verdict and its measures)"
+        if outcomes
+        else "identical (trace byte for byte, verdict)"
+    )
+    print(f"{len(a) - len(differ)} of {len(a)} episodes {what}")
     return 1 if differ else 0
 
 
@@ -107,19 +116,6 @@ def _outcomes(result: dict) -> dict:
     return {**{k: result.get(k) for k in keep}, "ends": ends, "writes": writes}
 
 
-def compare_outcomes(before: Path, after: Path) -> int:
-    a = {k: _outcomes(v) for k, v in json.loads(before.read_text()).items()}
-    b = {k: _outcomes(v) for k, v in json.loads(after.read_text()).items()}
-    differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
-    for k in differ:
-        print(f"differs: {k}")
-    print(
-        f"{len(a) - len(differ)} of {len(a)} episodes with the same outcomes (node results and "
-        "feedback, blackboard writes, simulated time, status, verdict and its measures)"
-    )
-    return 1 if differ else 0
-
-
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "run":
         seeds = [0, 1]
@@ -127,7 +123,7 @@ if __name__ == "__main__":
             seeds = [int(s) for s in sys.argv[sys.argv.index("--seeds") + 1].split(",")]
         run(Path(sys.argv[2]), Path(sys.argv[3]), seeds)
     elif len(sys.argv) == 5 and sys.argv[1] == "compare" and sys.argv[4] == "--outcomes":
-        sys.exit(compare_outcomes(Path(sys.argv[2]), Path(sys.argv[3])))
+        sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3]), outcomes=True))
     elif len(sys.argv) == 4 and sys.argv[1] == "compare":
         sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3])))
     else:
