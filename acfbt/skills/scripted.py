@@ -110,9 +110,7 @@ class ScriptedSkill(Skill):
             return "fail", str(exc)
         except (KeyError, ValueError) as exc:  # unresolved references, bad frames
             return "fail", str(exc).strip("'\"")
-        if not phases:
-            return "fail", "nothing to do"
-        return self._advance(phases, None)
+        return self._advance(phases, None)  # no phases: nothing to do, done
 
     def _advance(self, phases: list[Phase], finished: Phase | None) -> tuple[str, Any]:
         """Between two streams: check the ``finished`` phase, then start the next of

@@ -133,3 +133,17 @@ def test_a_job_renders_on_the_ticking_thread_between_ticks():
     assert job.result() == ["picture", "picture"]
     assert ran_on == [ticking, ticking]
     assert background.on_main(render) == "picture"  # outside a job: called at once
+
+
+def test_a_script_with_nothing_to_do_succeeds_without_moving():
+    class Idle(ScriptedSkill):
+        def script(self):
+            return []
+
+        def done_message(self) -> str:
+            return "already there"
+
+    episode = FakeEpisode(robot=FakeRobot())
+    skill = Idle(name="idle", params={}, context=episode.context, ports=DictPorts())
+    assert tick_until_done(skill) == Status.SUCCESS
+    assert skill.feedback_message == "already there" and episode.sim_time() == 0.0
