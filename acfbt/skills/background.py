@@ -149,8 +149,11 @@ def wait(timeout: float) -> None:
 
 def drain(timeout: float = 600.0) -> None:
     """Block until every job submitted so far (abandoned ones too) has finished, serving
-    their :func:`on_main` calls: after an episode, before the next one plans."""
-    marker = _pool().submit(lambda: None)
+    their :func:`on_main` calls: after an episode, before the next one plans. Without a
+    worker (nothing ever thought) there is nothing to wait for."""
+    if _executor is None:
+        return
+    marker = _executor.submit(lambda: None)
     end = time.perf_counter() + timeout
     while not marker.done():
         if not _serve_main():

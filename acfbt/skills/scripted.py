@@ -119,9 +119,10 @@ class ScriptedSkill(Skill):
         if finished is not None and finished.check is not None:
             error = finished.check()
             if error is not None:
-                phases = self.recover(finished, error)
-                if phases is None:
+                replacement = self.recover(finished, error)
+                if replacement is None:
                     return "fail", error
+                phases = list(replacement)
         while phases:
             phase = phases[0]
             try:

@@ -25,18 +25,13 @@ class SlowSearch(ScriptedSkill):
     checkpointing between solves as ``solve_ik`` does), then holds the arm for 10 steps."""
 
     summary = "search slowly, then hold"
-    searches: list[int] = []  # candidates tried by each run, for the tests to read
     stopped = threading.Event()
 
     def script(self):
-        tried = 0
-        self.searches.append(0)
         deadline = time.perf_counter() + SEARCH_S
         try:
             while time.perf_counter() < deadline:
                 background.checkpoint()
-                tried += 1
-                self.searches[-1] = tried
                 time.sleep(0.002)
         except background.Cancelled:
             self.stopped.set()
