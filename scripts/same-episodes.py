@@ -2,7 +2,7 @@
 """Do two checkouts of acfbt give the same episodes? (A refactoring must not change one.)
 
     python scripts/same-episodes.py run CHECKOUT OUT.json --seeds 3,4
-    python scripts/same-episodes.py compare BEFORE.json AFTER.json [--outcomes]
+    python scripts/same-episodes.py compare BEFORE.json AFTER.json [--outcomes | --motions]
 
 ``run`` plays the paper's six library trees, with oracle and with acfnet perception, on the
 given development seeds in one process of CHECKOUT's code (env reused across seeds, as an
@@ -12,6 +12,11 @@ if any does. ``--outcomes`` compares what a change of tick boundaries leaves alo
 many control steps a tick streams, where a skill's thinking pauses the tree): each node's
 SUCCESS and FAILURE in order with its feedback, the blackboard writes in order, the
 simulated time, the tree's status and the verdict with its measured values.
+``--motions`` compares what a change of the tree's shape leaves alone (recovery moved from
+a skill's Python into the tree: a strategy that fails there is a failing node, a subtree's
+parameters are entries of its own): each skill's SUCCESS in order with its feedback (which
+names what ``select`` wrote), the simulated time, the tree's status and the verdict with its
+measured values.
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ import os
 import sys
 from pathlib import Path
 
+MODES = ("--outcomes", "--motions")
 TREES = ("grasp_mug", "grasp_bottle", "grasp_spoon", "pour", "stir", "drink_serve")
 
 
@@ -84,21 +90,22 @@ def _episode(result: dict) -> dict:
     return {**{k: v for k, v in result.items() if k != "reason"}, "trace": trace}
 
 
-def compare(before: Path, after: Path, outcomes: bool = False) -> int:
-    """Print the episodes that differ and a count; 1 if any does. ``outcomes``: compare
-    only what a change of tick boundaries leaves alone."""
-    key = _outcomes if outcomes else _episode
+def compare(before: Path, after: Path, mode: str = "") -> int:
+    """Print the episodes that differ and a count; 1 if any does. ``mode``: ``--outcomes``
+    compares only what a change of tick boundaries leaves alone, ``--motions`` only what a
+    change of the tree's shape does."""
+    key = {"--outcomes": _outcomes, "--motions": _motions}.get(mode, _episode)
     a = {k: key(v) for k, v in json.loads(before.read_text()).items()}
     b = {k: key(v) for k, v in json.loads(after.read_text()).items()}
     differ = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
     for k in differ:
         print(f"differs: {k}")
-    what = (
-        "with the same outcomes (node results and feedback, blackboard writes, simulated "
-        "time, status, verdict and its measures)"
-        if outcomes
-        else "identical (trace byte for byte, verdict)"
-    )
+    what = {
+        "--outcomes": "with the same outcomes (node results and feedback, blackboard writes, "
+        "simulated time, status, verdict and its measures)",
+        "--motions": "with the same motions (each skill's success and feedback in order, "
+        "simulated time, status, verdict and its measures)",
+    }.get(mode, "identical (trace byte for byte, verdict)")
     print(f"{len(a) - len(differ)} of {len(a)} episodes {what}")
     return 1 if differ else 0
 
@@ -116,14 +123,32 @@ def _outcomes(result: dict) -> dict:
     return {**{k: result.get(k) for k in keep}, "ends": ends, "writes": writes}
 
 
+def _motions(result: dict) -> dict:
+    """What an episode's skills did, whatever the tree's shape (see ``--motions``)."""
+    ends, paths = [], set()
+    for line in result.get("trace", "").splitlines():
+        for node in json.loads(line).get("nodes", []):
+            paths.add(node["path"])
+            if node["status"] == "SUCCESS":
+                ends.append((node["path"], node["feedback"]))
+    inner = {path.rsplit("/", 1)[0] for path in paths}  # a node with children
+    skills: list[tuple[str, str]] = []
+    for path, feedback in ends:
+        leaf = (path.rsplit("/", 1)[-1].split("[")[0], feedback)
+        if path not in inner and (not skills or skills[-1] != leaf):  # a condition once
+            skills.append(leaf)
+    keep = ("status", "task_success", "reason", "sim_time")
+    return {**{k: result.get(k) for k in keep}, "skills": skills}
+
+
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "run":
         seeds = [0, 1]
         if "--seeds" in sys.argv:
             seeds = [int(s) for s in sys.argv[sys.argv.index("--seeds") + 1].split(",")]
         run(Path(sys.argv[2]), Path(sys.argv[3]), seeds)
-    elif len(sys.argv) == 5 and sys.argv[1] == "compare" and sys.argv[4] == "--outcomes":
-        sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3]), outcomes=True))
+    elif len(sys.argv) == 5 and sys.argv[1] == "compare" and sys.argv[4] in MODES:
+        sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3]), sys.argv[4]))
     elif len(sys.argv) == 4 and sys.argv[1] == "compare":
         sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3])))
     else:

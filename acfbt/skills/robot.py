@@ -230,22 +230,40 @@ class RobotSession:
         return self._record(label, self._unstuck(plan))
 
     def upright_path(
-        self, q_goal: np.ndarray, axis_in_tcp: np.ndarray, max_lean_deg: float = 15.0
+        self,
+        q_goal: np.ndarray,
+        axis_in_tcp: np.ndarray,
+        max_lean_deg: float = 15.0,
+        planners: Sequence[str] = ("joint_line", "upright_rrt"),
     ) -> tuple[np.ndarray | None, str]:
         """A joint path from here to ``q_goal`` along which the held container's axis
-        (``axis_in_tcp``, TCP frame) stays within ``max_lean_deg`` of upright: the joint
-        line, else RRTConnect on the manifold where it leans at most 5 deg. (None, why)
-        where neither is found."""
+        (``axis_in_tcp``, TCP frame) stays upright, by the first of ``planners`` that finds
+        one: ``joint_line`` (the joint line, leaning at most ``max_lean_deg``) and
+        ``upright_rrt`` (RRTConnect on the manifold where it leans at most 5 deg). (None,
+        why) where none does."""
         fingers = self._fingers()
-        path, why = upright_joint_line(
-            self.planner, self.q(), q_goal, axis_in_tcp, max_lean_deg=max_lean_deg, fingers=fingers
-        )
-        if path is not None:
-            return path, "ok"
-        planned = self.planner.plan_upright(q_goal, self.q(), axis_in_tcp, fingers=fingers)
-        if planned.success:
-            return planned.path, "ok"
-        return None, f"joint line: {why}; upright RRT: {planned.status}"
+        why = []
+        for planner in planners:
+            if planner == "joint_line":
+                path, why_line = upright_joint_line(
+                    self.planner,
+                    self.q(),
+                    q_goal,
+                    axis_in_tcp,
+                    max_lean_deg=max_lean_deg,
+                    fingers=fingers,
+                )
+                if path is not None:
+                    return path, "ok"
+                why.append(f"joint line: {why_line}")
+            elif planner == "upright_rrt":
+                planned = self.planner.plan_upright(q_goal, self.q(), axis_in_tcp, fingers=fingers)
+                if planned.success:
+                    return planned.path, "ok"
+                why.append(f"upright RRT: {planned.status}")
+            else:
+                raise ValueError(f"unknown upright planner {planner!r}")
+        return None, "; ".join(why)
 
     def _fingers(self) -> float:
         return 0.04 if self.gripper > 0 else max(self.finger_width(), 0.0)

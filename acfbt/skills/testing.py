@@ -15,6 +15,7 @@ test that does). They stand in for the parts a skill touches, with a simulated c
 from __future__ import annotations
 
 from collections.abc import Sequence
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -185,6 +186,13 @@ class FakeRobot:
 
     def stream_path(self, joint_path: np.ndarray, speed_scale: float):
         return HoldStream(np.asarray(joint_path)[-1], self.gripper, max(1, len(joint_path)))
+
+    def take_hold(self, object_id: str, acfs_world=None, table_z: float = 0.0, part=None):
+        """Hold ``object_id`` (no frames: the fakes plan nothing from them)."""
+        self.held = SimpleNamespace(object_id=object_id, part=part)
+
+    def release_hold(self) -> None:
+        self.held = None
 
     # what the cameras saw
     def see(self, points: list[np.ndarray]) -> None:

@@ -83,6 +83,12 @@ def _lazy_names(module: str, function: str) -> set[str] | None:
     return None if fn is None else set(fn())
 
 
+LIBRARY_DIR = Path(__file__).parent / "library"
+"""The tree library (``acfbt/trees/library``): its files are includable from anywhere."""
+LIBRARY_PREFIX = "acfbt:"
+"""An include naming a library file: ``include: [acfbt:common.yaml]``."""
+
+
 @dataclass
 class _SubtreeDef:
     name: str
@@ -90,6 +96,7 @@ class _SubtreeDef:
     params: dict[str, str]
     param_nodes: dict[str, YNode]
     tree: YNode | None
+    defaults: dict[str, YNode] = field(default_factory=dict)  # literal values of optional params
 
 
 @dataclass
@@ -176,28 +183,43 @@ class _Validator:
         for entry in entries:
             rel = entry.value
             if not isinstance(rel, str) or not rel:
-                self.errors.append(entry.error("an include is a relative path to a YAML file"))
+                self.errors.append(
+                    entry.error(
+                        "an include is a relative path to a YAML file, or acfbt:NAME.yaml for "
+                        "a file of the tree library (acfbt:common.yaml)"
+                    )
+                )
                 continue
+            base = folder
+            if rel.startswith(LIBRARY_PREFIX):  # the tree library's own files
+                base, rel = LIBRARY_DIR, rel[len(LIBRARY_PREFIX) :]
             if os.path.isabs(rel) or rel.startswith("~"):
                 self.errors.append(entry.error(f"include path {rel!r} must be relative"))
                 continue
-            target = (folder / rel).resolve()
-            if not target.is_relative_to(folder):
-                self.errors.append(
-                    entry.error(f"include path {rel!r} leaves the folder of the including file")
+            target = (base / rel).resolve()
+            if not target.is_relative_to(base.resolve()):
+                where = (
+                    "the tree library"
+                    if base is LIBRARY_DIR
+                    else "the folder of the including file"
                 )
+                self.errors.append(entry.error(f"include path {rel!r} leaves {where}"))
                 continue
             if target in stack:
                 cycle = " -> ".join(p.name for p in (*stack[stack.index(target) :], target))
                 self.errors.append(entry.error(f"include cycle: {cycle}"))
                 continue
             if not target.is_file():
-                self.errors.append(entry.error(f"included file {rel!r} not found"))
+                self.errors.append(entry.error(f"included file {entry.value!r} not found"))
                 continue
             if target in self.loaded:
                 continue
             self.loaded.add(target)
-            sub_display = os.path.normpath(os.path.join(os.path.dirname(display), rel))
+            sub_display = (
+                str(target)
+                if base is LIBRARY_DIR
+                else os.path.normpath(os.path.join(os.path.dirname(display), rel))
+            )
             top = self._parse_file(str(target), sub_display)
             if top is not None:
                 self._file_body(top, sub_display, (*stack, target), main=False)
@@ -229,28 +251,46 @@ class _Validator:
                     self.errors.append(
                         k_node.error(f"unknown subtree key {key!r}{suggest(key, SUBTREE_KEYS)}")
                     )
-            params, param_nodes = self._param_decls(name, body.value.get("params"))
+            params, param_nodes, defaults = self._param_decls(name, body.value.get("params"))
             tree = body.value.get("tree")
             if tree is None:
                 self.errors.append(key_node.error(f"subtree {name!r} has no 'tree:'"))
-            self.subtrees[name] = _SubtreeDef(name, key_node, params, param_nodes, tree)
+            self.subtrees[name] = _SubtreeDef(name, key_node, params, param_nodes, tree, defaults)
 
     def _param_decls(
         self, name: str, node: YNode | None
-    ) -> tuple[dict[str, str], dict[str, YNode]]:
+    ) -> tuple[dict[str, str], dict[str, YNode], dict[str, YNode]]:
+        """Parameter types, where each is declared, and the defaults of optional ones
+        (``p: type``, or ``p: {type: type, default: value}``)."""
         params: dict[str, str] = {}
         nodes: dict[str, YNode] = {}
+        defaults: dict[str, YNode] = {}
         if node is None or node.value is None:
-            return params, nodes
+            return params, nodes, defaults
         if not node.is_map:
             self.errors.append(node.error(f"'params' of subtree {name!r} must map names to types"))
-            return params, nodes
+            return params, nodes, defaults
         for p, t in node.value.items():
             if not KEY_PATTERN.match(p):
                 self.errors.append(
                     node.key_node(p).error(f"parameter name {p!r} must be an identifier")
                 )
                 continue
+            default = None
+            if t.is_map:
+                for key in t.value:
+                    if key not in ("type", "default"):
+                        self.errors.append(
+                            t.key_node(key).error(
+                                f"unknown key {key!r} in parameter {p!r}{suggest(key, ('type', 'default'))}"
+                                " (a parameter is `name: type` or `name: {type: T, default: V}`)"
+                            )
+                        )
+                if "type" not in t.value:
+                    self.errors.append(t.error(f"parameter {p!r} needs a 'type'"))
+                    continue
+                default = t.value.get("default")
+                t = t.value["type"]
             if t.value not in PARAM_TYPES:
                 self.errors.append(
                     t.error(
@@ -259,9 +299,21 @@ class _Validator:
                     )
                 )
                 continue
+            if default is not None:
+                if ref_key(default.value) is not None or not literal_matches(
+                    t.value, default.value
+                ):
+                    self.errors.append(
+                        default.error(
+                            f"default of parameter {p!r} must be {_TYPE_NAMES[t.value]} literal"
+                            f" (got {_short(default.plain())})"
+                        )
+                    )
+                    continue
+                defaults[p] = default
             params[p] = t.value
             nodes[p] = node.key_node(p)
-        return params, nodes
+        return params, nodes, defaults
 
     # --- main file ---------------------------------------------------------------------------
     def _main(self, top: YNode, path: str) -> TreeSpec | None:
@@ -892,7 +944,9 @@ class _Validator:
                     )
                 )
         for p in sub.params:
-            if p not in bindings_in:
+            if p not in bindings_in and p in sub.defaults:
+                bindings_in[p] = sub.defaults[p]
+            elif p not in bindings_in:
                 ok = False
                 self.errors.append(
                     y.key_node("call").error(

@@ -34,12 +34,14 @@ WITHOUT_THE_RULE = """\
     tree:
       sequence:
         - select: {category: "{category}", as: pourer}
-        - call: pick_up
-          with: {pourer: "{pourer}"}
-        - lift: {height: 0.15}
-        - pour: {into: "{receiver}"}
-        - place: {keep_clear: true}
-        - release: {}
+        - call: robust_grasp
+          with: {object: "{pourer}"}
+        - call: robust_lift
+        - call: robust_pour
+          with: {receiver: "{receiver}"}
+        - call: robust_place
+          with: {spots: [clear]}
+        - call: robust_release
         - home: {}
 """
 
@@ -49,7 +51,7 @@ def _tree(tmp_path: Path, category: str, rule_on: bool) -> Path:
     subtrees = library[library.index("subtrees:") :]
     if not rule_on:
         start = subtrees.index("  pour_into:")
-        end = subtrees.index("  pick_up:")
+        end = subtrees.index(f"  {CARRY}:")
         subtrees = subtrees[:start] + WITHOUT_THE_RULE + subtrees[end:]
     path = tmp_path / ("with" if rule_on else "without") / "slip.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -59,6 +61,7 @@ def _tree(tmp_path: Path, category: str, rule_on: bool) -> Path:
             name: slip
             task: ACF-Pour-v1
             perception: oracle
+            include: [acfbt:common.yaml]
             tree:
               sequence:
                 - detect: {{}}
@@ -113,6 +116,7 @@ def test_a_pourer_that_slips_mid_carry_is_picked_up_again_and_poured(pool, tmp_p
     assert slipped, "the gripper was never opened"
     recovery = "slip/pour_into/sequence/fallback/sequence"
     assert ended[f"slip/pour_into/sequence/fallback/{CARRY}"] == "FAILURE"  # halted by its guard
-    assert ended[f"{recovery}/pick_up/retry/sequence/grasp"] == "SUCCESS"  # picked up again
-    assert ended[f"{recovery}/{CARRY}/guard/sequence/pour"] == "SUCCESS"
+    assert ended[f"{recovery}/robust_grasp/retry/sequence/grasp"] == "SUCCESS"  # picked up again
+    pours = f"{recovery}/{CARRY}/guard/sequence/robust_pour/fallback/pour"
+    assert "SUCCESS" in [status for path, status in ended.items() if path.startswith(pours)]
     assert result.status == "SUCCESS" and result.task_success, result.reason

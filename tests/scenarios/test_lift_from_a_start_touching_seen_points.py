@@ -4,8 +4,8 @@ A mug is held after a grasp whose hand stands among camera points (stale points 
 or a neighbour seen where the fingers now are). The straight lift is blocked; the upright
 paths to the found goal refuse to start ("Invalid start": their start is in collision with
 the points); the free RRT, whose start clears the points the arm touches, finds the way.
-Without the rule (``acfbt.skills.builtin.arm.LIFT_FREE_RRT_LAST``) the lift fails; with it,
-the free RRT is tried last and the lift moves.
+Without the rule (``rrt`` last in the lift's ``planners``, ``acfbt.skills.builtin.arm.LIFT_PLANNERS``)
+the lift fails; with it, the free RRT is tried last and the lift moves.
 """
 
 from __future__ import annotations
@@ -48,9 +48,9 @@ class RobotAmongPoints:
         self.tried.append("straight")
         return Failed("screw plan failed: collision")
 
-    def upright_path(self, q_goal, axis_in_tcp):
-        self.tried.append("upright")
-        return None, "joint line: start in collision; upright RRT: RRT Failed. Invalid start"
+    def upright_path(self, q_goal, axis_in_tcp, planners=("joint_line", "upright_rrt")):
+        self.tried += planners
+        return None, "start in collision; RRT Failed. Invalid start"
 
     def plan_qpos(self, q_goal, label):
         self.tried.append("free rrt")
@@ -60,16 +60,16 @@ class RobotAmongPoints:
         return ("moving", result)
 
 
-def test_the_free_rrt_is_the_last_resort_for_a_held_container(monkeypatch):
+def test_the_free_rrt_is_the_last_resort_for_a_held_container():
     robot = RobotAmongPoints()
-    monkeypatch.setattr(arm, "LIFT_FREE_RRT_LAST", False)  # the rule off
-    with pytest.raises(SkillFailure, match="no path to lift: upright: .*Invalid start"):
-        arm.plan_lift(robot, np.eye(4), np.zeros(7))
-    assert robot.tried == ["straight", "upright"]
-    monkeypatch.undo()
+    without_rule = ("line", "joint_line", "upright_rrt")
+    with pytest.raises(SkillFailure, match="no path to lift: .*upright: .*Invalid start"):
+        arm.plan_lift(robot, np.eye(4), np.zeros(7), without_rule)
+    assert robot.tried == ["straight", "joint_line", "upright_rrt"]
     robot = RobotAmongPoints()
     motion = arm.plan_lift(robot, np.eye(4), np.zeros(7))
-    assert motion[0] == "moving" and robot.tried == ["straight", "upright", "free rrt"]
+    assert motion[0] == "moving"
+    assert robot.tried == ["straight", "joint_line", "upright_rrt", "free rrt"]
     # without a goal of its own no fresh free RRT is planned for a held container
     robot = RobotAmongPoints()
     with pytest.raises(SkillFailure):

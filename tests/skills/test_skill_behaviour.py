@@ -81,7 +81,7 @@ def test_mistyped_parameter_is_a_validation_error(tmp_path):
     message = str(tree_info.value)
     assert "unknown parameter 'heigth'" in message
     assert "did you mean 'height'?" in message
-    assert "(parameters: height, draw_in, min_height)" in message
+    assert "(parameters: height, draw_in, min_height, planners)" in message
 
 
 def test_an_unknown_grasp_strategy_is_a_located_error_naming_the_valid_ones(tmp_path):
@@ -336,10 +336,10 @@ def blocked_pour(pool, **params):
 
 
 def test_pour_goes_higher_when_no_pouring_pose_at_h_is_reachable(pool):
-    episode, robot, receiver, status, pour = blocked_pour(pool, fallback_heights=[])
+    episode, robot, receiver, status, pour = blocked_pour(pool)
     assert status == Status.FAILURE
     assert "no reachable pouring pose" in pour.feedback_message
-    episode, robot, receiver, status, pour = blocked_pour(pool)
+    episode, robot, receiver, status, pour = blocked_pour(pool, heights=[0.15, 0.19, 0.22])
     assert status == Status.SUCCESS, pour.feedback_message
     assert pour.feedback_message.endswith("from H = 0.19 m"), pour.feedback_message
     held = robot.held_acfs_world().part("container").keypoint

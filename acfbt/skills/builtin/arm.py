@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import PANDA_READY_QPOS
 from acfbt.skills.api import SkillParams
 from acfbt.skills.motion.cartesian import rotate_pose_about_point, rotation_about
 from acfbt.skills.motion.kinematics import Kinematics
-from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
+from acfbt.skills.motion.planner import STRAIGHT, MovePlanner, move_planners
 from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.placement import clear_spots
 from acfbt.skills.registry import register_skill
@@ -67,35 +67,50 @@ def lift_target(
     return _translated(tcp, [0, 0, height]), float(height), 0.0, None
 
 
-LIFT_FREE_RRT_LAST = True
-"""Where the straight lift and, for a held container, the upright paths to the found goal
-all fail, a free RRT to that goal is the last resort: from a start touching seen points the
-upright planners refuse to start, while the free planner's start clears them (scenario
-"lift from a start touching seen points", ``tests/scenarios``)."""
+LiftPlanner = Literal["line", "joint_line", "upright_rrt", "rrt"]
+"""How a lift reaches its goal: ``line``, the straight move up; ``joint_line`` and
+``upright_rrt``, for a held container, the joint line to the found goal along which it
+leans at most 15 deg, and RRTConnect on the manifold where it leans at most 5 deg; ``rrt``,
+RRTConnect to the found goal (without one, to the pose by a fresh IK: never for a held
+container, which a fresh IK branch may swing over)."""
+
+LIFT_PLANNERS: tuple[LiftPlanner, ...] = ("line", "joint_line", "upright_rrt", "rrt")
+"""The default order. ``rrt`` comes last: from a start touching seen points the upright
+planners refuse to start, while the free planner's start clears them (scenario "lift from a
+start touching seen points", ``tests/scenarios``)."""
 
 
-def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None):
+def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None, planners=LIFT_PLANNERS):
     """The lift's motion to ``pose`` (goal joints ``q_goal`` where :func:`lift_target` found
-    them): the straight line; else, to ``q_goal``, a held container upright (joint line,
-    then the upright RRT) and, last, a free RRT (``LIFT_FREE_RRT_LAST``). A held container
-    never gets a free RRT to a fresh IK goal: that may swing it over."""
+    them) by the first of ``planners`` (:data:`LiftPlanner`) that finds one."""
     held = robot.held.acfs_in_tcp if robot.held is not None else None
     container = held is not None and held.has("container")
-    fallback = q_goal is None and not container
-    result = robot.plan_pose(pose, "lift", planners=STRAIGHT_OR_FREE if fallback else STRAIGHT)
-    why = ""
-    if not result.success and q_goal is not None:
-        # near a joint limit a fresh IK may miss the solution just found: go to it
-        if container:
-            path, why = robot.upright_path(q_goal, held.part("container").axis)
-            if path is not None:
-                return robot.stream_path(path, robot.speed_scale)
-            why = f"upright: {why}; "
-        if LIFT_FREE_RRT_LAST or not container:
-            result = robot.plan_qpos(q_goal, "lift")
-    if not result.success:
-        raise SkillFailure(f"planner found no path to lift: {why}{result.status}")
-    return robot.stream(result)
+    # without a goal of its own, a free RRT plans to the pose in the same request as the line
+    free_to_pose = q_goal is None and not container and "rrt" in planners
+    why: list[str] = []
+    if "line" in planners or free_to_pose:
+        line = STRAIGHT if "line" in planners else ()
+        result = robot.plan_pose(pose, "lift", planners=line + (("rrt",) if free_to_pose else ()))
+        if result.success:
+            return robot.stream(result)
+        why.append(result.status)
+    upright = [q for q in planners if q in ("joint_line", "upright_rrt")]
+    if q_goal is not None:
+        for planner in planners:
+            if planner in upright and container:
+                # near a joint limit a fresh IK may miss the solution just found: go to it
+                path, why_upright = robot.upright_path(
+                    q_goal, held.part("container").axis, planners=(planner,)
+                )
+                if path is not None:
+                    return robot.stream_path(path, robot.speed_scale)
+                why.append(f"upright: {why_upright}")
+            elif planner == "rrt":
+                result = robot.plan_qpos(q_goal, "lift")
+                if result.success:
+                    return robot.stream(result)
+                why.append(result.status)
+    raise SkillFailure(f"planner found no path to lift: {'; '.join(why) or 'no planner applies'}")
 
 
 class LiftParams(SkillParams):
@@ -113,6 +128,12 @@ class LiftParams(SkillParams):
         le=0.4,
         description="where `height` is out of reach even drawn in (the wrist at a joint "
         "limit), lift as high as reachable, but at least this many metres",
+    )
+    planners: list[LiftPlanner] = Field(
+        default=list(LIFT_PLANNERS),
+        min_length=1,
+        description="tried in this order: line (straight up), joint_line and upright_rrt (a "
+        "held container kept upright, to the goal found), rrt (free, to the goal found)",
     )
 
 
@@ -132,7 +153,7 @@ class Lift(ScriptedSkill):
             pose, self._height, self._drawn_in, q_goal = lift_target(
                 robot, robot.tcp_pose(), robot.qpos(), p.height, p.draw_in, p.min_height
             )
-            return plan_lift(robot, pose, q_goal)
+            return plan_lift(robot, pose, q_goal, tuple(p.planners))
 
         def still_holding():
             if robot.held is not None and not robot.holds_something():
@@ -162,6 +183,11 @@ class RetreatParams(SkillParams):
     distance: float = Field(
         default=0.1, gt=0.0, le=0.4, description="metres back along the approach axis"
     )
+    planners: list[MovePlanner] = Field(
+        default=["line", "rrt"],
+        min_length=1,
+        description="planners of the move back, tried in this order: line (straight), rrt (any free path)",
+    )
 
 
 @register_skill("retreat")
@@ -175,7 +201,8 @@ class Retreat(ScriptedSkill):
         robot = self.robot
         tcp = robot.tcp_pose()
         target = _translated(tcp, -self.params.distance * tcp[:3, 2])
-        return [Phase("retreat", planned(robot, target, "retreat", planners=STRAIGHT_OR_FREE))]
+        planners = move_planners(self.params.planners)
+        return [Phase("retreat", planned(robot, target, "retreat", planners=planners))]
 
 
 class HomeParams(SkillParams):
@@ -226,12 +253,28 @@ class Wait(ScriptedSkill):
         ]
 
 
+BackOff = Literal["approach", "up"]
+"""Which way ``release`` backs off: along the approach axis, or straight up."""
+
+
 class ReleaseParams(SkillParams):
     back_off: float = Field(
         default=0.06,
         ge=0.0,
         le=0.3,
-        description="metres to back off along the approach axis after opening",
+        description="metres to back off after opening (0: open only)",
+    )
+    directions: list[BackOff] = Field(
+        default=["approach", "up"],
+        min_length=1,
+        description="ways to back off, tried in this order: approach (back along the approach "
+        "axis), up (straight up: a hand low beside a neighbour); none free fails the skill, "
+        "with the object let go",
+    )
+    planners: list[MovePlanner] = Field(
+        default=["line", "rrt"],
+        min_length=1,
+        description="planners of each back-off, tried in this order: line (straight), rrt (any free path)",
     )
 
 
@@ -239,11 +282,12 @@ class ReleaseParams(SkillParams):
 class Release(ScriptedSkill):
     """Open the gripper, forget the held object, and back off along the approach axis."""
 
-    summary = "open the gripper and back off along the approach axis"
+    summary = "open the gripper and back off along the approach axis (else up)"
     Params = ReleaseParams
 
     def script(self):
         robot = self.robot
+        self._let_go = robot.held.object_id if robot.held is not None else None
 
         def forget():
             robot.release_hold()
@@ -259,6 +303,9 @@ class Release(ScriptedSkill):
             robot.set_obstacles()
             return None
 
+        if robot.held is None and robot.gripper == GRIPPER_OPEN and self.params.back_off <= 0:
+            see_it_again()  # an open, empty hand has nothing to open: look again, done
+            return []
         phases = [
             Phase(
                 "open gripper",
@@ -270,26 +317,27 @@ class Release(ScriptedSkill):
         if self.params.back_off > 0:
 
             def back_off():
-                # along the approach axis; where that has no path (a hand low beside a
-                # neighbour), straight up; where neither, the next motion plans from here
                 tcp = robot.tcp_pose()
-                for label, target in (
-                    ("back off", _translated(tcp, -self.params.back_off * tcp[:3, 2])),
-                    ("back off upward", _translated(tcp, [0, 0, self.params.back_off])),
-                ):
-                    result = robot.plan_pose(target, label, planners=STRAIGHT_OR_FREE)
+                targets = {
+                    "approach": ("back off", _translated(tcp, -self.params.back_off * tcp[:3, 2])),
+                    "up": ("back off upward", _translated(tcp, [0, 0, self.params.back_off])),
+                }
+                why = []
+                for direction in self.params.directions:
+                    label, target = targets[direction]
+                    planners = move_planners(self.params.planners)
+                    result = robot.plan_pose(target, label, planners=planners)
                     if result.success:
                         return robot.stream(result)
-                self._stayed = True
-                return HoldStream(robot.q(), robot.gripper, 1)
+                    why.append(f"{direction}: {result.status}")
+                let_go = f"let go of {self._let_go}" if self._let_go else "opened"
+                raise SkillFailure(f"{let_go}, but no free back-off ({'; '.join(why)})")
 
             phases.append(Phase("back off", back_off, check=see_it_again))
         return phases
 
     def done_message(self) -> str:
-        return (
-            "released (no free back-off: stayed)" if getattr(self, "_stayed", False) else "released"
-        )
+        return "released"
 
 
 def standing_point(obj: ObjectACFs) -> np.ndarray:
@@ -297,9 +345,14 @@ def standing_point(obj: ObjectACFs) -> np.ndarray:
     return obj.part("container").keypoint if obj.has("container") else anchor(obj)
 
 
+PlaceSpot = Literal["grasp_spot", "beside", "clear"]
+"""Where a plain ``place`` may put the object down (see ``PlaceParams.spots``)."""
+
+PlaceCloud = Literal["fresh", "before"]
+"""Which obstacle cloud the carry is planned in (see ``PlaceParams.clouds``)."""
+
 NEARBY_RADII = (0.04, 0.08)
-"""Rings (m) around where a held object was grasped on which a plain ``place`` may put it
-down when that very spot has no IK."""
+"""Rings (m) around where a held object was grasped: the ``beside`` spots."""
 
 
 class PlaceParams(SkillParams):
@@ -318,10 +371,21 @@ class PlaceParams(SkillParams):
         le=0.3,
         description="metres to lift straight up first (a spoon still over the bowl it stirred)",
     )
-    keep_clear: bool = Field(
-        default=False,
-        description="without `at`: put it down at the spot nearest where it was grasped that "
-        "stands in no other known object's corridor from the robot (the next grasp's way)",
+    spots: list[PlaceSpot] = Field(
+        default=["grasp_spot", "beside"],
+        min_length=1,
+        description="without `at`: where to put it down, tried in this order (the first "
+        "whose put-down and the pose above it have IK): grasp_spot (where it was grasped), "
+        "beside (4 or 8 cm from there), clear (the spots nearest there that stand in no "
+        "other known object's corridor from the robot: the next grasp's way)",
+    )
+    keep_clear: bool = Field(default=False, description="shorthand for `spots: [clear]`")
+    clouds: list[PlaceCloud] = Field(
+        default=["fresh", "before"],
+        min_length=1,
+        description="obstacle clouds the carry above the spot is planned in, tried in this "
+        "order: fresh (new pictures: a stale cloud may have lost a rim the planner dropped "
+        "around the hand) and before (the cloud the skill started with)",
     )
     turns_deg: list[Annotated[float, Field(ge=-180.0, le=180.0)]] = Field(
         default=[0.0],
@@ -330,6 +394,24 @@ class PlaceParams(SkillParams):
         "at each spot: the hand keeps its grip, the object lands turned (a far spot the "
         "grasp's own heading cannot reach)",
     )
+    planners: list[MovePlanner] = Field(
+        default=["line", "rrt"],
+        min_length=1,
+        description="planners of the lift clear (best effort: where none is free, the carry starts from here) and of the lowering to the table, tried in this order: line (straight), rrt (any free path)",
+    )
+
+    @model_validator(mode="after")
+    def _one_way_to_say_where(self) -> PlaceParams:
+        given = self.model_fields_set
+        if self.at is not None and ({"spots", "keep_clear"} & given):
+            raise ValueError("give `at` or `spots`/`keep_clear`, not both")
+        if self.keep_clear and "spots" in given:
+            raise ValueError("give `spots: [clear]` or `keep_clear: true`, not both")
+        return self
+
+    def spot_kinds(self) -> list[PlaceSpot]:
+        """The spot kinds to try, ``keep_clear`` resolved."""
+        return ["clear"] if self.keep_clear else list(self.spots)
 
 
 @register_skill("place")
@@ -366,15 +448,18 @@ class Place(ScriptedSkill):
             # the side does not count), else its anchor
             origin = standing_point(robot.held.object_at_grasp)
             spots = [np.asarray(self.params.at, dtype=np.float64)]
-        elif self.params.keep_clear:
+        else:
             others = [
                 anchor(o)
                 for o in self.context.world.objects()
                 if o.object_id != robot.held.object_id
             ]
-            spots = clear_spots(origin, others, base)
-        else:  # where it was grasped, else a few centimetres beside it
-            spots = [origin[:2], *clear_spots(origin, [], base, radii=NEARBY_RADII)]
+            kinds = {
+                "grasp_spot": lambda: [origin[:2]],
+                "beside": lambda: clear_spots(origin, [], base, radii=NEARBY_RADII),
+                "clear": lambda: clear_spots(origin, others, base),
+            }
+            spots = [spot for kind in self.params.spot_kinds() for spot in kinds[kind]()]
         fallback = spots[0] if self.params.at is not None else origin[:2]
         chosen: dict[str, np.ndarray] = {}
 
@@ -407,25 +492,31 @@ class Place(ScriptedSkill):
             return above
 
         def carry():
-            # fresh pictures: a start in collision (the spoon's box reaching into the bowl)
-            # made the planner drop the points around the hand, the bowl's rim among them.
-            # If the fresh cloud leaves no way to the place, plan with the one from before.
+            # the clouds in turn: fresh pictures first (a start in collision, the spoon's box
+            # reaching into the bowl, made the planner drop the points around the hand, the
+            # bowl's rim among them); the spot is chosen in the first
             before = robot.camera_points
-            robot.refresh_cloud()
-            robot.set_obstacles()
-            above = choose_spot()
-            try:
-                return planned(robot, above, "above place")()
-            except SkillFailure:
-                robot.see(before)
+            failure = None
+            for i, cloud in enumerate(self.params.clouds):
+                if cloud == "fresh":
+                    robot.refresh_cloud()
+                else:
+                    robot.see(before)
                 robot.set_obstacles()
-                robot.clear_debris_under(chosen["down"])
-                return planned(robot, above, "above place")()
+                if i == 0:
+                    above = choose_spot()
+                else:
+                    robot.clear_debris_under(chosen["down"])
+                try:
+                    return planned(robot, above, "above place")()
+                except SkillFailure as exc:
+                    failure = exc
+            raise failure
 
         def lift_clear():
             # best effort: where no straight lift is free, the carry plans from here
             up = _translated(robot.tcp_pose(), [0, 0, self.params.lift])
-            result = robot.plan_pose(up, "lift clear", planners=STRAIGHT_OR_FREE)
+            result = robot.plan_pose(up, "lift clear", planners=move_planners(self.params.planners))
             if not result.success:
                 return HoldStream(robot.q(), robot.gripper, 1)
             return robot.stream(result)
@@ -435,7 +526,12 @@ class Place(ScriptedSkill):
             Phase("carry above the place", carry),
             Phase(
                 "lower to the table",
-                planned(robot, lambda: chosen["down"], "place", planners=STRAIGHT_OR_FREE),
+                planned(
+                    robot,
+                    lambda: chosen["down"],
+                    "place",
+                    planners=move_planners(self.params.planners),
+                ),
             ),
         ]
 
@@ -445,7 +541,7 @@ class Place(ScriptedSkill):
         off = float(np.linalg.norm(spot - origin[:2]))
         if off < 1e-6:
             return "where it was grasped"
-        clear = ", clear of the others' way" if self.params.keep_clear else ""
+        clear = ", clear of the others' way" if "clear" in self.params.spot_kinds() else ""
         return f"{off * 100:.0f} cm from where it was grasped{clear}"
 
     def done_message(self) -> str:

@@ -12,7 +12,8 @@ utensil's pinch turned about its approach: the object squares up as the fingers 
 
 from __future__ import annotations
 
-from typing import Literal
+from contextlib import nullcontext
+from typing import Annotated, Literal
 
 from pydantic import Field
 
@@ -39,7 +40,7 @@ from acfbt.skills.scripted import (
 )
 
 FREE_MOVE_CLEARANCE = 0.025
-"""Buffer (m) around obstacle points for the free move to a pre-grasp pose."""
+"""Buffer (m) around obstacle points tried first for the free move to a pre-grasp pose."""
 
 
 class GraspParams(SkillParams):
@@ -58,6 +59,13 @@ class GraspParams(SkillParams):
         "has none left that is reachable or holds: the part's own (primary), a utensil's "
         "pinches turned 30 or 45 degrees about the approach (the handle squares up between "
         "the pads; empty for other parts)",
+    )
+    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = Field(
+        default=[FREE_MOVE_CLEARANCE, 0.0],
+        min_length=1,
+        description="buffers (m) kept around the seen points for the free move to each "
+        "pre-grasp pose, tried in this order (0: the planner's own 1 cm); a wide one first: "
+        "with 1 cm a finger brushing past a tall bottle's unseen far side knocked it over",
     )
     hold: Literal["any", "end"] = Field(
         default="any",
@@ -181,14 +189,14 @@ class Grasp(ScriptedSkill):
         ]
 
     def _free_move(self, q_goal):
-        """RRT to the pre-grasp with a wider buffer around the seen points first: with the
-        planner's 1 cm a finger brushing past a tall bottle's unseen far side knocked it
-        over. Falls back to the usual buffer when the wide one blocks the start or goal."""
+        """RRT to the pre-grasp with each of ``berths`` around the seen points in turn
+        (a berth that blocks the start or goal fails, and the next is tried)."""
         robot = self.robot
-        with robot.point_buffer(FREE_MOVE_CLEARANCE):
-            result = robot.plan_qpos(q_goal, "pre-grasp")
-        if not result.success:
-            result = robot.plan_qpos(q_goal, "pre-grasp")
+        for berth in self.params.berths:
+            with robot.point_buffer(berth) if berth > 0 else nullcontext():
+                result = robot.plan_qpos(q_goal, "pre-grasp")
+            if result.success:
+                break
         return result
 
     def recover(self, phase: Phase, message: str):

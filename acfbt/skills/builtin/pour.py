@@ -4,12 +4,17 @@ Keep the pourer's container axis upright while transporting; bring its keypoint 
 H = 15 cm above and R = 5 cm beside the receiver's container keypoint; rotate the axis in
 the vertical plane through both keypoints (about the pourer's keypoint) so its top turns
 toward the receiver; hold; return upright.
+
+Where the pouring pose at H is out of reach, what to try instead is the tree's choice:
+``heights``, ``berths``, ``routes`` and ``planners`` say which candidates one call tries and
+how, each once, in the order given; ``robust_pour`` in ``acfbt/trees/library/common.yaml``
+chains calls with ``fallback``.
 """
 
 from __future__ import annotations
 
 from contextlib import nullcontext
-from typing import Annotated
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field
@@ -33,13 +38,28 @@ TRANSPORT_CLEARANCE = 0.025
 """Buffer (m) around the seen points tried first for the upright transport and the tilt."""
 
 
+PourPlanner = Literal["line", "joint_line", "upright_rrt"]
+"""How the upright transport to a candidate pre-pour pose is found: ``line``, the
+Cartesian straight line (turning about the vertical only); ``joint_line``, the joint-space
+line to an IK solution of the candidate along which the pourer leans at most 15 deg (no IK
+branch jumps); ``upright_rrt``, RRTConnect on the manifold where it leans at most 5 deg, to
+an IK branch from which the tilt is reachable (slow: seconds per candidate)."""
+
+PourRoute = Literal["direct", "over"]
+"""Which candidate transports: ``direct``, straight to each pouring pose beside the
+receiver (8 directions x 5 turns about the vertical); ``over``, up, across above the
+highest seen point near the way, and down (a bottle standing between the mug and the
+bowl), to each of the 8 directions."""
+
+
 class PourParams(SkillParams):
     into: Ref = Field(description="blackboard reference to the receiving container")
-    height: float = Field(
-        default=0.15,
-        gt=0.0,
-        le=0.4,
-        description="H: pourer keypoint height above the receiver keypoint (m)",
+    heights: list[Annotated[float, Field(gt=0.0, le=0.4)]] = Field(
+        default=[0.15],
+        min_length=1,
+        description="H: pourer keypoint heights above the receiver keypoint (m), tried in "
+        "this order (a higher H puts the wrist above a neighbour standing between the robot "
+        "and the receiver)",
     )
     radius: float | None = Field(
         default=None,
@@ -73,16 +93,32 @@ class PourParams(SkillParams):
         default=0.5, gt=0.0, le=1.0, description="speed scale of the upright transport"
     )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
-    fallback_heights: list[Annotated[float, Field(gt=0.0, le=0.4)]] = Field(
-        default=[0.19, 0.22],
-        description="higher H tried in turn when no pouring pose at `height` is reachable "
-        "(the wrist then clears a neighbour standing between the robot and the receiver)",
+    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = Field(
+        default=[TRANSPORT_CLEARANCE, 0.0],
+        min_length=1,
+        description="buffers (m) kept around the seen points while planning, tried in this "
+        "order at each height (0: the planner's own 1 cm); a wide one first: the hand carrying "
+        "a mug past a bottle's unseen far side knocked it over",
+    )
+    routes: list[PourRoute] = Field(
+        default=["direct", "over"],
+        min_length=1,
+        description="candidate transports, in this order: direct (straight to each pouring "
+        "pose beside the receiver) and over (up, across above what stands in the way, down)",
+    )
+    planners: list[PourPlanner] = Field(
+        default=["line", "joint_line"],
+        min_length=1,
+        description="for each candidate in turn, the planners tried in this order until one "
+        "carries the pourer there upright (line, joint_line, upright_rrt); the tilt is then "
+        "planned from there. joint_line and upright_rrt plan to the candidate's end, which an "
+        "over route shares with its direct one, so they are tried on direct routes only",
     )
     planned_candidates: int = Field(
         default=10,
         ge=0,
         le=40,
-        description="pre-pour poses tried with the constrained (upright) RRT when no straight transport reaches any",
+        description="how many direct candidates (the first in order) the upright_rrt planner tries",
     )
 
 
@@ -253,7 +289,7 @@ class Pour(ScriptedSkill):
         # where beside the receiver: first on the line toward the pourer, then around it
         home_dir = src.keypoint[:2] - dst.keypoint[:2]
         base = np.arctan2(home_dir[1], home_dir[0]) if np.linalg.norm(home_dir) > 1e-6 else np.pi
-        axis_in_tcp = robot.held.acfs_in_tcp.part("container").axis  # for the fallbacks
+        axis_in_tcp = robot.held.acfs_in_tcp.part("container").axis  # the upright planners'
         self._plan = None
         reasons = []
 
@@ -284,60 +320,66 @@ class Pour(ScriptedSkill):
             poses = self._tilt_poses(transport[-1], target_kp, -beside, angles)[1:]
             return lambda q: ik_chain(robot, poses, q)
 
-        def straight_lines(routes, joint_line: bool):
-            """The first route reached along its poses (Cartesian; else, with
-            ``joint_line``, a joint line to its end) and its tilt: (carry, tilt) or None,
-            with the reasons of the others."""
-            for target_kp, beside, transport in routes:
-                carry, why = ik_chain(robot, transport, robot.q())
-                if carry is None and joint_line:
-                    carry, why2 = upright_joint_transport(
+        def carried(target_kp, beside, transport, planners):
+            """(carry, tilt) for one candidate: the first of ``planners`` that carries the
+            pourer to its end upright, then the tilt from there; else None (the reason is
+            kept)."""
+            tilt_after = tilt_from(target_kp, beside, transport)
+            why = []
+            for planner in planners:
+                if planner == "upright_rrt":
+                    plan, why_rrt = upright_planned_transport(
+                        robot, robot.q(), transport[-1], axis_in_tcp, tilt_after
+                    )
+                    if plan is not None:
+                        return plan
+                    why.append(f"upright RRT: {why_rrt}")
+                    continue
+                if planner == "line":
+                    carry, why_line = ik_chain(robot, transport, robot.q())
+                    why.append(why_line)
+                else:
+                    carry, why_joint = upright_joint_transport(
                         robot, robot.q(), transport[-1], axis_in_tcp
                     )
-                    why = f"{why}; joint line: {why2}"
+                    why.append(f"joint line: {why_joint}")
                 if carry is None:
-                    reasons.append(f"transport: {why}")
                     continue
-                tilt, why = tilt_from(target_kp, beside, transport)(carry[-1])
+                tilt, why_tilt = tilt_after(carry[-1])
                 if tilt is None:
-                    reasons.append(f"tilt: {why}")
-                    continue
+                    reasons.append(f"tilt: {why_tilt}")
+                    return None
                 return carry, tilt
+            reasons.append(f"transport: {'; '.join(why)}")
             return None
 
-        def constrained(routes):
-            """The first route's end reached by the constrained (upright) RRT, and its
-            tilt: (carry, tilt) or None, with the reasons of the others."""
-            for target_kp, beside, transport in routes:
-                plan, why = upright_planned_transport(
-                    robot,
-                    robot.q(),
-                    transport[-1],
-                    axis_in_tcp,
-                    tilt_from(target_kp, beside, transport),
-                )
-                if plan is not None:
-                    return plan
-                reasons.append(f"planned transport: {why}")
-            return None
-
-        # at H: first the lines to every candidate, then over the top, keeping a wider
-        # berth from the seen points (the hand carrying a mug past a bottle's unseen far
-        # side knocked it over); then both with the usual one; where all fail, the slower
-        # constrained search to the first few candidates; and only then the same lines at
-        # each higher H (the wrist then passes above a neighbour standing between the
-        # robot and the receiver)
-        for height in (p.height, *p.fallback_heights):
+        def search(height: float):
+            """The first candidate at ``height`` that some planner reaches, with its tilt."""
             lines, over = routes_at(height)
-            for clearance in (TRANSPORT_CLEARANCE, None):
+            for route in p.routes:
+                if route == "direct":
+                    for i, (target_kp, beside, transport) in enumerate(lines):
+                        planners = [
+                            q for q in p.planners if q != "upright_rrt" or i < p.planned_candidates
+                        ]
+                        if planners and (found := carried(target_kp, beside, transport, planners)):
+                            return found
+                elif "line" in p.planners:  # the others plan to the end a direct route shares
+                    for target_kp, beside, transport in over:
+                        if found := carried(target_kp, beside, transport, ["line"]):
+                            return found
+            return None
+
+        # every height in turn; at each, every berth in turn (a wide one first); at each,
+        # the routes and for every candidate the planners, in the order given
+        for height in p.heights:
+            for clearance in p.berths:
                 reasons.clear()
-                berth = robot.point_buffer(clearance) if clearance else nullcontext()
+                berth = robot.point_buffer(clearance) if clearance > 0 else nullcontext()
                 with berth:
-                    self._plan = straight_lines(lines, True) or straight_lines(over, False)
+                    self._plan = search(height)
                 if self._plan is not None:
                     break
-            if self._plan is None and height == p.height:
-                self._plan = constrained(lines[: p.planned_candidates])
             if self._plan is not None:
                 self._height = height
                 break

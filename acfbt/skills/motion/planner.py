@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from typing import Literal
 
 import numpy as np
 
@@ -66,6 +67,15 @@ STRAIGHT_OR_FREE = ("straight", "rrt")
 """A straight move where one is free, else any collision-free path."""
 FREE = ("rrt",)
 """Any collision-free path."""
+
+MovePlanner = Literal["line", "rrt"]
+"""A planner a skill's parameters may name for a move to a pose: ``line``, the straight
+move (``straight``); ``rrt``, any collision-free path."""
+
+
+def move_planners(names: Sequence[str]) -> tuple[str, ...]:
+    """The :data:`PLANNERS` names of a skill's ``planners`` parameter (:data:`MovePlanner`)."""
+    return tuple("straight" if name == "line" else name for name in names)
 
 
 class MotionPlanner(PlanningScene):
@@ -264,10 +274,12 @@ __all__ = [
     "SUCCESS",
     "TCP_LINK",
     "MotionPlanner",
+    "MovePlanner",
     "PlanResult",
     "PlanningError",
     "joint_line",
     "matrix_to_quat_wxyz",
+    "move_planners",
     "panda_urdf_path",
     "pose_error",
     "quat_wxyz_to_matrix",

@@ -6,6 +6,7 @@
 name: drink_serve
 task: ACF-DrinkServe-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
@@ -15,24 +16,20 @@ tree:
     - call: pour_into
       with: {category: bottle, receiver: "{receiver}"}
     - select: {category: spoon, as: spoon}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{spoon}", part: stir, hold: end}
-    - lift: {height: 0.15}
+    - call: robust_grasp
+      with: {object: "{spoon}", part: stir, hold: end}
+    - call: robust_lift
     - stir: {in: "{receiver}", strokes: 3}
-    - place: {}
-    - release: {}
+    - call: robust_place
+    - call: robust_release
 subtrees:
   pour_into:
     params: {category: str, receiver: object}
     tree:
       sequence:
         - select: {category: "{category}", as: pourer}
-        - call: pick_up
-          with: {pourer: "{pourer}"}
+        - call: robust_grasp
+          with: {object: "{pourer}"}
         - fallback:
             # carrying and pouring only while the hand holds the pourer (scenario "a pourer
             # slips from the hand mid-carry")
@@ -41,24 +38,16 @@ subtrees:
             # it slipped (the hand is empty): let go, find it again, pick it up, pour
             - sequence:
                 - inverter: {holding: {}}
-                - release: {}
+                - call: robust_release
                 - select: {category: "{category}", as: pourer}
-                - call: pick_up
-                  with: {pourer: "{pourer}"}
+                - call: robust_grasp
+                  with: {object: "{pourer}"}
                 - call: carry_and_pour
                   with: {pourer: "{pourer}", receiver: "{receiver}"}
-        - place: {keep_clear: true}
-        - release: {}
+        - call: robust_place
+          with: {spots: [clear]}
+        - call: robust_release
         - home: {}
-  pick_up:
-    params: {pourer: object}
-    tree:
-      retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{pourer}"}
   carry_and_pour:
     params: {pourer: object, receiver: object}
     tree:
@@ -66,5 +55,6 @@ subtrees:
         condition: {holding: {object: "{pourer}"}}
         child:
           sequence:
-            - lift: {height: 0.15}
-            - pour: {into: "{receiver}"}
+            - call: robust_lift
+            - call: robust_pour
+              with: {receiver: "{receiver}"}

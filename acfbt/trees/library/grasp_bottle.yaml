@@ -2,15 +2,12 @@
 name: grasp_bottle
 task: ACF-GraspBottle-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
     - select: {category: bottle, as: bottle}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{bottle}"}
-    - lift: {height: 0.15}
+    - call: robust_grasp
+      with: {object: "{bottle}"}
+    - call: robust_lift
     - wait: {seconds: 1.5}

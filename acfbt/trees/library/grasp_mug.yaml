@@ -2,15 +2,12 @@
 name: grasp_mug
 task: ACF-GraspMug-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
     - select: {category: mug, as: mug}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{mug}", part: handle}
-    - lift: {height: 0.15}
+    - call: robust_grasp
+      with: {object: "{mug}", part: handle}
+    - call: robust_lift
     - wait: {seconds: 1.5}

@@ -2,15 +2,12 @@
 name: grasp_spoon
 task: ACF-GraspSpoon-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
     - select: {category: spoon, as: spoon}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{spoon}", part: stir}
-    - lift: {height: 0.15}
+    - call: robust_grasp
+      with: {object: "{spoon}", part: stir}
+    - call: robust_lift
     - wait: {seconds: 1.5}

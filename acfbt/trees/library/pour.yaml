@@ -2,6 +2,7 @@
 name: pour
 task: ACF-Pour-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
@@ -9,14 +10,11 @@ tree:
     - selector:
         - select: {category: mug, as: pourer}
         - select: {category: bottle, as: pourer}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{pourer}"}
-    - lift: {height: 0.15}
-    - pour: {into: "{receiver}"}
-    - place: {}
-    - release: {}
+    - call: robust_grasp
+      with: {object: "{pourer}"}
+    - call: robust_lift
+    - call: robust_pour
+      with: {receiver: "{receiver}"}
+    - call: robust_place
+    - call: robust_release
     - wait: {seconds: 1.0}

@@ -2,21 +2,19 @@
 name: pour_bottle_into_mug
 task: ACF-PourBottleIntoMug-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
     - select: {category: mug, as: cup}
     - select: {category: bottle, as: pourer}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{pourer}"}
-    - lift: {height: 0.15}
+    - call: robust_grasp
+      with: {object: "{pourer}"}
+    - call: robust_lift
     # a mug is narrower than a bowl and the stream carries on past the mouth: stop the
     # mouth 4.5 cm short of the cup's centre (the default 1.5 cm overshoots to the far rim)
-    - pour: {into: "{cup}", mouth_lead: 0.045}
-    - place: {}
-    - release: {}
+    - call: robust_pour
+      with: {receiver: "{cup}", mouth_lead: 0.045}
+    - call: robust_place
+    - call: robust_release
     - wait: {seconds: 1.0}

@@ -2,18 +2,15 @@
 name: stir
 task: ACF-Stir-v1
 perception: oracle
+include: [common.yaml]
 tree:
   sequence:
     - detect: {}
     - select: {category: bowl, as: receiver}
     - select: {category: spoon, as: spoon}
-    - retry:
-        times: 3
-        child:
-          sequence:
-            - detect: {}
-            - grasp: {object: "{spoon}", part: stir, hold: end}
-    - lift: {height: 0.15}
+    - call: robust_grasp
+      with: {object: "{spoon}", part: stir, hold: end}
+    - call: robust_lift
     - stir: {in: "{receiver}", strokes: 3}
-    - place: {}
-    - release: {}
+    - call: robust_place
+    - call: robust_release

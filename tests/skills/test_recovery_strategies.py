@@ -1,0 +1,109 @@
+"""Recovery is the tree's: a skill tries each of its strategies once, in the order its
+parameters give, and fails with its reason; ``common.yaml``'s subtrees chain the calls
+(on the fakes: no simulator)."""
+
+from __future__ import annotations
+
+import pytest
+from py_trees.common import Status
+
+from acfbt.core.located import TreeValidationError
+from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
+from acfbt.skills.registry import get_skill
+from acfbt.skills.testing import DictPorts, FakeEpisode, FakeRobot, tick_until_done
+from acfbt.trees.executor import run_tree
+from acfbt.trees.loader import load_tree
+
+NO_BACK_OFF = ("back off", "back off upward")
+
+
+def _holding(robot: FakeRobot) -> FakeRobot:
+    robot.take_hold("mug_0")
+    robot.gripper = GRIPPER_CLOSED
+    return robot
+
+
+def _release(episode: FakeEpisode, **params):
+    return get_skill("release").cls(
+        name="release", params=params, context=episode.context, ports=DictPorts()
+    )
+
+
+def test_a_release_that_cannot_back_off_fails_with_the_object_let_go():
+    robot = _holding(FakeRobot(unreachable=NO_BACK_OFF))
+    episode = FakeEpisode(robot=robot)
+    release = _release(episode)
+    assert tick_until_done(release) == Status.FAILURE
+    assert release.feedback_message.startswith("let go of mug_0, but no free back-off")
+    assert "approach: IK failed" in release.feedback_message
+    assert "up: IK failed" in release.feedback_message
+    assert robot.held is None and robot.gripper == GRIPPER_OPEN  # the hand did let go
+    assert [label for label, _ in robot.plans] == list(NO_BACK_OFF)
+
+
+def test_release_tries_its_directions_in_the_order_given():
+    robot = _holding(FakeRobot())
+    episode = FakeEpisode(robot=robot)
+    release = _release(episode, directions=["up", "approach"])
+    assert tick_until_done(release) == Status.SUCCESS
+    assert [label for label, _ in robot.plans] == ["back off upward"]
+
+
+def test_robust_release_looks_again_from_where_the_hand_let_go(tmp_path):
+    """The tree's recovery for a hand that cannot back off: the second ``release`` (no
+    back-off) only looks again, so the next motion plans with the object seen."""
+    tree = tmp_path / "t.yaml"
+    tree.write_text("include: [acfbt:common.yaml]\ntree:\n  call: robust_release\n")
+    robot = _holding(FakeRobot(unreachable=NO_BACK_OFF))
+    looked = []
+    robot.refresh_cloud = lambda: looked.append(robot.held)
+    result = run_tree(load_tree(tree), FakeEpisode(robot=robot), max_sim_time=5.0)
+    assert result.status == "SUCCESS"
+    assert looked == [None]  # once, with the object let go
+    assert [label for label, _ in robot.plans] == list(NO_BACK_OFF)
+
+
+def test_an_open_empty_hand_without_back_off_only_looks_again():
+    robot = FakeRobot()
+    looked = []
+    robot.refresh_cloud = lambda: looked.append(True)
+    episode = FakeEpisode(robot=robot)
+    assert tick_until_done(_release(episode, back_off=0.0)) == Status.SUCCESS
+    assert looked == [True] and episode.sim_time() == 0.0 and not robot.plans
+
+
+@pytest.mark.parametrize(
+    "params, error",
+    [
+        ("{at: [0.0, 0.1], spots: [beside]}", "give `at` or `spots`/`keep_clear`, not both"),
+        ("{keep_clear: true, spots: [clear]}", "give `spots: [clear]` or `keep_clear: true`"),
+        ("{spots: [anywhere]}", "'grasp_spot', 'beside' or 'clear'"),
+        ("{clouds: []}", "at least 1 item"),
+    ],
+)
+def test_place_strategies_are_checked_at_validation(tmp_path, params, error):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(f"tree:\n  place: {params}\n")
+    with pytest.raises(TreeValidationError, match="t.yaml:2:") as info:
+        load_tree(tree)
+    assert error in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "skill, params, error",
+    [
+        ("pour", '{into: "{x}", planners: [line, rrt]}', "'line', 'joint_line' or 'upright_rrt'"),
+        ("pour", '{into: "{x}", routes: [around]}', "'direct' or 'over'"),
+        ("pour", '{into: "{x}", height: 0.15}', "did you mean 'heights'?"),
+        ("lift", "{planners: [screw]}", "'line', 'joint_line', 'upright_rrt' or 'rrt'"),
+        ("release", "{directions: [down]}", "'approach' or 'up'"),
+        ("grasp", '{object: "{x}", berths: [0.5]}', "less than or equal to 0.1"),
+        ("retreat", "{planners: [screw]}", "'line' or 'rrt'"),
+    ],
+)
+def test_strategy_names_are_checked_at_validation(tmp_path, skill, params, error):
+    tree = tmp_path / "t.yaml"
+    tree.write_text(f"blackboard: {{x: null}}\ntree:\n  {skill}: {params}\n")
+    with pytest.raises(TreeValidationError) as info:
+        load_tree(tree)
+    assert error in str(info.value)
