@@ -45,6 +45,11 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
         "drink serve on fixed development seeds: simulated time per skill, wall time against "
         "the physics floor, its tail, IK solves, tick wall time, start-up, pour ratio",
     ),
+    "pour": (
+        "acfbt.bench.pour_speed:bench_pour_speed",
+        "a pour's spill and ratio against its tilt and return speeds, and the flow-stop "
+        "hold (pour task, oracle, development seeds 0-9)",
+    ),
     "tasks": (
         "acfbt.bench.tasks:bench_tasks",
         "simulated and wall seconds per episode of each paper task; wall seconds a "

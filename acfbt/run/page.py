@@ -328,14 +328,81 @@ def _speed(bench: list[tuple[str, dict[str, Any]]]) -> list[str]:
             "",
         ]
         for name in names:
+            figures = data[name]
+            curves = {k: v for k, v in figures.items() if _is_curve(v)}
             lines += [f"| {name} | value |", "|---|---|"]
             lines += [
                 f"| {k} | {_figure(v)} |"
-                for k, v in data[name].items()
-                if k not in ("per_file_ms", "bench_wall_s")
+                for k, v in figures.items()
+                if k not in ("per_file_ms", "bench_wall_s") and k not in curves
             ]
             lines.append("")
+            for k, points in curves.items():
+                keys = list(dict.fromkeys(key for point in points for key in point))
+                lines += [f"{name} {k}:", ""]
+                lines += ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+                lines += [
+                    "| " + " | ".join(_figure(point.get(key, "")) for key in keys) + " |"
+                    for point in points
+                ]
+                lines.append("")
     return lines
+
+
+def _is_curve(value: Any) -> bool:
+    """A benchmark's list of measured points (one dict of figures each)."""
+    return isinstance(value, list) and bool(value) and all(isinstance(v, dict) for v in value)
+
+
+def pour_curve(bench: list[tuple[str, dict[str, Any]]]) -> list[dict[str, Any]]:
+    """The points of ``acfbt bench pour``'s curve, if one of the files has them."""
+    for _, data in bench:
+        curve = data.get("pour", {}).get("curve") if isinstance(data.get("pour"), dict) else None
+        if _is_curve(curve):
+            return curve
+    return []
+
+
+def pour_curve_png(points: list[dict[str, Any]], path: Path) -> None:
+    """Pour ratio and missed particles against tilt speed (the default return and hold),
+    and the pour's simulated seconds; the other settings as labelled points."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    base = points[0]
+    line = sorted(
+        (p for p in points if p["return_speed"] == base["return_speed"] and not p["flow_stop_s"]),
+        key=lambda p: p["tilt_speed"],
+    )
+    others = [p for p in points if p not in line]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9.0, 3.4), dpi=100)
+    xs = [p["tilt_speed"] for p in line]
+    ax.plot(xs, [p["ratio_mean"] for p in line], "o-", label="pour ratio")
+    ax.set_xlabel("tilt speed (fraction of the joint limits)")
+    ax.set_ylabel("received / poured")
+    ax.set_ylim(0, 1.05)
+    ax2 = ax.twinx()
+    ax2.plot(xs, [p["missed_mean"] for p in line], "s--", color="tab:red", label="missed")
+    ax2.set_ylabel("particles missing the receiver", color="tab:red")
+    ax.grid(alpha=0.3)
+
+    def pour_s(p):
+        return p["tilt_sim_s"] + p["hold_sim_s"] + p["return_sim_s"]
+
+    bx.plot(xs, [pour_s(p) for p in line], "o-", label=f"hold {base['flow_stop_s'] or 'full'}")
+    for p in others:
+        label = f"tilt {p['tilt_speed']:g}, return {p['return_speed']:g}, flow stop {p['flow_stop_s']:g} s"
+        bx.scatter([p["tilt_speed"]], [pour_s(p)], marker="x", s=60, label=label, zorder=3)
+    bx.set_xlabel("tilt speed")
+    bx.set_ylabel("tilt + hold + return, simulated s")
+    bx.grid(alpha=0.3)
+    bx.legend(fontsize=7)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format="png", metadata={"Software": None})
+    plt.close(fig)
 
 
 def render(inputs: Inputs, command: str, chart: str | None) -> str:
@@ -383,6 +450,9 @@ def render(inputs: Inputs, command: str, chart: str | None) -> str:
         lines += [f"![success rates with 95 % Wilson intervals]({chart})", ""]
     lines += _accuracy(inputs.accuracy)
     lines += _speed(inputs.bench)
+    if chart and pour_curve(inputs.bench):
+        where = chart.rsplit("/", 1)[0] + "/" + POUR_CURVE_PNG if "/" in chart else POUR_CURVE_PNG
+        lines += [f"![pour ratio, missed particles and pour time against tilt speed]({where})", ""]
     lines += ["## Records", ""]
     lines += [
         f"- `{path}`: " + (f"{n} records" if n >= 0 else "missing") for path, n in inputs.files
@@ -447,6 +517,10 @@ def command_line(
     return " ".join(shlex.quote(str(p)) for p in parts)
 
 
+POUR_CURVE_PNG = "pour_speed.png"
+"""The pour curve's chart, beside the success chart."""
+
+
 def chart_path_for(out: str | Path, chart: str | Path | None = None) -> Path:
     """Where the chart goes: ``chart``, else ``<out dir>/<out stem>/success_rates.png``."""
     out = Path(out)
@@ -489,6 +563,9 @@ def write_page(
     text, inputs = build_page(results, out, accuracy, chart, bench)
     if any(r.trials for r in inputs.rows):
         chart_png(inputs.rows, chart_path_for(out, chart))
+        points = pour_curve(inputs.bench)
+        if points:
+            pour_curve_png(points, chart_path_for(out, chart).parent / POUR_CURVE_PNG)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
     return inputs

@@ -179,6 +179,12 @@ class RobotSession:
         for listener in self.step_listeners:  # a video's frames, taken as the sim steps
             listener()
 
+    def liquid_in_hand(self) -> int | None:
+        """How much liquid (particles) the held container still holds, as a wrist load cell
+        would tell; None where the env has no such sensor or the hand holds no container."""
+        sense = getattr(self.u, "liquid_in_hand", None)
+        return sense() if sense is not None else None
+
     def hold_step(self) -> None:
         """One control step holding the arm at ``hold_q`` with the current gripper command."""
         if self.hold_q is None:

@@ -157,3 +157,22 @@ def test_the_page_shows_the_figures_of_a_benchmark_run(app, records):
     assert "| wall_s | 0.431 |" in page and "| seeds | 0, 1 |" in page
     assert "| sim_time_per_skill_s | pour 30.5, grasp 7.25 |" in page
     assert "--bench bench.json" in page  # the command that rebuilds the page
+
+
+def test_a_benchmark_curve_is_a_table_and_the_pour_curve_a_chart(app, records):
+    import json
+
+    point = {"tilt_speed": 0.12, "return_speed": 0.3, "flow_stop_s": 0.0, "successes": "9/10"}
+    point |= {"ratio_mean": 0.97, "missed_mean": 1.5, "tilt_sim_s": 7.0}
+    point |= {"hold_sim_s": 3.0, "return_sim_s": 2.5}
+    faster = dict(point, tilt_speed=0.3, ratio_mean=0.9, tilt_sim_s=3.5)
+    bench = {"machine": "box", "date": "2026-12-18", "commit": None}
+    bench["pour"] = {"seeds": [0, 1], "curve": [point, faster]}
+    (records / "bench.json").write_text(json.dumps(bench))
+    res = _report(app, "oracle.jsonl", "--bench", "bench.json", "-o", "p.md")
+    assert res.exit_code == 0, res.stderr
+    page = (records / "p.md").read_text()
+    assert "| tilt_speed | return_speed | flow_stop_s | successes | ratio_mean |" in page
+    assert "| 0.3 | 0.3 | 0 | 9/10 | 0.9 | 1.5 | 3.5 | 3 | 2.5 |" in page
+    assert "](p/pour_speed.png)" in page
+    assert (records / "p" / "pour_speed.png").stat().st_size > 1000

@@ -4,6 +4,7 @@ parameters give, and fails with its reason; ``common.yaml``'s subtrees chain the
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from py_trees.common import Status
 
@@ -107,3 +108,33 @@ def test_strategy_names_are_checked_at_validation(tmp_path, skill, params, error
     with pytest.raises(TreeValidationError) as info:
         load_tree(tree)
     assert error in str(info.value)
+
+
+# --- the flow-stop hold -------------------------------------------------------------------
+def _hold(levels, max_steps=20, quiet_steps=4):
+    from acfbt.skills.builtin.pour import UntilFlowStops
+
+    readings = iter(levels)
+    hold = UntilFlowStops(
+        np.zeros(7), GRIPPER_CLOSED, max_steps, quiet_steps, lambda: next(readings)
+    )
+    steps = 0
+    while not hold.done:
+        chunk = hold.next_chunk(2)
+        steps += len(chunk)
+        if not chunk:
+            break
+    return steps
+
+
+def test_the_hold_ends_once_the_liquid_left_has_not_dropped_for_the_quiet_time():
+    # drops for three chunks (6 steps), then steady: 4 quiet steps more, and it ends
+    assert _hold([40, 30, 20, 12, 12, 12, 12, 12, 12]) == 10
+
+
+def test_the_hold_runs_its_full_length_while_the_liquid_keeps_flowing():
+    assert _hold(range(100, 0, -1)) == 20
+
+
+def test_no_reading_counts_as_no_change():
+    assert _hold([40, None, None, None, None]) == 4

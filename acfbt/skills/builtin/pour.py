@@ -79,7 +79,19 @@ class PourParams(SkillParams):
         le=170.0,
         description="final angle of the pourer's container axis from vertical",
     )
-    hold_s: float = Field(default=3.0, ge=0.0, le=20.0, description="seconds to hold the tilt")
+    hold_s: float = Field(
+        default=3.0,
+        ge=0.0,
+        le=20.0,
+        description="seconds to hold the tilt (at most, with `flow_stop_s`)",
+    )
+    flow_stop_s: float = Field(
+        default=0.0,
+        ge=0.0,
+        le=5.0,
+        description="end the hold once the held container has lost no liquid for this many "
+        "seconds (as a wrist load cell tells); 0: hold the full `hold_s`",
+    )
     tilt_speed: float = Field(
         default=0.12, gt=0.0, le=1.0, description="speed scale of the tilting motion"
     )
@@ -243,6 +255,38 @@ def upright_planned_transport(
     return None, why
 
 
+class UntilFlowStops:
+    """Hold ``q`` for at most ``max_steps`` control steps, and end early once ``level()``
+    (the liquid left in the held container) has not dropped for ``quiet_steps`` steps.
+    ``level()`` is read before each chunk, on the ticking thread; None (no reading) counts
+    as no change."""
+
+    def __init__(self, q, gripper: float, max_steps: int, quiet_steps: int, level) -> None:
+        self.hold = HoldStream(q, gripper, max_steps)
+        self.quiet_steps = int(quiet_steps)
+        self.level = level
+        self.lowest: int | None = None
+        self.still = 0  # steps since the level last dropped
+        self.sent = 0  # steps of the last chunk
+
+    @property
+    def done(self) -> bool:
+        return self.hold.done or self.still >= self.quiet_steps
+
+    def next_chunk(self, max_steps: int) -> list:
+        now = self.level()
+        if now is not None and (self.lowest is None or now < self.lowest):
+            self.lowest, self.still = now, 0
+        else:
+            self.still += self.sent
+        if self.done:
+            self.sent = 0
+            return []
+        chunk = self.hold.next_chunk(max_steps)
+        self.sent = len(chunk)
+        return chunk
+
+
 @register_skill("pour")
 class Pour(ScriptedSkill):
     """Pour from the held container into another, by the paper's H/R rule."""
@@ -392,17 +436,19 @@ class Pour(ScriptedSkill):
 
         timed = robot.stream_path
 
+        def hold():
+            steps = int(round(p.hold_s / robot.control_timestep))
+            if p.flow_stop_s <= 0:
+                return HoldStream(robot.hold_q, robot.gripper, steps)
+            quiet = max(1, int(round(p.flow_stop_s / robot.control_timestep)))
+            return UntilFlowStops(robot.hold_q, robot.gripper, steps, quiet, robot.liquid_in_hand)
+
         return [
             Phase(
                 "transport upright to the pre-pour pose", lambda: timed(carry, p.transport_speed)
             ),
             Phase(f"tilt {p.tilt_deg:.0f} deg to pour", lambda: timed(tilt, p.tilt_speed)),
-            Phase(
-                f"hold the pour {p.hold_s:.1f} s",
-                lambda: HoldStream(
-                    robot.hold_q, robot.gripper, int(round(p.hold_s / robot.control_timestep))
-                ),
-            ),
+            Phase(f"hold the pour {p.hold_s:.1f} s", hold),
             Phase(
                 "return upright", lambda: timed(np.vstack([robot.q(), tilt[::-1]]), p.return_speed)
             ),

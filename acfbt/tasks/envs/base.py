@@ -375,6 +375,21 @@ class ACFTableEnv(BaseEnv):
             inside |= self.in_cavity(obj.name, points)
         return spilled_mask(points, inside)
 
+    def liquid_in_hand(self) -> int | None:
+        """Particles (of any liquid) inside the cavity of the container the gripper grasps,
+        None when it grasps none: the stand-in for a wrist load cell, which a pour reads to
+        tell when the flow has stopped."""
+        held = [
+            o
+            for o in self.plan.objects
+            if o.model.cavity is not None and bool(self.agent.is_grasping(o.actor)[0])
+        ]
+        if not held:
+            return None
+        points = [self.particle_positions(source) for source in self.particles]
+        points = np.concatenate(points) if points else np.zeros((0, 3))
+        return int(sum(self.in_cavity(o.name, points).sum() for o in held))
+
     def liquid_report(self, source: str) -> dict[str, int]:
         """Where the liquid that started in ``source`` is now: in each container, spilled."""
         points = self.particle_positions(source)

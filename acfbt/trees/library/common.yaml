@@ -42,11 +42,19 @@ subtrees:
     params:
       receiver: object
       mouth_lead: {type: float, default: 0.015}
+      tilt_speed: {type: float, default: 0.12}
+      return_speed: {type: float, default: 0.3}
+      hold_s: {type: float, default: 3.0}
+      flow_stop_s: {type: float, default: 0.0}
     tree:
       fallback:
         - pour:
             into: "{receiver}"
             mouth_lead: "{mouth_lead}"
+            tilt_speed: "{tilt_speed}"
+            return_speed: "{return_speed}"
+            hold_s: "{hold_s}"
+            flow_stop_s: "{flow_stop_s}"
             heights: [0.15]
             berths: [0.025, 0.0]
             routes: [direct, over]
@@ -54,6 +62,10 @@ subtrees:
         - pour:
             into: "{receiver}"
             mouth_lead: "{mouth_lead}"
+            tilt_speed: "{tilt_speed}"
+            return_speed: "{return_speed}"
+            hold_s: "{hold_s}"
+            flow_stop_s: "{flow_stop_s}"
             heights: [0.15]
             berths: [0.0]
             routes: [direct]
@@ -62,6 +74,10 @@ subtrees:
         - pour:
             into: "{receiver}"
             mouth_lead: "{mouth_lead}"
+            tilt_speed: "{tilt_speed}"
+            return_speed: "{return_speed}"
+            hold_s: "{hold_s}"
+            flow_stop_s: "{flow_stop_s}"
             heights: [0.19, 0.22]
             berths: [0.025, 0.0]
             routes: [direct, over]
