@@ -105,3 +105,15 @@ def test_a_library_include_may_not_leave_the_library(tmp_path):
     message = str(info.value)
     assert "include path '../loader.py' leaves the tree library" in message
     assert "included file 'acfbt:nothing.yaml' not found" in message
+
+
+def test_robust_pours_defaults_are_the_pours_own():
+    """robust_pour passes its speeds and hold to every pour it tries; left out, they are
+    the skill's defaults (one place to change them: both, kept equal here)."""
+    import yaml
+
+    from acfbt.skills.builtin.pour import PourParams
+
+    params = yaml.safe_load((LIBRARY_DIR / "common.yaml").read_text())["subtrees"]["robust_pour"]
+    defaults = {k: v["default"] for k, v in params["params"].items() if isinstance(v, dict)}
+    assert defaults == {k: PourParams.model_fields[k].default for k in defaults}

@@ -3,10 +3,11 @@ and what ending the hold when the flow stops saves.
 
 Plays the library's ``pour.yaml`` (``ACF-Pour-v1``, oracle perception: the curve is about
 the motion, not about seeing) on fixed development seeds once per setting of
-``robust_pour``'s ``tilt_speed``, ``return_speed`` and ``flow_stop_s``, and reports per
+``robust_pour``'s ``tilt_speed``, ``return_speed``, ``flow_stop_s`` and ``transport_speed``, and reports per
 setting the successes, the mean pour ratio (received / poured), the particles that left
 the pourer but missed the receiver, and the simulated seconds of the pour's tilt, hold and
-return. The settings are the points of the curve; the first is the shipped default.
+return. The settings are the points of the curve (:data:`SETTINGS`); the last is the
+shipped default.
 """
 
 from __future__ import annotations
@@ -22,16 +23,18 @@ from acfbt.bench.tasks import LIBRARY
 SEEDS = tuple(range(10))
 """Development seeds (0-4999 are for tuning)."""
 
+SLOW = {"tilt_speed": 0.12, "return_speed": 0.3, "flow_stop_s": 0.0, "transport_speed": 0.5}
+"""The pour's former defaults: a slow tilt, a fixed 3 s hold."""
+
 SETTINGS: tuple[dict[str, float], ...] = (
-    {"tilt_speed": 0.12, "return_speed": 0.3, "flow_stop_s": 0.0},
-    {"tilt_speed": 0.2, "return_speed": 0.3, "flow_stop_s": 0.0},
-    {"tilt_speed": 0.3, "return_speed": 0.3, "flow_stop_s": 0.0},
-    {"tilt_speed": 0.45, "return_speed": 0.3, "flow_stop_s": 0.0},
-    {"tilt_speed": 0.12, "return_speed": 0.3, "flow_stop_s": 0.5},
-    {"tilt_speed": 0.12, "return_speed": 0.6, "flow_stop_s": 0.0},
+    *({**SLOW, "tilt_speed": v} for v in (0.12, 0.2, 0.3, 0.45, 0.6)),
+    {**SLOW, "tilt_speed": 0.45, "return_speed": 0.6},
+    {**SLOW, "tilt_speed": 0.45, "flow_stop_s": 0.5},
+    {"tilt_speed": 0.45, "return_speed": 0.6, "flow_stop_s": 0.5, "transport_speed": 1.0},
 )
-"""The points of the curve: tilt speeds at the default return and hold, the flow-stop hold,
-and a faster return."""
+"""The points of the curve: tilt speeds with the former return, hold and transport; then,
+at tilt 0.45, a faster return, the flow-stop hold, and all of them with the transport at
+full speed (the shipped defaults)."""
 
 POUR_PHASES = ("tilt", "hold", "return")
 """The pour's phases timed (the transport before them does not depend on these speeds)."""
@@ -71,7 +74,7 @@ def bench_pour_speed(
                     episode = pool.get(spec.task, PerceptionSpec("oracle"), seed)
                     clock = {"t": 0.0}
 
-                    def on_tick(info, clock=clock) -> None:
+                    def on_tick(info, clock=clock, phases=phases) -> None:
                         key = phase_of(info.active, info.feedback)
                         for name in POUR_PHASES:
                             if key.startswith(f"pour: {name}"):

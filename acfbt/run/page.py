@@ -372,8 +372,9 @@ def pour_curve_png(points: list[dict[str, Any]], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     base = points[0]
+    fixed = [k for k in ("return_speed", "flow_stop_s", "transport_speed") if k in base]
     line = sorted(
-        (p for p in points if p["return_speed"] == base["return_speed"] and not p["flow_stop_s"]),
+        (p for p in points if all(p.get(k) == base[k] for k in fixed)),
         key=lambda p: p["tilt_speed"],
     )
     others = [p for p in points if p not in line]
@@ -391,9 +392,9 @@ def pour_curve_png(points: list[dict[str, Any]], path: Path) -> None:
     def pour_s(p):
         return p["tilt_sim_s"] + p["hold_sim_s"] + p["return_sim_s"]
 
-    bx.plot(xs, [pour_s(p) for p in line], "o-", label=f"hold {base['flow_stop_s'] or 'full'}")
+    bx.plot(xs, [pour_s(p) for p in line], "o-", label=", ".join(f"{k} {base[k]:g}" for k in fixed))
     for p in others:
-        label = f"tilt {p['tilt_speed']:g}, return {p['return_speed']:g}, flow stop {p['flow_stop_s']:g} s"
+        label = ", ".join(f"{k.replace('_speed', '')} {p[k]:g}" for k in ("tilt_speed", *fixed))
         bx.scatter([p["tilt_speed"]], [pour_s(p)], marker="x", s=60, label=label, zorder=3)
     bx.set_xlabel("tilt speed")
     bx.set_ylabel("tilt + hold + return, simulated s")

@@ -86,23 +86,26 @@ class PourParams(SkillParams):
         description="seconds to hold the tilt (at most, with `flow_stop_s`)",
     )
     flow_stop_s: float = Field(
-        default=0.0,
+        default=0.5,
         ge=0.0,
         le=5.0,
         description="end the hold once the held container has lost no liquid for this many "
         "seconds (as a wrist load cell tells); 0: hold the full `hold_s`",
     )
     tilt_speed: float = Field(
-        default=0.12, gt=0.0, le=1.0, description="speed scale of the tilting motion"
+        default=0.45,
+        gt=0.0,
+        le=1.0,
+        description="speed scale of the tilting motion (`acfbt bench pour`: spill against it)",
     )
     return_speed: float = Field(
-        default=0.3,
+        default=0.6,
         gt=0.0,
         le=1.0,
         description="speed scale of the return upright (the pourer is empty by then)",
     )
     transport_speed: float = Field(
-        default=0.5, gt=0.0, le=1.0, description="speed scale of the upright transport"
+        default=1.0, gt=0.0, le=1.0, description="speed scale of the upright transport"
     )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
     berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = Field(

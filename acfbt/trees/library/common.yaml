@@ -42,10 +42,11 @@ subtrees:
     params:
       receiver: object
       mouth_lead: {type: float, default: 0.015}
-      tilt_speed: {type: float, default: 0.12}
-      return_speed: {type: float, default: 0.3}
+      tilt_speed: {type: float, default: 0.45}
+      return_speed: {type: float, default: 0.6}
       hold_s: {type: float, default: 3.0}
-      flow_stop_s: {type: float, default: 0.0}
+      flow_stop_s: {type: float, default: 0.5}
+      transport_speed: {type: float, default: 1.0}
     tree:
       fallback:
         - pour:
@@ -55,6 +56,7 @@ subtrees:
             return_speed: "{return_speed}"
             hold_s: "{hold_s}"
             flow_stop_s: "{flow_stop_s}"
+            transport_speed: "{transport_speed}"
             heights: [0.15]
             berths: [0.025, 0.0]
             routes: [direct, over]
@@ -66,6 +68,7 @@ subtrees:
             return_speed: "{return_speed}"
             hold_s: "{hold_s}"
             flow_stop_s: "{flow_stop_s}"
+            transport_speed: "{transport_speed}"
             heights: [0.15]
             berths: [0.0]
             routes: [direct]
@@ -78,6 +81,7 @@ subtrees:
             return_speed: "{return_speed}"
             hold_s: "{hold_s}"
             flow_stop_s: "{flow_stop_s}"
+            transport_speed: "{transport_speed}"
             heights: [0.19, 0.22]
             berths: [0.025, 0.0]
             routes: [direct, over]
