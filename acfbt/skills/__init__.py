@@ -15,6 +15,7 @@ _PUBLIC = {
     "Ref": "acfbt.skills.api",
     "Ports": "acfbt.skills.api",
     "ref_key": "acfbt.skills.api",
+    "strategies": "acfbt.skills.api",
     "register_skill": "acfbt.skills.registry",
     "Condition": "acfbt.skills.condition",
     "register_condition": "acfbt.skills.condition",
@@ -32,6 +33,8 @@ _PUBLIC = {
     "STRAIGHT": "acfbt.skills.motion.planner",
     "STRAIGHT_OR_FREE": "acfbt.skills.motion.planner",
     "FREE": "acfbt.skills.motion.planner",
+    "MovePlanner": "acfbt.skills.motion.planner",
+    "move_planners": "acfbt.skills.motion.planner",
     "ik_chain": "acfbt.skills.motion.cartesian",
 }
 """Public name -> the module that defines it."""

@@ -19,7 +19,7 @@ import typing
 from typing import Annotated, Any, ClassVar, Protocol
 
 import py_trees
-from pydantic import BaseModel, ConfigDict, StringConstraints, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints, ValidationError
 
 from acfbt.skills.context import SkillContext
 
@@ -29,6 +29,13 @@ REF_PATTERN = re.compile(r"^\{([A-Za-z_][A-Za-z0-9_]*)\}$")
 
 Ref = Annotated[str, StringConstraints(pattern=REF_PATTERN.pattern)]
 """A blackboard reference ``"{key}"``."""
+
+
+def strategies(default: typing.Sequence[Any], description: str) -> Any:
+    """A parameter listing a skill's strategies (candidate sets, planners, heights, spots),
+    tried in the order given, each once: at least one, ``default`` when left out. What to
+    try after they all fail is the tree's (``docs/plugins.md``)."""
+    return Field(default=list(default), min_length=1, description=description)
 
 
 def ref_key(value: Any) -> str | None:

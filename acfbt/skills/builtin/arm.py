@@ -9,7 +9,7 @@ from pydantic import Field, model_validator
 
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import PANDA_READY_QPOS
-from acfbt.skills.api import SkillParams
+from acfbt.skills.api import SkillParams, strategies
 from acfbt.skills.motion.cartesian import rotate_pose_about_point, rotation_about
 from acfbt.skills.motion.kinematics import Kinematics
 from acfbt.skills.motion.planner import STRAIGHT, MovePlanner, move_planners
@@ -129,10 +129,9 @@ class LiftParams(SkillParams):
         description="where `height` is out of reach even drawn in (the wrist at a joint "
         "limit), lift as high as reachable, but at least this many metres",
     )
-    planners: list[LiftPlanner] = Field(
-        default=list(LIFT_PLANNERS),
-        min_length=1,
-        description="tried in this order: line (straight up), joint_line and upright_rrt (a "
+    planners: list[LiftPlanner] = strategies(
+        list(LIFT_PLANNERS),
+        "tried in this order: line (straight up), joint_line and upright_rrt (a "
         "held container kept upright, to the goal found), rrt (free, to the goal found)",
     )
 
@@ -183,10 +182,9 @@ class RetreatParams(SkillParams):
     distance: float = Field(
         default=0.1, gt=0.0, le=0.4, description="metres back along the approach axis"
     )
-    planners: list[MovePlanner] = Field(
-        default=["line", "rrt"],
-        min_length=1,
-        description="planners of the move back, tried in this order: line (straight), rrt (any free path)",
+    planners: list[MovePlanner] = strategies(
+        ["line", "rrt"],
+        "planners of the move back, tried in this order: line (straight), rrt (any free path)",
     )
 
 
@@ -264,17 +262,15 @@ class ReleaseParams(SkillParams):
         le=0.3,
         description="metres to back off after opening (0: open only)",
     )
-    directions: list[BackOff] = Field(
-        default=["approach", "up"],
-        min_length=1,
-        description="ways to back off, tried in this order: approach (back along the approach "
+    directions: list[BackOff] = strategies(
+        ["approach", "up"],
+        "ways to back off, tried in this order: approach (back along the approach "
         "axis), up (straight up: a hand low beside a neighbour); none free fails the skill, "
         "with the object let go",
     )
-    planners: list[MovePlanner] = Field(
-        default=["line", "rrt"],
-        min_length=1,
-        description="planners of each back-off, tried in this order: line (straight), rrt (any free path)",
+    planners: list[MovePlanner] = strategies(
+        ["line", "rrt"],
+        "planners of each back-off, tried in this order: line (straight), rrt (any free path)",
     )
 
 
@@ -371,33 +367,29 @@ class PlaceParams(SkillParams):
         le=0.3,
         description="metres to lift straight up first (a spoon still over the bowl it stirred)",
     )
-    spots: list[PlaceSpot] = Field(
-        default=["grasp_spot", "beside"],
-        min_length=1,
-        description="without `at`: where to put it down, tried in this order (the first "
+    spots: list[PlaceSpot] = strategies(
+        ["grasp_spot", "beside"],
+        "without `at`: where to put it down, tried in this order (the first "
         "whose put-down and the pose above it have IK): grasp_spot (where it was grasped), "
         "beside (4 or 8 cm from there), clear (the spots nearest there that stand in no "
         "other known object's corridor from the robot: the next grasp's way)",
     )
     keep_clear: bool = Field(default=False, description="shorthand for `spots: [clear]`")
-    clouds: list[PlaceCloud] = Field(
-        default=["fresh", "before"],
-        min_length=1,
-        description="obstacle clouds the carry above the spot is planned in, tried in this "
+    clouds: list[PlaceCloud] = strategies(
+        ["fresh", "before"],
+        "obstacle clouds the carry above the spot is planned in, tried in this "
         "order: fresh (new pictures: a stale cloud may have lost a rim the planner dropped "
         "around the hand) and before (the cloud the skill started with)",
     )
-    turns_deg: list[Annotated[float, Field(ge=-180.0, le=180.0)]] = Field(
-        default=[0.0],
-        min_length=1,
-        description="turns of the object about its vertical axis (degrees) tried in this order "
+    turns_deg: list[Annotated[float, Field(ge=-180.0, le=180.0)]] = strategies(
+        [0.0],
+        "turns of the object about its vertical axis (degrees) tried in this order "
         "at each spot: the hand keeps its grip, the object lands turned (a far spot the "
         "grasp's own heading cannot reach)",
     )
-    planners: list[MovePlanner] = Field(
-        default=["line", "rrt"],
-        min_length=1,
-        description="planners of the lift clear (best effort: where none is free, the carry starts from here) and of the lowering to the table, tried in this order: line (straight), rrt (any free path)",
+    planners: list[MovePlanner] = strategies(
+        ["line", "rrt"],
+        "planners of the lift clear (best effort: where none is free, the carry starts from here) and of the lowering to the table, tried in this order: line (straight), rrt (any free path)",
     )
 
     @model_validator(mode="after")

@@ -19,7 +19,7 @@ from pydantic import Field
 
 from acfbt.core.robot import PANDA_REST_QPOS
 from acfbt.core.vocabulary import PartClass
-from acfbt.skills.api import Ref, SkillParams
+from acfbt.skills.api import Ref, SkillParams, strategies
 from acfbt.skills.grasping import (
     CANDIDATE_SETS,
     CandidateSet,
@@ -52,18 +52,16 @@ class GraspParams(SkillParams):
     pre_distance: float = Field(
         default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)"
     )
-    candidates: list[CandidateSet] = Field(
-        default=list(CANDIDATE_SETS),
-        min_length=1,
-        description="candidate sets to try, in this order, each ranked once the one before "
+    candidates: list[CandidateSet] = strategies(
+        list(CANDIDATE_SETS),
+        "candidate sets to try, in this order, each ranked once the one before "
         "has none left that is reachable or holds: the part's own (primary), a utensil's "
         "pinches turned 30 or 45 degrees about the approach (the handle squares up between "
         "the pads; empty for other parts)",
     )
-    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = Field(
-        default=[FREE_MOVE_CLEARANCE, 0.0],
-        min_length=1,
-        description="buffers (m) kept around the seen points for the free move to each "
+    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = strategies(
+        [FREE_MOVE_CLEARANCE, 0.0],
+        "buffers (m) kept around the seen points for the free move to each "
         "pre-grasp pose, tried in this order (0: the planner's own 1 cm); a wide one first: "
         "with 1 cm a finger brushing past a tall bottle's unseen far side knocked it over",
     )

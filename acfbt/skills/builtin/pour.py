@@ -19,7 +19,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field
 
-from acfbt.skills.api import Ref, SkillParams
+from acfbt.skills.api import Ref, SkillParams, strategies
 from acfbt.skills.motion.cartesian import ik_chain, rotate_pose_about_point, rotation_about
 from acfbt.skills.motion.kinematics import Kinematics
 from acfbt.skills.motion.upright import upright_joint_line
@@ -54,10 +54,9 @@ bowl), to each of the 8 directions."""
 
 class PourParams(SkillParams):
     into: Ref = Field(description="blackboard reference to the receiving container")
-    heights: list[Annotated[float, Field(gt=0.0, le=0.4)]] = Field(
-        default=[0.15],
-        min_length=1,
-        description="H: pourer keypoint heights above the receiver keypoint (m), tried in "
+    heights: list[Annotated[float, Field(gt=0.0, le=0.4)]] = strategies(
+        [0.15],
+        "H: pourer keypoint heights above the receiver keypoint (m), tried in "
         "this order (a higher H puts the wrist above a neighbour standing between the robot "
         "and the receiver)",
     )
@@ -108,23 +107,20 @@ class PourParams(SkillParams):
         default=1.0, gt=0.0, le=1.0, description="speed scale of the upright transport"
     )
     waypoints: int = Field(default=12, ge=3, le=60, description="IK waypoints along the tilt")
-    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = Field(
-        default=[TRANSPORT_CLEARANCE, 0.0],
-        min_length=1,
-        description="buffers (m) kept around the seen points while planning, tried in this "
+    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = strategies(
+        [TRANSPORT_CLEARANCE, 0.0],
+        "buffers (m) kept around the seen points while planning, tried in this "
         "order at each height (0: the planner's own 1 cm); a wide one first: the hand carrying "
         "a mug past a bottle's unseen far side knocked it over",
     )
-    routes: list[PourRoute] = Field(
-        default=["direct", "over"],
-        min_length=1,
-        description="candidate transports, in this order: direct (straight to each pouring "
+    routes: list[PourRoute] = strategies(
+        ["direct", "over"],
+        "candidate transports, in this order: direct (straight to each pouring "
         "pose beside the receiver) and over (up, across above what stands in the way, down)",
     )
-    planners: list[PourPlanner] = Field(
-        default=["line", "joint_line"],
-        min_length=1,
-        description="for each candidate in turn, the planners tried in this order until one "
+    planners: list[PourPlanner] = strategies(
+        ["line", "joint_line"],
+        "for each candidate in turn, the planners tried in this order until one "
         "carries the pourer there upright (line, joint_line, upright_rrt); the tilt is then "
         "planned from there. joint_line and upright_rrt plan to the candidate's end, which an "
         "over route shares with its direct one, so they are tried on direct routes only",
