@@ -33,3 +33,14 @@ def test_ports_and_direct_children_are_accepted_and_typos_refused(validator):
     assert not list(validator.iter_errors(ok))
     assert list(validator.iter_errors({"name": "t", "tree": {"lift": {"heigth": 0.1}}}))
     assert list(validator.iter_errors({"name": "t", "tree": {"lift": {"height": "{not a key}"}}}))
+
+
+def test_subtree_parameters_with_defaults_are_accepted_and_bad_ones_refused(validator):
+    def tree(params):
+        return {"tree": {"wait": {}}, "subtrees": {"s": {"params": params, "tree": {"wait": {}}}}}
+
+    assert not list(
+        validator.iter_errors(tree({"h": "float", "g": {"type": "float", "default": 1}}))
+    )
+    assert list(validator.iter_errors(tree({"h": {"typ": "float"}})))
+    assert list(validator.iter_errors(tree({"h": {"type": "number"}})))

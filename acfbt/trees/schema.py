@@ -188,7 +188,20 @@ def tree_schema() -> dict[str, Any]:
                 "properties": {
                     "params": {
                         "type": "object",
-                        "additionalProperties": {"enum": list(PARAM_TYPES)},
+                        "additionalProperties": {
+                            "anyOf": [
+                                {"enum": list(PARAM_TYPES)},
+                                {
+                                    "type": "object",
+                                    "properties": {
+                                        "type": {"enum": list(PARAM_TYPES)},
+                                        "default": {},
+                                    },
+                                    "required": ["type"],
+                                    "additionalProperties": False,
+                                },
+                            ]
+                        },
                     },
                     "tree": NODE,
                     "description": {"type": "string"},
