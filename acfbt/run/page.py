@@ -16,7 +16,7 @@ import shlex
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from typing import Any
 
 from acfbt.run.results import TrialRecord, keep_latest, scan_results
@@ -452,7 +452,7 @@ def render(inputs: Inputs, command: str, chart: str | None) -> str:
     lines += _accuracy(inputs.accuracy)
     lines += _speed(inputs.bench)
     if chart and pour_curve(inputs.bench):
-        where = chart.rsplit("/", 1)[0] + "/" + POUR_CURVE_PNG if "/" in chart else POUR_CURVE_PNG
+        where = PurePosixPath(chart).with_name(POUR_CURVE_PNG).as_posix()  # beside the chart
         lines += [f"![pour ratio, missed particles and pour time against tilt speed]({where})", ""]
     lines += ["## Records", ""]
     lines += [

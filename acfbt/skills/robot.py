@@ -9,6 +9,7 @@ One ``RobotSession`` lives per env; ``reset()`` starts a new episode.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -126,8 +127,9 @@ class RobotSession:
         return self.planner.obstacle_points
 
     def point_buffer(self, radius: float):
-        """Plan inside the block with ``radius`` (m) around every obstacle point."""
-        return self.planner.point_buffer(radius)
+        """Plan inside the block with ``radius`` (m) around every obstacle point; 0 keeps
+        the planner's own buffer (a skill's ``berths`` list it as the last resort)."""
+        return self.planner.point_buffer(radius) if radius > 0 else nullcontext()
 
     def ik_from_here(self, pose: np.ndarray) -> list[np.ndarray]:
         """IK solutions of ``pose``, nearest the arm's joints first."""

@@ -94,10 +94,9 @@ def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None, planners=LIFT_
         if result.success:
             return robot.stream(result)
         why.append(result.status)
-    upright = [q for q in planners if q in ("joint_line", "upright_rrt")]
     if q_goal is not None:
         for planner in planners:
-            if planner in upright and container:
+            if planner in ("joint_line", "upright_rrt") and container:
                 # near a joint limit a fresh IK may miss the solution just found: go to it
                 path, why_upright = robot.upright_path(
                     q_goal, held.part("container").axis, planners=(planner,)
@@ -283,7 +282,7 @@ class Release(ScriptedSkill):
 
     def script(self):
         robot = self.robot
-        self._let_go = robot.held.object_id if robot.held is not None else None
+        let_go = robot.held.object_id if robot.held is not None else None
 
         def forget():
             robot.release_hold()
@@ -318,16 +317,16 @@ class Release(ScriptedSkill):
                     "approach": ("back off", _translated(tcp, -self.params.back_off * tcp[:3, 2])),
                     "up": ("back off upward", _translated(tcp, [0, 0, self.params.back_off])),
                 }
+                planners = move_planners(self.params.planners)
                 why = []
                 for direction in self.params.directions:
                     label, target = targets[direction]
-                    planners = move_planners(self.params.planners)
                     result = robot.plan_pose(target, label, planners=planners)
                     if result.success:
                         return robot.stream(result)
                     why.append(f"{direction}: {result.status}")
-                let_go = f"let go of {self._let_go}" if self._let_go else "opened"
-                raise SkillFailure(f"{let_go}, but no free back-off ({'; '.join(why)})")
+                done = f"let go of {let_go}" if let_go else "opened"
+                raise SkillFailure(f"{done}, but no free back-off ({'; '.join(why)})")
 
             phases.append(Phase("back off", back_off, check=see_it_again))
         return phases
@@ -418,6 +417,7 @@ class Place(ScriptedSkill):
         if robot.held is None:
             raise SkillFailure("place needs a held object; nothing is held")
         grasp_tcp = robot.held.grasp_tcp_world
+        planners = move_planners(self.params.planners)  # the lift clear's and the lowering's
 
         def put_down(shift_xy, turn_deg: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
             """The TCP poses putting it down shifted by ``shift_xy`` and turned by
@@ -508,7 +508,7 @@ class Place(ScriptedSkill):
         def lift_clear():
             # best effort: where no straight lift is free, the carry plans from here
             up = _translated(robot.tcp_pose(), [0, 0, self.params.lift])
-            result = robot.plan_pose(up, "lift clear", planners=move_planners(self.params.planners))
+            result = robot.plan_pose(up, "lift clear", planners=planners)
             if not result.success:
                 return HoldStream(robot.q(), robot.gripper, 1)
             return robot.stream(result)
@@ -518,12 +518,7 @@ class Place(ScriptedSkill):
             Phase("carry above the place", carry),
             Phase(
                 "lower to the table",
-                planned(
-                    robot,
-                    lambda: chosen["down"],
-                    "place",
-                    planners=move_planners(self.params.planners),
-                ),
+                planned(robot, lambda: chosen["down"], "place", planners=planners),
             ),
         ]
 

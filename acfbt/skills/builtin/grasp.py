@@ -12,7 +12,6 @@ utensil's pinch turned about its approach: the object squares up as the fingers 
 
 from __future__ import annotations
 
-from contextlib import nullcontext
 from typing import Annotated, Literal
 
 from pydantic import Field
@@ -191,7 +190,7 @@ class Grasp(ScriptedSkill):
         (a berth that blocks the start or goal fails, and the next is tried)."""
         robot = self.robot
         for berth in self.params.berths:
-            with robot.point_buffer(berth) if berth > 0 else nullcontext():
+            with robot.point_buffer(berth):
                 result = robot.plan_qpos(q_goal, "pre-grasp")
             if result.success:
                 break

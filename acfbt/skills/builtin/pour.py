@@ -13,7 +13,6 @@ chains calls with ``fallback``.
 
 from __future__ import annotations
 
-from contextlib import nullcontext
 from typing import Annotated, Literal
 
 import numpy as np
@@ -418,8 +417,7 @@ class Pour(ScriptedSkill):
         for height in p.heights:
             for clearance in p.berths:
                 reasons.clear()
-                berth = robot.point_buffer(clearance) if clearance > 0 else nullcontext()
-                with berth:
+                with robot.point_buffer(clearance):
                     self._plan = search(height)
                 if self._plan is not None:
                     break
