@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from acfbt.core.voxels import voxel_groups
+
 
 @dataclass
 class MeanShiftResult:
@@ -36,9 +38,7 @@ def _bin_seeds(x: np.ndarray, bandwidth: float, max_seeds: int) -> np.ndarray:
     populated ``max_seeds`` voxels; so every separated cluster gets a start."""
     if len(x) <= max_seeds:
         return x.copy()
-    keys = np.floor(x / bandwidth).astype(np.int64)
-    _, inverse, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
+    inverse, counts = voxel_groups(x, bandwidth)
     sums = np.zeros((len(counts), x.shape[1]), dtype=x.dtype)
     np.add.at(sums, inverse, x)
     means = sums / counts[:, None]

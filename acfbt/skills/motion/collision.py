@@ -19,6 +19,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from acfbt.core.voxels import voxel_means
+
 PANDA_CHAIN = (
     "panda_link0",
     "panda_link1",
@@ -152,12 +154,7 @@ def voxel_downsample(points, voxel: float = 0.01) -> np.ndarray:
     pts = _points(points)
     if len(pts) == 0 or voxel <= 0:
         return pts
-    keys = np.floor(pts / voxel).astype(np.int64)
-    _, inverse, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
-    inverse = inverse.reshape(-1)
-    sums = np.zeros((len(counts), 3))
-    np.add.at(sums, inverse, pts)
-    return sums / counts[:, None]
+    return voxel_means(pts, voxel)
 
 
 def build_obstacle_cloud(
