@@ -108,9 +108,9 @@ def outstanding() -> frozenset[Job | Hold]:
 
 
 def on_main(fn: Callable[[], Any]) -> Any:
-    """``fn()`` on the ticking thread: a job's rendering (a C++ call that keeps the
-    interpreter for ~75 ms a camera) is done between two ticks, one call per pause, instead
-    of stalling a tick. Outside a job it simply calls ``fn()``."""
+    """``fn()`` on the ticking thread, in the next pause between two ticks (one call per
+    pause): work that must not run in the worker, such as asking the renderer for pictures
+    (:func:`acfbt.skills.cameras.take_pictures`). Outside a job it simply calls ``fn()``."""
     if not in_job():
         return fn()
     request: Future = Future()

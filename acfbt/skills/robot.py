@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from acfbt.core.acf import ObjectACFs
-from acfbt.skills import background
+from acfbt.skills.cameras import take_pictures
 from acfbt.skills.motion.collision import (
     build_obstacle_cloud,
     remove_held_object_points,
@@ -342,9 +342,7 @@ class RobotSession:
         from the world model): the scene may have changed since the last ``detect``."""
         from acfbt.tasks.cameras import RGBD_CAMERAS  # imports ManiSkill: not at validation
 
-        frames: dict = {}
-        for camera in RGBD_CAMERAS:  # one picture per pause between ticks when thinking
-            frames.update(background.on_main(lambda camera=camera: self.u.observe((camera,))))
+        frames = take_pictures(self.u, RGBD_CAMERAS)
         self.camera_points = [camera_points(f) for f in frames.values()]
         if self.held is not None:
             pose, half = held_box_in_tcp(self.held)

@@ -12,6 +12,7 @@ from pydantic import Field, model_validator
 from acfbt.core.vocabulary import PART_ACTIONS, Action, Category, PartClass
 from acfbt.skills import background
 from acfbt.skills.api import Skill, SkillParams
+from acfbt.skills.cameras import take_pictures
 from acfbt.skills.registry import register_skill
 from acfbt.skills.robot import camera_points
 from acfbt.skills.world_model import anchor
@@ -33,32 +34,27 @@ class Detect(Skill):
     Params = DetectParams
 
     def initialise(self) -> None:
-        self._frames: dict = {}
-        self._to_render = list(dict.fromkeys(self.params.cameras))
-        self._hold = background.hold("detect: cameras")  # the world waits for the pictures
-        self._job = None
+        ctx, cameras = self.context, list(self.params.cameras)
+
+        def look() -> tuple[list, list]:
+            frames = take_pictures(ctx.env, cameras)
+            background.checkpoint()
+            points = [camera_points(f) for f in frames.values()]
+            return ctx.estimator.estimate(frames, env=ctx.env), points
+
+        # the pictures, their points and the estimate, in the worker (the world waits)
+        self._job = background.submit(look, "detect: cameras and estimate")
+        self.feedback_message = "taking the pictures and estimating the ACFs"
 
     def update(self) -> py_trees.common.Status:
         ctx = self.context
-        if self._to_render:  # one camera rendered per tick
-            camera = self._to_render.pop(0)
-            self._frames.update(ctx.env.observe((camera,)))
-            if self._to_render:
-                return self.running(f"took the {camera} picture")
-            frames = dict(self._frames)
-            self._job = background.submit(
-                lambda: ctx.estimator.estimate(frames, env=ctx.env), "detect: estimate"
-            )
-            self._hold.release()
-            return self.running("estimating the ACFs")
         if not self._job.done():
             return self.running("estimating the ACFs")
-        detections, self._job = self._job.result(), None
-        frames = self._frames
+        (detections, points), self._job = self._job.result(), None
         robot = ctx.robot
         keep = set()
         if robot is not None:
-            robot.see([camera_points(f) for f in frames.values()])
+            robot.see(points)
             if robot.held is not None:
                 keep = {robot.held.object_id}
                 ctx.world.set(robot.held_acfs_world())
@@ -74,9 +70,7 @@ class Detect(Skill):
         return self.succeed(f"detected {len(ids)} objects: {summary}")
 
     def terminate(self, new_status: py_trees.common.Status) -> None:
-        hold, job = getattr(self, "_hold", None), getattr(self, "_job", None)
-        if hold is not None:
-            hold.release()
+        job = getattr(self, "_job", None)
         if job is not None and new_status == py_trees.common.Status.INVALID:
             job.cancel()
             self._job = None

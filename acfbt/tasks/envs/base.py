@@ -14,6 +14,7 @@ import numpy as np
 import sapien
 import torch
 from mani_skill.envs.sapien_env import BaseEnv
+from mani_skill.utils import common, sapien_utils
 from mani_skill.utils.scene_builder.table import TableSceneBuilder
 from mani_skill.utils.structs.types import SimConfig
 
@@ -375,15 +376,44 @@ class ACFTableEnv(BaseEnv):
             inside |= self.in_cavity(obj.name, points)
         return spilled_mask(points, inside)
 
+    def grasped(self, names: list[str]) -> list[str]:
+        """Those of the objects ``names`` that both fingers grasp, as ManiSkill's
+        ``Panda.is_grasping`` decides (at least 0.5 N from each finger, pushing within 85 deg
+        of its opening direction), from one pass over the scene's contacts instead of two
+        per object: a filled scene has hundreds of contacts, most of them the particles'."""
+        agent = self.agent
+        fingers = [agent.finger1_link, agent.finger2_link]
+        entities = [link._bodies[0].entity for link in fingers]
+        contacts = [
+            c
+            for c in self.scene.px.get_contacts()
+            if c.bodies[0].entity in entities or c.bodies[1].entity in entities
+        ]
+        # the fingers' opening directions, as is_grasping takes them
+        opening = [
+            fingers[0].pose.to_transformation_matrix()[..., :3, 1],
+            -fingers[1].pose.to_transformation_matrix()[..., :3, 1],
+        ]
+        out = []
+        for name in names:
+            target = self.object(name).actor._bodies[0].entity
+            ok = True
+            for entity, direction in zip(entities, opening):
+                impulse = sapien_utils.get_pairwise_contact_impulse(contacts, entity, target)
+                force = common.to_tensor(impulse)[None, :] / self.scene.px.timestep
+                magnitude = torch.linalg.norm(force, axis=1)
+                angle = common.compute_angle_between(direction, force)
+                ok = ok and bool(torch.logical_and(magnitude >= 0.5, torch.rad2deg(angle) <= 85)[0])
+            if ok:
+                out.append(name)
+        return out
+
     def liquid_in_hand(self) -> int | None:
         """Particles (of any liquid) inside the cavity of the container the gripper grasps,
         None when it grasps none: the stand-in for a wrist load cell, which a pour reads to
         tell when the flow has stopped."""
-        held = [
-            o
-            for o in self.plan.objects
-            if o.model.cavity is not None and bool(self.agent.is_grasping(o.actor)[0])
-        ]
+        containers = [o.name for o in self.plan.objects if o.model.cavity is not None]
+        held = [self.object(name) for name in self.grasped(containers)]
         if not held:
             return None
         points = [self.particle_positions(source) for source in self.particles]
@@ -411,13 +441,32 @@ class ACFTableEnv(BaseEnv):
                     comp.color = np.clip(rng.uniform(0.5, 1.5) * np.ones(3), 0, 3).tolist()
 
     def observe(self, cameras: tuple[str, ...] = RGBD_CAMERAS) -> dict[str, CameraFrame]:
-        """Render both RGB-D cameras now (rendering happens only when asked)."""
+        """Render the RGB-D cameras now (rendering happens only when asked)."""
+        self.capture(cameras)
+        return self.frames(self.pictures(cameras))
+
+    def capture(self, cameras: tuple[str, ...] = RGBD_CAMERAS) -> None:
+        """Start rendering ``cameras`` from the scene as it is now. Lavapipe renders in its
+        own threads: :meth:`pictures` collects the result (and waits for what is left)."""
         self.scene.update_render(update_sensors=True, update_human_render_cameras=False)
-        frames = {}
+        for name in cameras:
+            self.scene.sensors[name].capture()
+
+    def pictures(self, cameras: tuple[str, ...] = RGBD_CAMERAS) -> dict[str, tuple]:
+        """The captured cameras' colour, position and segmentation textures and camera
+        parameters: the renderer's part of a frame, for :meth:`frames`."""
+        out = {}
         for name in cameras:
             sensor = self.scene.sensors[name]
-            sensor.capture()
-            color, position, seg = sensor.camera.get_picture(["Color", "Position", "Segmentation"])
+            textures = sensor.camera.get_picture(["Color", "Position", "Segmentation"])
+            out[name] = (*textures, sensor.get_params())
+        return out
+
+    def frames(self, pictures: dict[str, tuple]) -> dict[str, CameraFrame]:
+        """Camera frames from :meth:`pictures`: conversions that need no renderer (they may
+        run in a skill's worker thread)."""
+        frames = {}
+        for name, (color, position, seg, params) in pictures.items():
             rgb = (color[0, ..., :3].clamp(0, 1) * 255).to(torch.uint8).numpy()
             depth = (-position[0, ..., 2]).numpy().astype(np.float32)
             depth[position[0, ..., 3].numpy() >= 1] = 0.0  # w >= 1 marks the far plane / no hit
@@ -430,7 +479,6 @@ class ACFTableEnv(BaseEnv):
             for aid in self.object_ids:
                 object_seg[actor_ids == aid] = aid
             robot_mask = np.isin(actor_ids, self.robot_ids)
-            params = sensor.get_params()
             cam2world = params["cam2world_gl"][0].numpy().astype(np.float64) @ GL_TO_CV
             frames[name] = CameraFrame(
                 name,

@@ -73,7 +73,7 @@ class EnvState:
         return self.env.on_table(points)
 
     def grasping(self, name: str) -> bool:
-        return bool(self.env.agent.is_grasping(self.env.object(name).actor)[0])
+        return bool(self.env.grasped([name]))
 
     def tcp(self) -> np.ndarray:
         return np.asarray(self.env.agent.tcp.pose.sp.p, dtype=np.float64)
