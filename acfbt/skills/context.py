@@ -81,14 +81,15 @@ class SkillContext:
     and holds);
     ``estimator``: the configured ACF estimator (``acfbt.perception.estimators``);
     ``world``: detected objects and their ACFs;
-    ``steps_per_tick``: the most control steps a skill sends per ``update()``.
+    ``steps_per_tick``: the most control steps a skill sends per ``update()`` (one: a
+    tick is one 50 ms control step of a moving arm, the physics of a filled scene included).
     """
 
     env: Any
     robot: Robot | None = None
     estimator: Estimator | None = None
     world: WorldModel = field(default_factory=WorldModel)
-    steps_per_tick: int = 2
+    steps_per_tick: int = 1
     seed: int = 0
 
     @property

@@ -111,16 +111,20 @@ def test_strategy_names_are_checked_at_validation(tmp_path, skill, params, error
 
 
 # --- the flow-stop hold -------------------------------------------------------------------
-def _hold(levels, max_steps=20, quiet_steps=4):
+def _hold(levels, max_steps=20, quiet_steps=4, chunk_steps=2, read_at=None):
     from acfbt.skills.builtin.pour import UntilFlowStops
 
     readings = iter(levels)
-    hold = UntilFlowStops(
-        np.zeros(7), GRIPPER_CLOSED, max_steps, quiet_steps, lambda: next(readings)
-    )
     steps = 0
+
+    def level():
+        if read_at is not None:
+            read_at.append(steps)
+        return next(readings)
+
+    hold = UntilFlowStops(np.zeros(7), GRIPPER_CLOSED, max_steps, quiet_steps, level)
     while not hold.done:
-        chunk = hold.next_chunk(2)
+        chunk = hold.next_chunk(chunk_steps)
         steps += len(chunk)
         if not chunk:
             break
@@ -138,3 +142,17 @@ def test_the_hold_runs_its_full_length_while_the_liquid_keeps_flowing():
 
 def test_no_reading_counts_as_no_change():
     assert _hold([40, None, None, None, None]) == 4
+
+
+@pytest.mark.parametrize(
+    "levels", [[40, 30, 20, 12, 12, 12, 12, 12, 12], list(range(100, 0, -1)), [40, None, None]]
+)
+def test_the_hold_is_the_same_however_many_steps_a_tick_streams(levels):
+    # the load cell is read every 2 control steps, so a tree streaming one step a tick
+    # holds the same steps, with the same readings, as one streaming two or five
+    holds = {}
+    for chunk in (1, 2, 5):
+        read_at: list[int] = []
+        holds[chunk] = (_hold(levels, chunk_steps=chunk, read_at=read_at), read_at)
+    assert holds[1] == holds[2] == holds[5]
+    assert holds[1][1] == list(range(0, 2 * len(holds[1][1]), 2))

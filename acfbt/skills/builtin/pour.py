@@ -256,32 +256,39 @@ def upright_planned_transport(
 class UntilFlowStops:
     """Hold ``q`` for at most ``max_steps`` control steps, and end early once ``level()``
     (the liquid left in the held container) has not dropped for ``quiet_steps`` steps.
-    ``level()`` is read before each chunk, on the ticking thread; None (no reading) counts
-    as no change."""
 
-    def __init__(self, q, gripper: float, max_steps: int, quiet_steps: int, level) -> None:
+    ``level()`` (the wrist load cell) is read every ``sample_steps`` control steps, on the
+    ticking thread, and the hold can end only at a reading: the same steps are held however
+    many of them a tick streams. None (no reading) counts as no change."""
+
+    def __init__(
+        self, q, gripper: float, max_steps: int, quiet_steps: int, level, sample_steps: int = 2
+    ) -> None:
         self.hold = HoldStream(q, gripper, max_steps)
         self.quiet_steps = int(quiet_steps)
+        self.sample_steps = max(1, int(sample_steps))
         self.level = level
         self.lowest: int | None = None
-        self.still = 0  # steps since the level last dropped
-        self.sent = 0  # steps of the last chunk
+        self.still = 0  # steps since the level last dropped, as of the last reading
+        self.since = 0  # steps held since the last reading
+        self.read = False  # whether the hold has been read once
 
     @property
     def done(self) -> bool:
         return self.hold.done or self.still >= self.quiet_steps
 
     def next_chunk(self, max_steps: int) -> list:
-        now = self.level()
-        if now is not None and (self.lowest is None or now < self.lowest):
-            self.lowest, self.still = now, 0
-        else:
-            self.still += self.sent
+        if not self.read or self.since >= self.sample_steps:
+            now = self.level()
+            if now is not None and (self.lowest is None or now < self.lowest):
+                self.lowest, self.still = now, 0
+            else:
+                self.still += self.since
+            self.read, self.since = True, 0
         if self.done:
-            self.sent = 0
             return []
-        chunk = self.hold.next_chunk(max_steps)
-        self.sent = len(chunk)
+        chunk = self.hold.next_chunk(min(max_steps, self.sample_steps - self.since))
+        self.since += len(chunk)
         return chunk
 
 
