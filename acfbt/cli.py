@@ -87,6 +87,7 @@ def _register_subcommands() -> None:
     for module in (
         "acfbt.trees.cli",
         "acfbt.run.cli",
+        "acfbt.run.assets",
         "acfbt.perception.cli",
         "acfbt.datasets.cli",
         "acfbt.skills.cli",

@@ -20,7 +20,8 @@ DEFAULT_MAX_SIM_TIME = 120.0
 
 @dataclass(frozen=True)
 class SceneObject:
-    """One named object of the scene (``as:``): from a procedural family, or a mesh file."""
+    """One named object of the scene (``as:``): from a procedural family, a mesh file, or a
+    YCB asset (a mesh file with its shipped sidecar and convex parts)."""
 
     name: str
     families: tuple[str, ...] = ()
@@ -28,6 +29,10 @@ class SceneObject:
     mesh: str | None = None
     acfs: str | None = None
     scale: float = 1.0
+    collision: str | None = None
+    """The committed convex parts' folder of a YCB asset (``ycb:``); None: coacd's cache."""
+    ycb: str | None = None
+    """The YCB asset id the mesh, sidecar and parts come from (``ycb: 024_bowl``)."""
     split: str | None = None
     """Shape range (train | novel); None: the task's ``split`` option."""
     fill: int = 0
@@ -109,7 +114,7 @@ class TaskDef:
         """``pourer: bottle (60 particles), cup: mug (novel)``."""
         out = []
         for o in self.scene.objects:
-            what = "/".join(o.families) if o.families else f"mesh {o.mesh}"
+            what = "/".join(o.families) or (f"ycb {o.ycb}" if o.ycb else f"mesh {o.mesh}")
             extra = [f"{o.fill} particles"] if o.fill else []
             extra += [o.split] if o.split else []
             out.append(f"{o.name}: {what}" + (f" ({', '.join(extra)})" if extra else ""))

@@ -53,8 +53,8 @@ class Role:
     yaw: tuple[float, float] = (-np.pi, np.pi)
     region: Workspace = REACH
     split: str | None = None
-    mesh: tuple[str, str, float] | None = None
-    """(mesh file, ACF sidecar, scale) of a mesh object."""
+    mesh: tuple[str, str, float, str | None] | None = None
+    """(mesh file, ACF sidecar, scale, committed convex parts or None) of a mesh object."""
 
     def build(self, rng: np.random.Generator, split: str) -> ObjectModel:
         """This episode's model: a mesh object, or a category drawn and a shape sampled."""

@@ -35,7 +35,7 @@ def role_of(obj: SceneObject, region) -> Role:
         yaw=obj.yaw if obj.yaw is not None else (-np.pi, np.pi),
         region=_region(obj.region or region),
         split=obj.split,
-        mesh=(obj.mesh, obj.acfs, obj.scale) if obj.is_mesh else None,
+        mesh=(obj.mesh, obj.acfs, obj.scale, obj.collision) if obj.is_mesh else None,
     )
 
 

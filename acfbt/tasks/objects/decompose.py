@@ -182,11 +182,17 @@ def decompose(
     mesh: str | Path,
     params: CollisionParams | None = None,
     timeout: float = 1800.0,
+    committed: str | Path | None = None,
 ) -> Decomposition:
     """The convex hulls of ``mesh`` (from the cache, else from a coacd run that fills it).
 
-    ``UserError`` naming the file when it cannot be read, coacd fails or times out, or no
-    hull with a volume comes out (an object without collision falls through the table).
+    ``committed``: a folder of hulls shipped with an asset (the layout of a cache entry,
+    without the source copy); they are used when made from these bytes and parameters, and
+    coacd never runs for such an object.
+
+    ``UserError`` naming the file when it cannot be read, coacd fails or times out, no hull
+    with a volume comes out (an object without collision falls through the table), or the
+    committed hulls are missing or stale.
     """
     params = params or CollisionParams()
     path = Path(mesh)
@@ -194,6 +200,14 @@ def decompose(
         sha = file_sha256(path)
     except OSError as exc:
         raise UserError(f"{path}: cannot read mesh file: {exc.strerror or exc}") from None
+    if committed is not None:
+        entry = _read_entry(Path(committed), sha, params)
+        if entry is None:
+            raise UserError(
+                f"{committed}: the committed convex parts are missing or were made from other "
+                "mesh bytes or collision settings; make them again with `acfbt assets build`"
+            )
+        return entry
     folder = cache_root() / "meshes" / cache_key(sha, params)
     found = _read_entry(folder, sha, params)
     if found is not None:

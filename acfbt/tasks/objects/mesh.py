@@ -127,9 +127,15 @@ def check_mesh_object(mesh: str | Path, acfs: str | Path, scale: float = 1.0) ->
     return _prepare(Path(mesh), Path(acfs))[1]
 
 
-def load_mesh_object(mesh: str | Path, acfs: str | Path, scale: float = 1.0) -> ObjectModel:
+def load_mesh_object(
+    mesh: str | Path,
+    acfs: str | Path,
+    scale: float = 1.0,
+    collision: str | Path | None = None,
+) -> ObjectModel:
     """The ``ObjectModel`` of a mesh file and its sidecar, uniformly scaled by ``scale`` about
     the object-frame origin (the mass scales with the volume, the density stays).
+    ``collision``: the folder of committed convex parts (a YCB asset's), else coacd's cache.
 
     ``TreeValidationError`` with every error of ``check_mesh_object``; ``UserError`` when the
     mesh cannot be decomposed. coacd runs only when the cache has no entry for these bytes
@@ -142,7 +148,7 @@ def load_mesh_object(mesh: str | Path, acfs: str | Path, scale: float = 1.0) -> 
     if errors or prepared is None:
         raise TreeValidationError(errors)
     side = prepared.sidecar
-    decomposition = decompose(prepared.mesh_path, side.collision)
+    decomposition = decompose(prepared.mesh_path, side.collision, committed=collision)
     vertices = scale * prepared.vertices
     kit_files = _object_files(prepared, decomposition, scale)
     volume = sum(h.volume for h in kit_files.hulls)
