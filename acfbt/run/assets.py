@@ -43,7 +43,6 @@ def list_command(as_json: bool = typer.Option(False, "--json", help="print JSON"
                 "parts": sorted(sidecar.parts) if sidecar else [],
                 "file": asset.file,
                 "licence": asset.licence,
-                "repairs": list(asset.repairs),
             }
         )
     if as_json:
@@ -113,8 +112,8 @@ def check_command(
 
 @assets_app.command("build")
 def build_command(ids: list[str] = typer.Argument(..., help="asset ids")) -> None:
-    """Make an asset's convex parts with coacd (its sidecar's collision settings, from its
-    mesh after repairs) and write them into its collision/ folder, to be committed."""
+    """Make an asset's convex parts with coacd (its sidecar's collision settings) and write
+    them into its collision/ folder, to be committed."""
     import shutil
 
     from acfbt.tasks.objects.decompose import decompose

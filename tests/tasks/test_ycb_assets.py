@@ -129,3 +129,19 @@ def test_acfbt_assets_check_and_list(runner):
     checked = runner.invoke(app, ["assets", "check", BOWL, "--no-sim", "--json"])
     assert checked.exit_code == 0, checked.output
     assert [c["name"] for c in json.loads(checked.stdout)[0]["checks"]] == ["collision", "cavity"]
+
+
+@pytest.mark.slow
+def test_acfbt_assets_build_remakes_stale_parts(assets, runner):
+    # new collision settings make the committed parts stale; build makes them again (coacd,
+    # about a minute on two cores) and the asset checks clean
+    from acfbt.cli import _register_subcommands, app
+
+    _edit(assets / BOWL / "acf.yaml", "threshold: 0.05", "threshold: 0.06")
+    assert not check_asset(BOWL, sim=False)["ok"]
+    _register_subcommands()
+    built = runner.invoke(app, ["assets", "build", BOWL])
+    assert built.exit_code == 0, built.output
+    record = json.loads((assets / BOWL / "collision" / "decomposition.json").read_text())
+    assert record["params"]["threshold"] == 0.06
+    assert check_asset(BOWL, sim=False)["ok"]
