@@ -13,8 +13,10 @@ assets_app = typer.Typer(
     help="YCB objects as scene objects: list, check, build.", no_args_is_help=True
 )
 console = Console()
-PICTURE_HALF_PX = 110
-"""Half the side of a picture's crop around the object, in pixels of the human camera."""
+PICTURE_EYE = np.array([0.12, -0.24, 0.20])
+"""Where the picture's camera stands, in the object's frame (m): a handle on +x in view."""
+PICTURE_TARGET = np.array([0.0, 0.0, 0.03])
+"""Where it looks, from the object's origin (world axes, m)."""
 
 
 def _ids(ids: list[str] | None) -> list[str]:
@@ -43,6 +45,7 @@ def list_command(as_json: bool = typer.Option(False, "--json", help="print JSON"
                 "parts": sorted(sidecar.parts) if sidecar else [],
                 "file": asset.file,
                 "licence": asset.licence,
+                "repairs": [next(iter(r)) for r in asset.repairs],
             }
         )
     if as_json:
@@ -53,24 +56,23 @@ def list_command(as_json: bool = typer.Option(False, "--json", help="print JSON"
 
 
 def _picture(env, path: Path) -> None:
-    """The settled object from the human camera, its ground-truth ACFs drawn, cropped."""
+    """The settled object from close by (the human-view camera moved to it), its
+    ground-truth ACFs drawn: keypoint dots and axis arrows."""
     import imageio.v2 as imageio
+    from mani_skill.utils import sapien_utils
 
+    from acfbt.tasks.cameras import HUMAN_CAMERA
     from acfbt.trees.video import draw_acfs
 
     u = env.unwrapped
+    object_pose = u.object_pose("object")
+    centre, turn = object_pose[:3, 3], object_pose[:3, :3]
+    pose = sapien_utils.look_at(eye=centre + turn @ PICTURE_EYE, target=centre + PICTURE_TARGET)
+    u.scene.human_render_cameras[HUMAN_CAMERA].camera.set_local_pose(pose.sp)
     frame = u.render_human()
     k, cam2world = u.human_camera_model()
-    frame = draw_acfs(frame, u.ground_truth_acfs(), k, cam2world)
-    centre = u.object_pose("object")[:3, 3]
-    c = np.linalg.inv(cam2world) @ np.append(centre, 1.0)
-    uv = k @ (c[:3] / c[2])
-    h, w = frame.shape[:2]
-    x0 = int(np.clip(uv[0] - PICTURE_HALF_PX, 0, max(0, w - 2 * PICTURE_HALF_PX)))
-    y0 = int(np.clip(uv[1] - PICTURE_HALF_PX, 0, max(0, h - 2 * PICTURE_HALF_PX)))
-    crop = frame[y0 : y0 + 2 * PICTURE_HALF_PX, x0 : x0 + 2 * PICTURE_HALF_PX]
     path.parent.mkdir(parents=True, exist_ok=True)
-    imageio.imwrite(path, crop)
+    imageio.imwrite(path, draw_acfs(frame, u.ground_truth_acfs(), k, cam2world))
 
 
 @assets_app.command("check")
@@ -112,8 +114,8 @@ def check_command(
 
 @assets_app.command("build")
 def build_command(ids: list[str] = typer.Argument(..., help="asset ids")) -> None:
-    """Make an asset's convex parts with coacd (its sidecar's collision settings) and write
-    them into its collision/ folder, to be committed."""
+    """Make an asset's convex parts with coacd (its sidecar's collision settings, from its
+    mesh after repairs) and write them into its collision/ folder, to be committed."""
     import shutil
 
     from acfbt.tasks.objects.decompose import decompose

@@ -145,3 +145,57 @@ def test_acfbt_assets_build_remakes_stale_parts(assets, runner):
     record = json.loads((assets / BOWL / "collision" / "decomposition.json").read_text())
     assert record["params"]["threshold"] == 0.06
     assert check_asset(BOWL, sim=False)["ok"]
+
+
+def _mug_scan_and_repaired():
+    import numpy as np
+    import trimesh
+
+    asset = ycb.read_asset("025_mug")
+    scan = trimesh.load(ycb.source_path(asset), force="mesh")
+    repaired = trimesh.load(ycb.mesh_path(asset), force="mesh")
+    axis = np.array(asset.repairs[1]["rebuild_inner_bottom"]["axis"])
+
+    def bulge(mesh):  # vertices inside the cup's inner radius, above the floor, below the
+        v = mesh.vertices  # lowest vertex of the cut (3.74 cm), where the new wall starts
+        r = np.linalg.norm(v[:, :2] - axis, axis=1)
+        z = v[:, 2] - v[:, 2].min()
+        return int(((r < 0.037) & (z > 0.006) & (z < 0.037)).sum())
+
+    return scan, repaired, bulge
+
+
+def test_the_mug_repair_takes_the_bulge_out_of_the_cup_and_keeps_it_closed():
+    scan, repaired, bulge = _mug_scan_and_repaired()
+    assert bulge(scan) > 300  # the scan's inner bottom bulges into the cup
+    assert bulge(repaired) == 0
+    assert repaired.is_watertight and repaired.is_winding_consistent and repaired.volume > 0
+    assert len(repaired.split(only_watertight=False)) == 1  # the specks are gone
+    # the rest of the mug (walls above the cut, rim, handle) is the scan's own
+    body = max(scan.split(only_watertight=False), key=lambda piece: len(piece.faces))
+    assert abs(repaired.vertices.max(axis=0) - body.vertices.max(axis=0)).max() < 1e-9
+
+
+def test_an_unknown_repair_is_refused_with_the_known_ones(assets):
+    _edit(assets / "025_mug" / "asset.yaml", "- largest_component: {}", "- largest_piece: {}")
+    with pytest.raises(UserError, match="unknown repair.*largest_component"):
+        ycb.mesh_path(ycb.read_asset("025_mug"))
+
+
+def test_an_object_is_built_from_the_committed_parts_of_its_settings(assets):
+    # scenario "committed parts remade with new settings": the object must take the new
+    # parts, not the object-frame files made from the old ones
+    from acfbt.tasks.objects.mesh import load_mesh_object
+
+    asset = ycb.read_asset(BOWL)
+    before = load_mesh_object(ycb.mesh_path(asset), asset.acfs, 1.0, asset.collision)
+    record_path = asset.collision / "decomposition.json"
+    record = json.loads(record_path.read_text())
+    for name in record["hulls"][10:]:
+        (asset.collision / name).unlink()
+    record["hulls"], record["volumes"] = record["hulls"][:10], record["volumes"][:10]
+    record["params"]["threshold"] = 0.04
+    record_path.write_text(json.dumps(record))
+    _edit(asset.acfs, "threshold: 0.05", "threshold: 0.04")
+    after = load_mesh_object(ycb.mesh_path(asset), asset.acfs, 1.0, asset.collision)
+    assert len(before.kit.hulls) == 50 and len(after.kit.hulls) == 10

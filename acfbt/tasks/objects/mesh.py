@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from acfbt.core.located import TreeError, TreeValidationError
-from acfbt.tasks.objects.decompose import Decomposition, cache_root, decompose
+from acfbt.tasks.objects.decompose import Decomposition, cache_key, cache_root, decompose
 from acfbt.tasks.objects.sidecar import Sidecar, read_sidecar
 
 if TYPE_CHECKING:
@@ -378,7 +378,9 @@ def _object_files(prepared: _Prepared, decomposition: Decomposition, scale: floa
         json.dumps(
             {
                 "format": OBJECTS_FORMAT,
-                "decomposition": decomposition.folder.name,
+                # which hulls: the cache folder's name for coacd's cache, the same for a
+                # committed folder (whose name says nothing)
+                "decomposition": cache_key(decomposition.source_sha256, decomposition.params),
                 "mesh": decomposition.source_sha256,
                 "scale": scale,
                 "metres": prepared.metres,

@@ -1,0 +1,203 @@
+"""Mesh repairs of scanned objects, recorded as code: an asset lists the repairs its scan
+needs (``repairs:`` in ``asset.yaml``, by name with parameters, applied in order), and the
+repaired mesh is written once to ``cache_root()/ycb/``, keyed by the source's hash and the
+repairs.
+
+- ``largest_component``: keep the largest connected piece (scans carry specks of a few
+  faces that are no part of the object);
+- ``rebuild_inner_bottom``: replace the inside of a thin-walled container below ``cut_z``
+  by a surface of revolution: the scan's inner surface there is cut away (the faces
+  reached from the inner floor without crossing ``cut_z``) and a new one, from the floor to
+  the cut, is stitched to the cut's edge. For scans whose inner bottom is wrong: the YCB
+  mug's has a bulge 2 cm into the cup where its inner fillet should be. ``profile`` lists
+  ``[radius, height]`` points from the floor up (heights above the scan's lowest point).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections import defaultdict
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from acfbt.errors import UserError
+
+REPAIRS: dict[str, Callable[..., Any]] = {}
+SEGMENTS = 96
+"""Segments of a surface of revolution a repair adds."""
+
+
+def repair(name: str):
+    """Register a repair: ``fn(mesh, **params) -> mesh`` (trimesh meshes, mesh units)."""
+
+    def add(fn):
+        REPAIRS[name] = fn
+        return fn
+
+    return add
+
+
+@repair("largest_component")
+def largest_component(mesh):
+    """The largest connected piece of ``mesh``."""
+    return max(mesh.split(only_watertight=False), key=lambda piece: len(piece.faces))
+
+
+def _loop(edges: np.ndarray) -> list[int]:
+    """The vertices of boundary ``edges`` in order around their one closed loop."""
+    nxt: dict[int, list[int]] = defaultdict(list)
+    for a, b in edges:
+        nxt[a].append(b)
+        nxt[b].append(a)
+    if any(len(n) != 2 for n in nxt.values()):
+        raise UserError("rebuild_inner_bottom: the cut's edge is not one simple loop")
+    start = int(edges[0][0])
+    order, prev, cur = [start], None, start
+    while True:
+        a, b = nxt[cur]
+        step = b if a == prev else a
+        if step == start:
+            break
+        order.append(step)
+        prev, cur = cur, step
+    if len(order) != len(nxt):
+        raise UserError("rebuild_inner_bottom: the cut leaves more than one edge loop")
+    return order
+
+
+def _around(loop: list[int], angle: Callable[[int], float]) -> tuple[list[int], np.ndarray]:
+    """``loop`` (a cycle of vertices about the axis) turned counter-clockwise and started at
+    the vertex nearest angle 0, with each vertex's angle unwrapped along the loop."""
+    a = np.array([angle(k) for k in loop])
+    steps = (np.diff(np.append(a, a[0])) + np.pi) % (2 * np.pi) - np.pi
+    if steps.sum() < 0:
+        loop, a = loop[::-1], a[::-1]
+    start = int(np.argmin(a))
+    loop, a = loop[start:] + loop[:start], np.roll(a, -start)
+    steps = (np.diff(a) + np.pi) % (2 * np.pi) - np.pi
+    return loop, np.concatenate([[a[0]], a[0] + np.cumsum(steps)])
+
+
+def _zip(upper: list[int], lower: list[int], angle: Callable[[int], float]) -> list[list[int]]:
+    """Triangles joining two closed loops about the axis (a strip between them), using only
+    consecutive vertices of each so that the loops' edges are the strip's."""
+    upper, au = _around(upper, angle)
+    lower, al = _around(lower, angle)
+    au, al = np.append(au, au[0] + 2 * np.pi), np.append(al, al[0] + 2 * np.pi)
+    tris, i, j, nu, nl = [], 0, 0, len(upper), len(lower)
+    while i < nu or j < nl:
+        a, b = upper[i % nu], lower[j % nl]
+        if j >= nl or (i < nu and au[i + 1] < al[j + 1]):
+            tris.append([a, upper[(i + 1) % nu], b])
+            i += 1
+        else:
+            tris.append([a, lower[(j + 1) % nl], b])
+            j += 1
+    return tris
+
+
+@repair("rebuild_inner_bottom")
+def rebuild_inner_bottom(mesh, axis: list[float], cut_z: float, profile: list[list[float]]):
+    """See the module docstring; ``axis``: the container's axis [x, y] in mesh units."""
+    import trimesh
+
+    v, f = mesh.vertices, mesh.faces
+    centre = np.asarray(axis, dtype=np.float64)
+    base = float(v[:, 2].min())
+    r = np.linalg.norm(v[:, :2] - centre, axis=1)
+    z = v[:, 2] - base
+    faces_c = mesh.triangles_center
+    fr = np.linalg.norm(faces_c[:, :2] - centre, axis=1)
+    floor = np.where((fr < 0.2 * profile[0][0]) & (mesh.face_normals[:, 2] > 0.7))[0]
+    if len(floor) == 0:
+        raise UserError("rebuild_inner_bottom: no inner floor face near the axis")
+    seed = int(floor[np.argmax(faces_c[floor, 2])])
+    outer_r = max(p[0] for p in profile) * 1.05
+    allowed = np.all(z[f] < cut_z, axis=1) & np.all(r[f] < outer_r, axis=1)
+    neighbours: dict[int, list[int]] = defaultdict(list)
+    for a, b in mesh.face_adjacency:
+        neighbours[int(a)].append(int(b))
+        neighbours[int(b)].append(int(a))
+    region, stack = {seed}, [seed]
+    while stack:
+        for nb in neighbours[stack.pop()]:
+            if nb not in region and allowed[nb]:
+                region.add(nb)
+                stack.append(nb)
+    keep = np.ones(len(f), dtype=bool)
+    keep[list(region)] = False
+    kept = f[keep]
+    edges = np.sort(np.concatenate([kept[:, [0, 1]], kept[:, [1, 2]], kept[:, [2, 0]]]), axis=1)
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+
+    def angle(k: int) -> float:
+        d = verts[k, :2] - centre
+        return float(np.arctan2(d[1], d[0]) % (2 * np.pi))
+
+    verts = v.copy()
+    loop = _loop(unique[counts == 1])
+    # the new surface: one ring per profile point (floor first), and the floor's centre
+    theta = 2 * np.pi * (np.arange(SEGMENTS) + 0.5) / SEGMENTS
+    rings, points = [], []
+    for k, (radius, height) in enumerate(profile):
+        first = len(verts) + k * SEGMENTS
+        rings.append(list(range(first, first + SEGMENTS)))
+        points.append(
+            np.stack(
+                [
+                    centre[0] + radius * np.cos(theta),
+                    centre[1] + radius * np.sin(theta),
+                    np.full(SEGMENTS, base + height),
+                ],
+                axis=1,
+            )
+        )
+    hub = len(verts) + SEGMENTS * len(profile)
+    points.append(np.array([[centre[0], centre[1], base + profile[0][1]]]))
+    verts = np.concatenate([verts, *points])
+    tris: list[list[int]] = [
+        [hub, rings[0][k], rings[0][(k + 1) % SEGMENTS]] for k in range(SEGMENTS)
+    ]  # the floor: a fan
+    for lower, upper in zip(rings[:-1], rings[1:], strict=True):
+        tris += _zip(upper, lower, angle)
+    tris += _zip(loop, rings[-1], angle)
+    out = trimesh.Trimesh(verts, np.concatenate([kept, np.asarray(tris)]), process=True)
+    trimesh.repair.fix_winding(out)
+    if not out.is_watertight:
+        raise UserError("rebuild_inner_bottom: the rebuilt mesh is not closed")
+    if out.volume < 0:
+        out.invert()
+    return out
+
+
+def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path:
+    """The mesh ``source`` after ``repairs`` (each ``{name: {params}}``), written once to
+    ``cache_root()/ycb/<key>.stl``."""
+    import trimesh
+
+    from acfbt.tasks.objects.decompose import cache_root
+
+    for step in repairs:
+        if not isinstance(step, dict) or len(step) != 1 or next(iter(step)) not in REPAIRS:
+            raise UserError(
+                f"{source.name}: unknown repair {step!r}; repairs: {', '.join(sorted(REPAIRS))}"
+            )
+    key = hashlib.sha256(
+        json.dumps({"source": source_sha256, "repairs": repairs}, sort_keys=True).encode()
+    ).hexdigest()[:24]
+    out = cache_root() / "ycb" / f"{source.stem}-{key}.stl"
+    if out.is_file():
+        return out
+    mesh = trimesh.load(source, force="mesh")  # merges the STL's per-face vertices
+    for step in repairs:
+        ((name, params),) = step.items()
+        mesh = REPAIRS[name](mesh, **(params or {}))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp.stl")
+    mesh.export(tmp)
+    tmp.replace(out)
+    return out
