@@ -199,3 +199,27 @@ def test_an_object_is_built_from_the_committed_parts_of_its_settings(assets):
     _edit(asset.acfs, "threshold: 0.05", "threshold: 0.04")
     after = load_mesh_object(ycb.mesh_path(asset), asset.acfs, 1.0, asset.collision)
     assert len(before.kit.hulls) == 50 and len(after.kit.hulls) == 10
+
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "ycb"
+
+
+def _run_example(pool, name: str, seed: int):
+    from acfbt.trees.executor import run_tree
+    from acfbt.trees.loader import load_tree
+
+    spec = load_tree(EXAMPLES / name)
+    episode = pool.get(spec.task, spec.perception, seed)
+    return run_tree(spec, episode, spec.task.max_sim_time, seed=seed)
+
+
+def test_the_robot_grasps_the_ycb_mug_by_its_handle(pool):
+    result = _run_example(pool, "grasp_ycb_mug.yaml", 0)
+    assert result.task_success, result.reason
+    assert [g["predicate"] for g in result.goal] == ["lifted", "held"]
+
+
+@pytest.mark.slow
+def test_the_robot_pours_from_the_ycb_mug_into_the_ycb_bowl(pool):
+    result = _run_example(pool, "pour_ycb_mug_into_ycb_bowl.yaml", 1)
+    assert result.task_success, result.reason
