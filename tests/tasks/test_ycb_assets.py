@@ -210,7 +210,7 @@ def _run_example(pool, name: str, seed: int):
 
     spec = load_tree(EXAMPLES / name)
     episode = pool.get(spec.task, spec.perception, seed)
-    return run_tree(spec, episode, spec.task.max_sim_time, seed=seed)
+    return run_tree(spec, episode, spec.task.max_sim_time(), seed=seed)
 
 
 def test_the_robot_grasps_the_ycb_mug_by_its_handle(pool):
