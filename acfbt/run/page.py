@@ -175,15 +175,27 @@ def _check_accuracy(data: Any) -> None:
             raise ValueError(f"{what}: '{key}' is not a number")
 
 
+def shown_tree(tree: Path) -> str:
+    """A tree as a command run from the checkout's root names it, wherever the checkout
+    lay: a library tree by its place in the package, an example's by its place under
+    ``examples/``, any other as recorded."""
+    if _in_library(tree):
+        return f"acfbt/trees/library/{tree.name}"
+    if "examples" in tree.parts:
+        last = len(tree.parts) - 1 - tree.parts[::-1].index("examples")
+        return Path(*tree.parts[last:]).as_posix()
+    return str(tree)
+
+
 def eval_commands(path: str, records: list[TrialRecord]) -> list[str]:
     """The ``acfbt eval`` commands (one per perception) that produce ``records`` again into
-    ``path``: the trees (library trees by their place in the package), the trial count and
-    the first seed of each."""
+    ``path``: the trees (as :func:`shown_tree` names them), the trial count and the first
+    seed of each."""
     by_perception: dict[str, dict[str, list[int]]] = {}
     order: dict[str, int] = {}
     for r in records:
         tree = Path(r.tree)
-        shown = f"acfbt/trees/library/{tree.name}" if _in_library(tree) else r.tree
+        shown = shown_tree(tree)
         by_perception.setdefault(r.perception, {}).setdefault(shown, []).append(r.seed)
         order.setdefault(shown, _row_name(r)[2])
     out = []

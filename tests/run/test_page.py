@@ -176,3 +176,17 @@ def test_a_benchmark_curve_is_a_table_and_the_pour_curve_a_chart(app, records):
     assert "| 0.3 | 0.3 | 0 | 9/10 | 0.9 | 1.5 | 3.5 | 3 | 2.5 |" in page
     assert "](p/pour_speed.png)" in page
     assert (records / "p" / "pour_speed.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    "recorded,shown",
+    [
+        ("/tmp/evalr/acfbt/trees/library/pour.yaml", "acfbt/trees/library/pour.yaml"),
+        ("/tmp/ycbeval/examples/ycb/grasp_ycb_mug.yaml", "examples/ycb/grasp_ycb_mug.yaml"),
+        ("/home/me/trees/mine.yaml", "/home/me/trees/mine.yaml"),
+    ],
+)
+def test_a_tree_is_named_as_from_the_checkout_root(recorded, shown):
+    from acfbt.run.page import shown_tree
+
+    assert shown_tree(Path(recorded)) == shown
