@@ -105,23 +105,23 @@ def _static_checks(asset) -> tuple[list[Check], Any]:
     return checks, model
 
 
-def _scene_task(asset_id: str, fill: int):
+def _scene_task(asset, fill: int):
     """A task with the object alone on the table (no distractors), filled with ``fill``."""
     from acfbt.tasks.objects.ycb import scene_object
     from acfbt.tasks.task import Distractors, GoalNode, Scene, TaskDef
 
     none = Distractors(count={"uncluttered": (0, 0), "cluttered": (0, 0)})
-    scene = Scene(objects=(scene_object(asset_id, "object", fill=fill),), distractors=none)
+    scene = Scene(objects=(scene_object(asset, "object", fill=fill),), distractors=none)
     return TaskDef(
-        id=f"ACF-AssetCheck-{asset_id}",
+        id=f"ACF-AssetCheck-{asset.id}",
         scene=scene,
         goal=GoalNode("upright", {"object": "object"}),
-        description=f"{asset_id} alone on the table",
+        description=f"{asset.id} alone on the table",
         source="acfbt assets check",
     )
 
 
-def _sim_checks(asset_id: str, model, seed: int) -> tuple[list[Check], dict]:
+def _sim_checks(asset, model, seed: int) -> tuple[list[Check], dict]:
     """Drop the (filled) object onto the table and let it settle; the env is returned
     open in ``scene`` for a picture, and closed by the caller."""
     import sapien
@@ -130,7 +130,7 @@ def _sim_checks(asset_id: str, model, seed: int) -> tuple[list[Check], dict]:
     from acfbt.tasks.registry import make_env
 
     fill = FILL if model.cavity is not None else 0
-    env = make_env(_scene_task(asset_id, fill), evaluate_every_step=False)
+    env = make_env(_scene_task(asset, fill), evaluate_every_step=False)
     env.reset(seed=seed)
     u = env.unwrapped
     obj = u.object("object")
@@ -182,7 +182,7 @@ def check_asset(asset_id: str, *, sim: bool = True, seed: int = 0) -> dict[str, 
     checks, model = _static_checks(asset)
     scene: dict = {}
     if sim and model is not None:
-        more, scene = _sim_checks(asset_id, model, seed)
+        more, scene = _sim_checks(asset, model, seed)
         checks += more
     out: dict[str, Any] = {
         "asset": asset_id,

@@ -132,14 +132,14 @@ def rebuild_inner_bottom(mesh, axis: list[float], cut_z: float, profile: list[li
     keep[list(region)] = False
     kept = f[keep]
     edges = np.sort(np.concatenate([kept[:, [0, 1]], kept[:, [1, 2]], kept[:, [2, 0]]]), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    boundary = edges[trimesh.grouping.group_rows(edges, require_count=1).reshape(-1)]
 
     def angle(k: int) -> float:
         d = verts[k, :2] - centre
         return float(np.arctan2(d[1], d[0]) % (2 * np.pi))
 
     verts = v.copy()
-    loop = _loop(unique[counts == 1])
+    loop = _loop(boundary)
     # the new surface: one ring per profile point (floor first), and the floor's centre
     theta = 2 * np.pi * (np.arange(SEGMENTS) + 0.5) / SEGMENTS
     rings, points = [], []

@@ -137,17 +137,20 @@ def mesh_path(asset: YcbAsset) -> Path:
     return repaired_mesh(source, asset.sha256, list(asset.repairs))
 
 
-def scene_object(asset_id: str, name: str, fill: int = 0):
-    """The scene object of ``asset_id`` named ``name`` (what ``{ycb: ID, as: NAME}`` in a
-    task file gives), filled with ``fill`` particles."""
+def scene_fields(asset: YcbAsset, mesh: Path) -> dict[str, str]:
+    """What a scene object of ``asset`` takes from it (``mesh``: its :func:`mesh_path`):
+    the mesh, the sidecar, the committed parts and the id."""
+    return {
+        "mesh": str(mesh),
+        "acfs": str(asset.acfs),
+        "collision": str(asset.collision),
+        "ycb": asset.id,
+    }
+
+
+def scene_object(asset: YcbAsset, name: str, fill: int = 0):
+    """The scene object of ``asset`` named ``name`` (what ``{ycb: ID, as: NAME}`` in a task
+    file gives), filled with ``fill`` particles."""
     from acfbt.tasks.task import SceneObject
 
-    asset = read_asset(asset_id)
-    return SceneObject(
-        name=name,
-        mesh=str(mesh_path(asset)),
-        acfs=str(asset.acfs),
-        collision=str(asset.collision),
-        ycb=asset.id,
-        fill=fill,
-    )
+    return SceneObject(name=name, fill=fill, **scene_fields(asset, mesh_path(asset)))
