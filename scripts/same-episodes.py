@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Do two checkouts of acfbt give the same episodes? (A refactoring must not change one.)
 
-    python scripts/same-episodes.py run CHECKOUT OUT.json --seeds 3,4
+    python scripts/same-episodes.py run CHECKOUT OUT.json --seeds 3,4 [--trees a,b] [--perceptions oracle]
     python scripts/same-episodes.py compare BEFORE.json AFTER.json [--outcomes | --motions]
 
-``run`` plays the paper's six library trees, with oracle and with acfnet perception, on the
-given development seeds in one process of CHECKOUT's code (env reused across seeds, as an
+``run`` plays the paper's six library trees (or those ``--trees`` names), with oracle and
+with acfnet perception (or those ``--perceptions`` names), on the given development seeds in one process of CHECKOUT's code (env reused across seeds, as an
 evaluation worker does) and writes each episode's trace, status, verdict, simulated time
 and ticks. ``compare`` says which episodes differ (the verdict's wording aside); it exits 1
 if any does. ``--outcomes`` compares what a change of tick boundaries leaves alone (how
@@ -31,7 +31,13 @@ MODES = ("--outcomes", "--motions")
 TREES = ("grasp_mug", "grasp_bottle", "grasp_spoon", "pour", "stir", "drink_serve")
 
 
-def run(checkout: Path, out: Path, seeds: list[int]) -> None:
+def run(
+    checkout: Path,
+    out: Path,
+    seeds: list[int],
+    trees: tuple[str, ...] = TREES,
+    perceptions: tuple[str, ...] = ("oracle", "acfnet"),
+) -> None:
     sys.path.insert(0, str(checkout))
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -48,9 +54,9 @@ def run(checkout: Path, out: Path, seeds: list[int]) -> None:
     pool = EpisodePool()
     results = {}
     try:
-        for name in TREES:
+        for name in trees:
             spec = load_tree(checkout / "acfbt" / "trees" / "library" / f"{name}.yaml")
-            for perception in ("oracle", "acfnet"):
+            for perception in perceptions:
                 for seed in seeds:
                     episode = pool.get(spec.task, PerceptionSpec(perception), seed)
                     trace = io.StringIO()
@@ -146,7 +152,12 @@ if __name__ == "__main__":
         seeds = [0, 1]
         if "--seeds" in sys.argv:
             seeds = [int(s) for s in sys.argv[sys.argv.index("--seeds") + 1].split(",")]
-        run(Path(sys.argv[2]), Path(sys.argv[3]), seeds)
+        trees, perceptions = TREES, ("oracle", "acfnet")
+        if "--trees" in sys.argv:
+            trees = tuple(sys.argv[sys.argv.index("--trees") + 1].split(","))
+        if "--perceptions" in sys.argv:
+            perceptions = tuple(sys.argv[sys.argv.index("--perceptions") + 1].split(","))
+        run(Path(sys.argv[2]), Path(sys.argv[3]), seeds, trees, perceptions)
     elif len(sys.argv) == 5 and sys.argv[1] == "compare" and sys.argv[4] in MODES:
         sys.exit(compare(Path(sys.argv[2]), Path(sys.argv[3]), sys.argv[4]))
     elif len(sys.argv) == 4 and sys.argv[1] == "compare":

@@ -2,7 +2,7 @@
 
 ::
 
-    acfbt eval [TREE...] [--suite paper] [--trials N] [--seed S] [--perception NAME]
+    acfbt eval [TREE...] [--suite paper|ycb] [--trials N] [--seed S] [--perception NAME]
                [--workers K] [--backend local|ray] [--ray-address ADDR]
                [--out results.jsonl] [--resume] [--json] [--videos-of-failures DIR]
                [--report eval.html]
@@ -84,10 +84,13 @@ class _Progress:
 def eval_command(
     trees: list[Path] = typer.Argument(None, help="YAML tree files to evaluate"),
     suite: str | None = typer.Option(
-        None, "--suite", help="a predefined suite: 'paper' (the paper's success-rate table)"
+        None,
+        "--suite",
+        help="a predefined suite: 'paper' (the paper's success-rate table) or 'ycb' (its "
+        "rows with YCB objects, 100 trials each)",
     ),
     trials: int | None = typer.Option(
-        None, "--trials", help="trials per row (default: the paper's counts for --suite, else 10)"
+        None, "--trials", help="trials per row (default: the suite's counts for --suite, else 10)"
     ),
     seed: int | None = typer.Option(
         None,

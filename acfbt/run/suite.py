@@ -1,7 +1,9 @@
 """What to evaluate: rows (a tree, its trial count, the paper's rate) and their trials.
 
 ``--suite paper`` is the paper's success-rate table: the library trees on their tasks with
-the rates and trial counts the paper reports. Trial ``i`` of a row uses seed ``seed + i``.
+the rates and trial counts the paper reports. ``--suite ycb`` is the same table with the
+YCB objects (``ycb_*.yaml``: the same trees on the ``ACF-YCB-*`` tasks), 100 trials a row,
+beside the paper's rate on its own objects. Trial ``i`` of a row uses seed ``seed + i``.
 """
 
 from __future__ import annotations
@@ -21,7 +23,13 @@ PAPER_SUITE: tuple[tuple[str, str, float, int], ...] = (
 )
 """(row name, library file, paper success rate in %, paper trial count)."""
 
-SUITES = ("paper",)
+YCB_TRIALS = 100
+YCB_SUITE: tuple[tuple[str, str, float, int], ...] = tuple(
+    (name, f"ycb_{file}", rate, YCB_TRIALS) for name, file, rate, _ in PAPER_SUITE
+)
+"""The paper's rows with YCB objects: (row name, library file, paper rate in %, trials)."""
+
+SUITES = {"paper": PAPER_SUITE, "ycb": YCB_SUITE}
 DEFAULT_TRIALS = 10
 """Trials per row of a tree named on the command line when ``--trials`` is not given."""
 
@@ -97,15 +105,18 @@ def _check_trials(trials: int | None) -> None:
         raise UserError(f"--trials must be >= 1, got {trials}")
 
 
-def paper_rows(trials: int | None = None, perception: str | None = None) -> list[Row]:
-    """The paper's table; ``trials`` replaces the paper's trial counts when given."""
+def paper_rows(
+    trials: int | None = None, perception: str | None = None, suite: str = "paper"
+) -> list[Row]:
+    """The rows of the paper's table (``suite``: ``paper`` or its YCB form, ``ycb``);
+    ``trials`` replaces the suite's trial counts when given."""
     _check_trials(trials)
     lib = library_dir()
     rows = []
-    for name, file, rate, count in PAPER_SUITE:
+    for name, file, rate, count in SUITES[suite]:
         path = lib / file
         if not path.is_file():
-            raise UserError(f"suite 'paper': library tree {path} is missing (row {name!r})")
+            raise UserError(f"suite {suite!r}: library tree {path} is missing (row {name!r})")
         rows.append(_load_row(name, path, trials or count, perception, rate / 100.0))
     return rows
 
@@ -139,7 +150,7 @@ def suite_rows(
     if suite is not None:
         if suite not in SUITES:
             raise UserError(f"unknown suite {suite!r}; known: {', '.join(SUITES)}")
-        rows += paper_rows(trials, perception)
+        rows += paper_rows(trials, perception, suite)
     rows += tree_rows(paths, trials, perception)
     if not rows:
         raise UserError("nothing to evaluate: name tree files or pass --suite paper")

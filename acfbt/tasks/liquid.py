@@ -47,9 +47,16 @@ def fill_positions(
 ) -> np.ndarray:
     """Object-frame sphere centres stacked in layers inside ``cavity`` (jittered grid)."""
     pitch = 2.0 * radius * 1.08
-    r_max = cavity.radius_bottom - radius - 0.002
-    grid = np.arange(-r_max, r_max + 1e-9, pitch)
-    layer = np.array([(x, y) for x in grid for y in grid if np.hypot(x, y) <= r_max])
+    rx = cavity.radius_bottom - radius - 0.002
+    ry = cavity.aspect * cavity.radius_bottom - radius - 0.002
+    grid = np.arange(-rx, rx + 1e-9, pitch)
+
+    def fits(x: float, y: float) -> bool:
+        if cavity.aspect == 1.0:
+            return bool(np.hypot(x, y) <= rx)
+        return ry > 0 and (x / rx) ** 2 + (y / ry) ** 2 <= 1.0
+
+    layer = np.array([(x, y) for x in grid for y in grid if fits(x, y)])
     if len(layer) == 0:
         raise ValueError(
             f"container cavity of radius {cavity.radius_bottom:.3f} m is too small for particles"

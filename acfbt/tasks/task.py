@@ -33,6 +33,11 @@ class SceneObject:
     """The committed convex parts' folder of a YCB asset (``ycb:``); None: coacd's cache."""
     ycb: str | None = None
     """The YCB asset id the mesh, sidecar and parts come from (``ycb: 024_bowl``)."""
+    colors: tuple[tuple[str, tuple[float, float, float]], ...] | None = None
+    """A YCB object's own colours per part (its asset's); None: a random colour."""
+    alternatives: tuple[SceneObject, ...] = ()
+    """Other YCB objects it may be drawn as instead, each with equal chance
+    (``ycb: [025_mug, 006_mustard_bottle]``: this one is the first)."""
     split: str | None = None
     """Shape range (train | novel); None: the task's ``split`` option."""
     fill: int = 0
@@ -54,7 +59,15 @@ class Distractors:
 
     count: dict[str, tuple[int, int]] = field(default_factory=lambda: dict(DEFAULT_DISTRACTORS))
     families: tuple[str, ...] = ()
-    """Empty: every family."""
+    """Empty: every family (unless ``ycb`` names the pool)."""
+    ycb: tuple[str, ...] = ()
+    """YCB asset ids drawn from as well (``ycb: [033_spatula, 048_hammer]``); with no
+    ``families`` given, the pool is these alone."""
+
+    def pool(self, every_family: tuple[str, ...]) -> tuple[str, ...]:
+        """What a distractor is drawn from: family names and YCB ids (``ycb:ID``)."""
+        families = self.families or (() if self.ycb else every_family)
+        return (*families, *(f"ycb:{i}" for i in self.ycb))
 
 
 @dataclass(frozen=True)
@@ -114,7 +127,8 @@ class TaskDef:
         """``pourer: bottle (60 particles), cup: mug (novel)``."""
         out = []
         for o in self.scene.objects:
-            what = "/".join(o.families) or (f"ycb {o.ycb}" if o.ycb else f"mesh {o.mesh}")
+            ycb = "/".join(x.ycb or "" for x in (o, *o.alternatives))
+            what = "/".join(o.families) or (f"ycb {ycb}" if o.ycb else f"mesh {o.mesh}")
             extra = [f"{o.fill} particles"] if o.fill else []
             extra += [o.split] if o.split else []
             out.append(f"{o.name}: {what}" + (f" ({', '.join(extra)})" if extra else ""))

@@ -14,8 +14,10 @@ goal naming an object the scene does not declare, a bad clutter level. The forma
         - {family: bottle, as: pourer, fill: 60}
         - {family: mug, as: cup, split: novel, yaw: {facing_robot: 110}}
         - {mesh: meshes/jug.obj, acfs: meshes/jug.acf.yaml, as: jug, scale: 1.0}
-        - {ycb: 024_bowl, as: bowl}          # a YCB object (acfbt assets list)
+        - {ycb: 024_bowl, as: bowl}          # a YCB object (acfbt assets list), its own colours
+        - {ycb: [025_mug, 006_mustard_bottle], as: pourer}   # one of these, drawn per episode
       distractors: 2                      # or [lo, hi], or {uncluttered: [0, 1], cluttered: [2, 3], families: [...]}
+                                          # ycb: [033_spatula, ...] draws YCB objects too
       clutter: uncluttered
       region: [[-0.14, -0.22], [0.10, 0.22]]
     goal:
@@ -284,6 +286,9 @@ class _Parser:
                         f"'fill' needs a container; {', '.join(not_containers)} holds no liquid "
                         f"(containers: {', '.join(sorted(CONTAINERS))})",
                     )
+        more = kw.pop("more", [])
+        if more:  # ycb: [A, B, ...]: drawn as one of them, alike in all else
+            kw["alternatives"] = tuple(SceneObject(**{**kw, **fields}) for fields in more)
         return SceneObject(**kw)
 
     def ycb(self, v: dict[str, YNode], name: str) -> dict[str, Any]:
@@ -294,18 +299,27 @@ class _Parser:
         node = v["ycb"]
         if "acfs" in v:
             self.err(v["acfs"], "a YCB object brings its own sidecar; 'acfs' belongs to 'mesh:'")
-        if not isinstance(node.value, str):
-            self.err(node, "'ycb' must be a YCB object id such as 025_mug")
-            return {}
-        try:
-            asset = read_asset(node.value)
-            mesh = mesh_path(asset)
-        except UserError as exc:
-            self.err(node, str(exc))
+        items = node.value if node.is_list else [node]
+        if not items or not all(isinstance(item.value, str) for item in items):
+            self.err(
+                node,
+                "'ycb' must be a YCB object id such as 025_mug, or a list of them to draw from",
+            )
             return {}
         scale = self.scale(v)
-        self.check_mesh(v, mesh, asset.acfs, scale)
-        return {**scene_fields(asset, mesh), "scale": scale}
+        chosen = []
+        for item in items:
+            try:
+                asset = read_asset(item.value)
+                mesh = mesh_path(asset)
+            except UserError as exc:
+                self.err(item, str(exc))
+                continue
+            self.check_mesh(v, mesh, asset.acfs, scale)
+            chosen.append({**scene_fields(asset, mesh), "scale": scale})
+        if len(chosen) != len(items):
+            return {}
+        return {**chosen[0], "more": chosen[1:]}
 
     def mesh(self, v: dict[str, YNode], name: str) -> dict[str, Any]:
         out: dict[str, Any] = {}
@@ -417,7 +431,9 @@ class _Parser:
         if not node.is_map:
             c = count(node)
             return None if c is None else Distractors({level: c for level in CLUTTER_LEVELS})
-        _unknown_keys(node, ("count", *CLUTTER_LEVELS, "families"), "distractors", self.errors)
+        _unknown_keys(
+            node, ("count", *CLUTTER_LEVELS, "families", "ycb"), "distractors", self.errors
+        )
         v = node.value
         counts = dict(Distractors().count)
         if "count" in v:
@@ -428,7 +444,28 @@ class _Parser:
                 c = count(v[level])
                 counts[level] = c or counts[level]
         families = self.families(v["families"]) if "families" in v else ()
-        return Distractors(counts, families)
+        ycb = self.ycb_ids(v["ycb"]) if "ycb" in v else ()
+        return Distractors(counts, families, ycb)
+
+    def ycb_ids(self, node: YNode) -> tuple[str, ...]:
+        """A list of shipped YCB asset ids (distractors), each checked to exist and load."""
+        from acfbt.tasks.objects.ycb import mesh_path, read_asset
+
+        items = node.value if node.is_list else [node]
+        if not items:
+            self.err(node, "'ycb' needs at least one YCB object id (acfbt assets list)")
+        out = []
+        for item in items:
+            if not isinstance(item.value, str):
+                self.err(item, "a YCB object id such as 033_spatula (acfbt assets list)")
+                continue
+            try:
+                mesh_path(read_asset(item.value))
+            except UserError as exc:
+                self.err(item, str(exc))
+                continue
+            out.append(item.value)
+        return tuple(out)
 
     # --- goal ---------------------------------------------------------------------------
     def goal(self, node: YNode, scene: Scene) -> GoalNode | None:

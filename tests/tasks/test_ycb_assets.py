@@ -5,7 +5,6 @@ failing a broken one with the measured reason."""
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
@@ -17,21 +16,6 @@ from acfbt.tasks.objects.asset_check import check_asset
 from acfbt.tasks.taskfile import load_task_file
 
 BOWL = "024_bowl"
-
-
-@pytest.fixture
-def assets(tmp_path, monkeypatch):
-    """A copy of the shipped assets to break, in place of acfbt/assets/ycb."""
-    root = tmp_path / "ycb"
-    shutil.copytree(ycb.ASSETS, root)
-    monkeypatch.setattr(ycb, "ASSETS", root)
-    return root
-
-
-def _edit(path: Path, old: str, new: str) -> None:
-    text = path.read_text()
-    assert old in text, old
-    path.write_text(text.replace(old, new))
 
 
 def test_an_asset_names_the_installed_package_file_by_its_hash():
@@ -47,8 +31,8 @@ def test_an_unknown_asset_names_the_nearest():
         ycb.read_asset("024_bowll")
 
 
-def test_a_changed_package_file_is_refused(assets):
-    _edit(assets / BOWL / "asset.yaml", "sha256: b", "sha256: 0")
+def test_a_changed_package_file_is_refused(assets, edit):
+    edit(assets / BOWL / "asset.yaml", "sha256: b", "sha256: 0")
     with pytest.raises(UserError, match="not the file the asset was made from"):
         ycb.mesh_path(ycb.read_asset(BOWL))
 
@@ -85,15 +69,15 @@ def test_task_file_mistakes_about_ycb_objects_are_located(tmp_path, entry, error
     assert error in str(info.value)
 
 
-def test_stale_committed_parts_are_refused_with_the_build_hint(assets):
-    _edit(assets / BOWL / "acf.yaml", "threshold: 0.05", "threshold: 0.04")
+def test_stale_committed_parts_are_refused_with_the_build_hint(assets, edit):
+    edit(assets / BOWL / "acf.yaml", "threshold: 0.05", "threshold: 0.04")
     result = check_asset(BOWL, sim=False)
     assert not result["ok"]
     assert "acfbt assets build" in result["checks"][0]["text"]
 
 
-def test_a_cavity_that_reaches_into_the_wall_fails_the_cavity_check(assets):
-    _edit(assets / BOWL / "acf.yaml", "radius_top: 0.070", "radius_top: 0.090")
+def test_a_cavity_that_reaches_into_the_wall_fails_the_cavity_check(assets, edit):
+    edit(assets / BOWL / "acf.yaml", "radius_top: 0.070", "radius_top: 0.090")
     checks = {c["name"]: c for c in check_asset(BOWL, sim=False)["checks"]}
     assert checks["collision"]["ok"]
     assert not checks["cavity"]["ok"] and checks["cavity"]["value"] > 0.01
@@ -107,12 +91,12 @@ def test_the_bowl_settles_upright_after_a_drop_and_keeps_its_liquid():
     assert checks["drop"]["value"] < 5.0 and checks["liquid"]["value"] >= 59
 
 
-def test_a_bowl_framed_on_its_side_fails_the_drop_check(assets):
+def test_a_bowl_framed_on_its_side_fails_the_drop_check(assets, edit):
     # the sidecar's transform turns the scan 90 deg: its "upright" is the bowl on its side
-    _edit(
+    edit(
         assets / BOWL / "acf.yaml", "units: m\n", "units: m\ntransform: {rotate_deg: [90, 0, 0]}\n"
     )
-    _edit(assets / BOWL / "acf.yaml", "cavity: {floor_z: 0.006", "cavity: closed\n    #")
+    edit(assets / BOWL / "acf.yaml", "cavity: {floor_z: 0.006", "cavity: closed\n    #")
     result = check_asset(BOWL)
     result.pop("scene")["env"].close()
     checks = {c["name"]: c for c in result["checks"]}
@@ -132,12 +116,12 @@ def test_acfbt_assets_check_and_list(runner):
 
 
 @pytest.mark.slow
-def test_acfbt_assets_build_remakes_stale_parts(assets, runner):
+def test_acfbt_assets_build_remakes_stale_parts(assets, runner, edit):
     # new collision settings make the committed parts stale; build makes them again (coacd,
     # about a minute on two cores) and the asset checks clean
     from acfbt.cli import _register_subcommands, app
 
-    _edit(assets / BOWL / "acf.yaml", "threshold: 0.05", "threshold: 0.06")
+    edit(assets / BOWL / "acf.yaml", "threshold: 0.05", "threshold: 0.06")
     assert not check_asset(BOWL, sim=False)["ok"]
     _register_subcommands()
     built = runner.invoke(app, ["assets", "build", BOWL])
@@ -176,13 +160,13 @@ def test_the_mug_repair_takes_the_bulge_out_of_the_cup_and_keeps_it_closed():
     assert abs(repaired.vertices.max(axis=0) - body.vertices.max(axis=0)).max() < 1e-9
 
 
-def test_an_unknown_repair_is_refused_with_the_known_ones(assets):
-    _edit(assets / "025_mug" / "asset.yaml", "- largest_component: {}", "- largest_piece: {}")
+def test_an_unknown_repair_is_refused_with_the_known_ones(assets, edit):
+    edit(assets / "025_mug" / "asset.yaml", "- largest_component: {}", "- largest_piece: {}")
     with pytest.raises(UserError, match="unknown repair.*largest_component"):
         ycb.mesh_path(ycb.read_asset("025_mug"))
 
 
-def test_an_object_is_built_from_the_committed_parts_of_its_settings(assets):
+def test_an_object_is_built_from_the_committed_parts_of_its_settings(assets, edit):
     # scenario "committed parts remade with new settings": the object must take the new
     # parts, not the object-frame files made from the old ones
     from acfbt.tasks.objects.mesh import load_mesh_object
@@ -196,7 +180,7 @@ def test_an_object_is_built_from_the_committed_parts_of_its_settings(assets):
     record["hulls"], record["volumes"] = record["hulls"][:10], record["volumes"][:10]
     record["params"]["threshold"] = 0.04
     record_path.write_text(json.dumps(record))
-    _edit(asset.acfs, "threshold: 0.05", "threshold: 0.04")
+    edit(asset.acfs, "threshold: 0.05", "threshold: 0.04")
     after = load_mesh_object(ycb.mesh_path(asset), asset.acfs, 1.0, asset.collision)
     assert len(before.kit.hulls) == 50 and len(after.kit.hulls) == 10
 

@@ -2,8 +2,9 @@
 
 The grasp frame comes from the part's ACF (``acfbt.skills.grasping``): a mug at the
 handle keypoint with the frame from the handle and container axes, a bottle at the
-container keypoint closing across the body, a spoon at the stir part aligned with the
-stir axis. Candidates (the paper's released code) are ranked by IK feasibility,
+container keypoint closing across the body (only where the body is seen to be narrower
+than the open hand: an oval bottle fits one way), a spoon at the stir part aligned with
+the stir axis. Candidates (the paper's released code) are ranked by IK feasibility,
 collision and approach cost; each is tried in turn: free move to the pre-grasp pose,
 straight approach along the approach axis, close, check that the fingers hold something.
 When none is reachable or holds, the part's fallback sets follow, one set at a time (a
@@ -21,9 +22,11 @@ from acfbt.core.vocabulary import PartClass
 from acfbt.skills.api import Ref, SkillParams, strategies
 from acfbt.skills.grasping import (
     CANDIDATE_SETS,
+    HAND_OPENING,
     CandidateSet,
     above_table,
     candidate_set,
+    fitting_hand,
     rank_candidates,
 )
 from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
@@ -64,6 +67,13 @@ class GraspParams(SkillParams):
         "pre-grasp pose, tried in this order (0: the planner's own 1 cm); a wide one first: "
         "with 1 cm a finger brushing past a tall bottle's unseen far side knocked it over",
     )
+    opening: float = Field(
+        default=HAND_OPENING,
+        gt=0.0,
+        le=HAND_OPENING,
+        description="the widest (m) the hand closes across: a container's candidates where "
+        "the depth points show the body wider across the fingers are not tried",
+    )
     hold: Literal["any", "end"] = Field(
         default="any",
         description="end: take a utensil toward its handle's end first (candidates offset "
@@ -99,6 +109,7 @@ class Grasp(ScriptedSkill):
             candidates = above_table(candidates, robot.table_top_z)
             fallback = [above_table(f, robot.table_top_z) for f in fallback]
         robot.refresh_cloud()
+        candidates = self._fitting(candidates, obj)
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
         preferred = candidates
@@ -122,6 +133,31 @@ class Grasp(ScriptedSkill):
             reasons = summarise_reasons([r.reason for r in ranked if r.reason], most=2)
             raise SkillFailure(f"no reachable grasp among {self._total} candidates ({reasons})")
         return self._candidate_phases()
+
+    def _fitting(self, candidates, obj):
+        """The candidates that fit the hand around a container's body as the depth points
+        show it (``fitting_hand``: too wide ones are not tried, deep ones are backed off);
+        a failure naming the widths when none fits."""
+        import numpy as np
+
+        across = [c for c in candidates if c.part is PartClass.CONTAINER]
+        if not across or not self.robot.camera_points:
+            return candidates
+        points = np.concatenate(self.robot.camera_points)
+        fits, wide = fitting_hand(across, points, self.params.opening)
+        if not fits:
+            seen = min(width for _, width in wide)
+            raise SkillFailure(
+                f"{obj.object_id} is seen at least {seen * 100:.1f} cm across every grasp "
+                f"({len(wide)}); the hand opens {self.params.opening * 100:.1f} cm"
+            )
+        fitted = iter(fits)
+        dropped = {id(c) for c, _ in wide}
+        return [
+            next(fitted) if c.part is PartClass.CONTAINER else c
+            for c in candidates
+            if id(c) not in dropped
+        ]
 
     def _rank_fallback(self):
         """Rank fallback sets into the queue, one after another until one has a feasible

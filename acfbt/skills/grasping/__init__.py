@@ -2,6 +2,8 @@
 
 from acfbt.skills.grasping.candidates import (
     CANDIDATE_SETS,
+    HAND_OPENING,
+    PALM_CLEARANCE,
     CandidateSet,
     GraspCandidate,
     RankedCandidate,
@@ -9,9 +11,11 @@ from acfbt.skills.grasping.candidates import (
     bottle_candidates,
     candidate_set,
     fallback_grasp_candidates,
+    fitting_hand,
     grasp_candidates,
     mug_candidates,
     rank_candidates,
+    seen_extents,
     spoon_candidates,
     turned_spoon_candidates,
 )
@@ -25,6 +29,8 @@ from acfbt.skills.grasping.frames import (
 
 __all__ = [
     "CANDIDATE_SETS",
+    "HAND_OPENING",
+    "PALM_CLEARANCE",
     "CandidateSet",
     "GraspCandidate",
     "GraspGeometryError",
@@ -34,10 +40,12 @@ __all__ = [
     "bottle_frame",
     "candidate_set",
     "fallback_grasp_candidates",
+    "fitting_hand",
     "grasp_candidates",
     "mug_candidates",
     "mug_handle_frame",
     "pre_grasp",
+    "seen_extents",
     "rank_candidates",
     "spoon_candidates",
     "spoon_frame",

@@ -299,6 +299,92 @@ def grasp_candidates(
     raise GraspGeometryError(f"no grasp rule for the {part.value} part")
 
 
+HAND_OPENING = 0.08
+"""The widest (m) the Panda's fingers open: a body wider across them cannot be grasped."""
+PALM_CLEARANCE = 0.04
+"""How far (m) a body may reach from the TCP toward the palm: the pads end about 4.5 cm in
+front of the Panda's palm (TCP 10.34 cm, finger joints 5.84 cm from the hand's origin)."""
+
+
+def _nearest_run(values: np.ndarray, reach: float, gap: float) -> float | None:
+    """The far end of the run of sorted ``values`` (distances from the grasp point, >= 0)
+    that starts nearest, points at most ``gap`` apart, up to ``reach``; None if empty."""
+    values = np.sort(values[values < reach])
+    if len(values) == 0:
+        return None
+    breaks = np.nonzero(np.diff(values) > gap)[0]
+    return float(values[breaks[0]] if len(breaks) else values[-1])
+
+
+def seen_extents(
+    candidate: GraspCandidate,
+    points: np.ndarray,
+    *,
+    slab: float = 0.01,
+    band: float = 0.015,
+    reach: float = 0.07,
+    gap: float = 0.005,
+) -> tuple[float | None, float | None]:
+    """(width across the fingers, depth toward the palm) in metres of the seen surface
+    around ``candidate``'s grasp point, from the depth ``points`` (world) within ``band``
+    of the grasp point along the pads; None where no side was seen.
+
+    Width: of the points in the slab through the grasp point square to the approach
+    (``slab`` either way), the nearest run on each side across the closing direction
+    (points at most ``gap`` apart, up to ``reach``: a neighbour further out is not the
+    object), summed; a side not seen counts as wide as the other (a body about its axis).
+    Depth: the same along the approach in the slab square to the closing direction, on the
+    palm's side (else the far side: the same symmetry). For a bottle's candidates: the
+    grasp point is on its axis."""
+    pose = candidate.pose
+    d = np.asarray(points, dtype=np.float64).reshape(-1, 3) - pose[:3, 3]
+    pads, across, approach = d @ pose[:3, 0], d @ pose[:3, 1], d @ pose[:3, 2]
+    level = np.abs(pads) < band
+    near = level & (np.abs(approach) < slab)
+    sides = [
+        _nearest_run(side, reach, gap)
+        for side in (across[near & (across > 0)], -across[near & (across < 0)])
+    ]
+    sides = [s for s in sides if s is not None]
+    width = None if not sides else (sum(sides) if len(sides) == 2 else 2 * sides[0])
+    inline = level & (np.abs(across) < slab)
+    palm_side = _nearest_run(-approach[inline & (approach < 0)], reach, gap)
+    far_side = _nearest_run(approach[inline & (approach > 0)], reach, gap)
+    depth = palm_side if palm_side is not None else far_side
+    return width, depth
+
+
+def fitting_hand(
+    candidates: Sequence[GraspCandidate],
+    points: np.ndarray,
+    opening: float = HAND_OPENING,
+    palm: float = PALM_CLEARANCE,
+) -> tuple[list[GraspCandidate], list[tuple[GraspCandidate, float]]]:
+    """(the candidates that fit the hand as the depth points show the body, those that do
+    not with their seen widths): a body wider across the fingers than ``opening`` is not
+    tried; one reaching deeper toward the palm than ``palm`` is grasped that much nearer
+    its surface (grasp and pre-grasp backed off along the approach), so the palm stops
+    short of it. A bottle's body is as the points show it, not as a procedural family's.
+    A candidate with nothing seen around it is kept as it is."""
+    fits, wide = [], []
+    for cand in candidates:
+        width, depth = seen_extents(cand, points)
+        if width is not None and width > opening:
+            wide.append((cand, width))
+            continue
+        if depth is not None and depth > palm:
+            back = depth - palm
+            cand = replace(
+                cand,
+                pose=offset_along(cand.pose, -cand.approach, back),
+                pre_grasp=offset_along(cand.pre_grasp, -cand.approach, back),
+                label=f"{cand.label} backed off {back * 100:.1f} cm",
+                params={**cand.params, "backed_off": back},
+            )
+        fits.append(cand)
+    return fits, wide
+
+
 def above_table(
     candidates: Sequence[GraspCandidate], table_z: float, clearance: float = FINGERTIP_CLEARANCE
 ) -> list[GraspCandidate]:

@@ -55,13 +55,25 @@ class Role:
     split: str | None = None
     mesh: tuple[str, str, float, str | None] | None = None
     """(mesh file, ACF sidecar, scale, committed convex parts or None) of a mesh object."""
+    colors: tuple[tuple[str, tuple[float, float, float]], ...] | None = None
+    """Its own colours per part (a YCB object's); None: a random colour."""
+    alternatives: tuple[tuple[tuple[str, str, float, str | None], tuple | None], ...] = ()
+    """Other (mesh, colors) it may be drawn as, one of all with equal chance
+    (``ycb: [025_mug, 006_mustard_bottle]``)."""
 
     def build(self, rng: np.random.Generator, split: str) -> ObjectModel:
-        """This episode's model: a mesh object, or a category drawn and a shape sampled."""
+        """This episode's model: a mesh object (one drawn when it has alternatives), or a
+        category drawn and a shape sampled."""
         if self.mesh is not None:
             from acfbt.tasks.objects.mesh import load_mesh_object
 
-            return load_mesh_object(*self.mesh)
+            mesh, colors = self.mesh, self.colors
+            if self.alternatives:
+                choices = ((self.mesh, self.colors), *self.alternatives)
+                mesh, colors = choices[int(rng.integers(len(choices)))]
+            model = load_mesh_object(*mesh)
+            model.colors = colors
+            return model
         category = self.categories[int(rng.integers(len(self.categories)))]
         family = get_family(category)
         return family.build(family.sample(rng, self.split or split))
@@ -95,6 +107,45 @@ def footprint(model: ObjectModel) -> Footprint:
     """The table-plane bounding box of a model in its own frame."""
     low, high = model.kit.aabb()
     return Footprint(offset=tuple((low[:2] + high[:2]) / 2), half=tuple((high[:2] - low[:2]) / 2))
+
+
+def _category(kind: str) -> str:
+    """The category of a distractor pool entry: a family name, or ``ycb:ID``."""
+    if kind.startswith("ycb:"):
+        from acfbt.tasks.objects.ycb import ycb_category
+
+        return ycb_category(kind[4:])
+    return kind
+
+
+def _distractor(kind: str, rng: np.random.Generator, split: str):
+    """The model of a distractor drawn as ``kind`` (a family or ``ycb:ID``): a family's
+    shape is sampled; a YCB object is its scan, in its own colours."""
+    if kind.startswith("ycb:"):
+        from acfbt.tasks.objects.ycb import distractor_model
+
+        return distractor_model(kind[4:])
+    family = get_family(kind)
+    return family.build(family.sample(rng, split))
+
+
+def _part_colors(color) -> dict[str, tuple[float, float, float]]:
+    """An object's part colours from its one random colour (handles a little darker)."""
+    return {
+        "container": color,
+        "handle": tuple(np.clip(np.array(color) * 0.8, 0, 1)),
+        "stir": color,
+        "scoop": tuple(np.clip(np.array(color) * 0.85 + 0.1, 0, 1)),
+        "body": color,
+    }
+
+
+def _own_colors(colors) -> dict[str, tuple[float, float, float]]:
+    """An object's own part colours; a part it does not name takes its ``body`` colour (or
+    the first it names)."""
+    own = dict(colors)
+    fallback = own.get("body", next(iter(own.values())))
+    return {part: own.get(part, fallback) for part in _part_colors(fallback)}
 
 
 def _color(rng: np.random.Generator) -> tuple[float, float, float]:
@@ -184,12 +235,12 @@ class ACFTableEnv(BaseEnv):
         explicit = self.num_distractors is not None
         n = self.num_distractors if explicit else int(rng.integers(lo, hi + 1))
         used = {o.category for o in objects}
-        pool = [c for c in self.distractor_categories if c not in used] or list(
+        pool = [c for c in self.distractor_categories if _category(c) not in used] or list(
             self.distractor_categories
         )
         for i in range(n):
-            category = pool[int(rng.integers(len(pool)))]
-            model = get_family(category).build(get_family(category).sample(rng, self.split))
+            kind = pool[int(rng.integers(len(pool)))]
+            model = _distractor(kind, rng, self.split)
             objects.append(
                 PlacedObject(f"distractor_{i}", None, model, np.zeros(2), 0.0, _color(rng))
             )
@@ -240,13 +291,8 @@ class ACFTableEnv(BaseEnv):
             kit = obj.model.kit
             kit.physical = material
             kit.slippery = walls
-            kit.colors = {
-                "container": obj.color,
-                "handle": tuple(np.clip(np.array(obj.color) * 0.8, 0, 1)),
-                "stir": obj.color,
-                "scoop": tuple(np.clip(np.array(obj.color) * 0.85 + 0.1, 0, 1)),
-                "body": obj.color,
-            }
+            own = obj.model.colors
+            kit.colors = _own_colors(own) if own else _part_colors(obj.color)
             kit.apply(builder)
             builder.set_initial_pose(self._object_pose(obj))
             obj.actor = builder.build(name=obj.name)

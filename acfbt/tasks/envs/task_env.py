@@ -36,6 +36,10 @@ def role_of(obj: SceneObject, region) -> Role:
         region=_region(obj.region or region),
         split=obj.split,
         mesh=(obj.mesh, obj.acfs, obj.scale, obj.collision) if obj.is_mesh else None,
+        colors=obj.colors,
+        alternatives=tuple(
+            ((o.mesh, o.acfs, o.scale, o.collision), o.colors) for o in obj.alternatives
+        ),
     )
 
 
@@ -85,7 +89,8 @@ class TaskEnv(ACFTableEnv):
 
     **Randomisations:** per scene object its family (one of those listed), shape (train or
     novel split), colour, yaw (in its range) and position (in its region); the number and
-    families of distractors per clutter level; particle positions in filled containers.
+    families (or YCB objects) of distractors per clutter level; particle positions in filled
+    containers. A YCB object has its own colours.
 
     **Success:** the task's goal (predicates on simulator state) holds at the end.
     """
@@ -94,7 +99,7 @@ class TaskEnv(ACFTableEnv):
         self.task = task
         scene = task.scene
         self.roles = tuple(role_of(o, scene.region) for o in scene.objects)
-        self.distractor_categories = scene.distractors.families or tuple(FAMILIES)
+        self.distractor_categories = scene.distractors.pool(tuple(FAMILIES))
         self.default_distractors = dict(scene.distractors.count)
         self.fills = {o.name: (o.fill, o.liquid_color) for o in scene.objects if o.fill}
         kwargs.setdefault("clutter", scene.clutter)

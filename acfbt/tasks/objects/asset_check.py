@@ -7,7 +7,8 @@
   ``closed`` holds no liquid and passes with that said;
 - **drop**: the object, filled when it has a cavity, is lifted 3 cm above its rest and let
   fall onto the table; after 2 s it stands within 5 deg of upright, on the table;
-- **liquid**: after the same 2 s at most 1 % of the fill has left the cavity.
+- **liquid**: after the same 2 s at most 1 % of the fill (60 particles, or as many as the
+  cavity holds) has left the cavity.
 
 The last two run the simulator (the object alone on the table, the arm still at its ready
 pose). Each result carries its measured value.
@@ -51,6 +52,20 @@ def _hull_planes(path) -> tuple[np.ndarray, np.ndarray]:
     return normals, np.einsum("ij,ij->i", normals, hull.triangles[:, 0])
 
 
+def fill_count(cavity, most: int = FILL) -> int:
+    """``most`` particles, or as many as the cavity holds when fewer (a small cup)."""
+    from acfbt.tasks.liquid import PARTICLE_RADIUS, fill_positions
+
+    rng = np.random.default_rng(0)
+    for count in range(most, 0, -1):
+        try:
+            fill_positions(cavity, count, PARTICLE_RADIUS, rng)
+            return count
+        except ValueError:
+            continue
+    return 0
+
+
 def cavity_points(cavity, n: int = CAVITY_SAMPLES, seed: int = 0) -> np.ndarray:
     """``n`` points uniform in the cavity's frustum (object frame)."""
     rng = np.random.default_rng(seed)
@@ -59,7 +74,7 @@ def cavity_points(cavity, n: int = CAVITY_SAMPLES, seed: int = 0) -> np.ndarray:
     radius = cavity.radius_bottom + (cavity.radius_top - cavity.radius_bottom) * frac
     r = radius * np.sqrt(rng.uniform(0.0, 1.0, n))
     a = rng.uniform(0.0, 2 * np.pi, n)
-    return np.stack([r * np.cos(a), r * np.sin(a), z], axis=1)
+    return np.stack([r * np.cos(a), cavity.aspect * r * np.sin(a), z], axis=1)
 
 
 def blocked_fraction(model, n: int = CAVITY_SAMPLES) -> float:
@@ -129,7 +144,7 @@ def _sim_checks(asset, model, seed: int) -> tuple[list[Check], dict]:
 
     from acfbt.tasks.registry import make_env
 
-    fill = FILL if model.cavity is not None else 0
+    fill = fill_count(model.cavity) if model.cavity is not None else 0
     env = make_env(_scene_task(asset, fill), evaluate_every_step=False)
     env.reset(seed=seed)
     u = env.unwrapped

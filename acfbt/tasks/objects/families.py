@@ -59,12 +59,15 @@ class PartFrame:
 
 @dataclass
 class Cavity:
-    """The liquid-holding volume of a container, in the object frame."""
+    """The liquid-holding volume of a container, in the object frame: a frustum about the
+    z axis from ``floor_z`` to ``rim_z``, round, or elliptical with its y radius ``aspect``
+    times its x radius (an oval bottle's body)."""
 
     floor_z: float
     rim_z: float
     radius_bottom: float
     radius_top: float
+    aspect: float = 1.0
 
     def radius_at(self, z: np.ndarray) -> np.ndarray:
         t = np.clip((z - self.floor_z) / max(self.rim_z - self.floor_z, 1e-6), 0.0, 1.0)
@@ -73,13 +76,14 @@ class Cavity:
     def contains(self, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
         """Boolean per object-frame point: inside the cavity (up to ``margin`` above the rim)."""
         points = np.asarray(points).reshape(-1, 3)
-        r = np.hypot(points[:, 0], points[:, 1])
         z = points[:, 2]
-        return (
-            (z >= self.floor_z - 0.01)
-            & (z <= self.rim_z + margin)
-            & (r <= self.radius_at(z) + 0.002)
-        )
+        rx = self.radius_at(z) + 0.002
+        if self.aspect == 1.0:
+            across = np.hypot(points[:, 0], points[:, 1]) <= rx
+        else:
+            ry = self.aspect * self.radius_at(z) + 0.002
+            across = (points[:, 0] / rx) ** 2 + (points[:, 1] / ry) ** 2 <= 1.0
+        return (z >= self.floor_z - 0.01) & (z <= self.rim_z + margin) & across
 
 
 @dataclass
@@ -94,6 +98,8 @@ class ObjectModel:
     mass_density: float = 800.0
     cavity: Cavity | None = None
     linked: dict[str, str] = field(default_factory=dict)
+    colors: tuple[tuple[str, tuple[float, float, float]], ...] | None = None
+    """Its own colours per part (a YCB object's); None: the scene draws one at random."""
 
 
 class Family:

@@ -170,7 +170,11 @@ def load_mesh_object(
     if container is not None and container.cavity is not None:
         c = container.cavity
         cavity = Cavity(
-            scale * c.floor_z, scale * c.rim_z, scale * c.radius_bottom, scale * c.radius_top
+            scale * c.floor_z,
+            scale * c.rim_z,
+            scale * c.radius_bottom,
+            scale * c.radius_top,
+            c.aspect,
         )
     return ObjectModel(
         category=side.category,
@@ -342,12 +346,15 @@ def _placement_errors(sidecar: Sidecar, vertices: np.ndarray) -> list[TreeError]
             )
         cavity = part.cavity
         if cavity is not None:
-            half_xy = max(high[0] - low[0], high[1] - low[1]) / 2
-            if (
-                cavity.rim_z > high[2] + FRAME_MARGIN
-                or cavity.floor_z < -FRAME_MARGIN
-                or max(cavity.radius_bottom, cavity.radius_top) > half_xy + FRAME_MARGIN
-            ):
+            widest = max(cavity.radius_bottom, cavity.radius_top)
+            half_x, half_y = (high[0] - low[0]) / 2, (high[1] - low[1]) / 2
+            if cavity.aspect == 1.0:  # round: within the wider of the two
+                too_wide = widest > max(half_x, half_y) + FRAME_MARGIN
+            else:  # elliptical: x radius within x, y radius within y
+                too_wide = widest > half_x + FRAME_MARGIN or (
+                    widest * cavity.aspect > half_y + FRAME_MARGIN
+                )
+            if cavity.rim_z > high[2] + FRAME_MARGIN or cavity.floor_z < -FRAME_MARGIN or too_wide:
                 node = part.node.value["cavity"]
                 errors.append(
                     node.error(

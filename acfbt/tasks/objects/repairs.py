@@ -10,7 +10,11 @@ repairs.
   reached from the inner floor without crossing ``cut_z``) and a new one, from the floor to
   the cut, is stitched to the cut's edge. For scans whose inner bottom is wrong: the YCB
   mug's has a bulge 2 cm into the cup where its inner fillet should be. ``profile`` lists
-  ``[radius, height]`` points from the floor up (heights above the scan's lowest point).
+  ``[radius, height]`` points from the floor up (heights above the scan's lowest point);
+- ``hollow``: make a closed shell a container that can be poured from: cut it open at
+  ``cut_z`` (above the scan's lowest point) and give it an inner surface ``wall`` inside
+  the outer one, joined to it by a flat rim at the cut. For the YCB bottles, scanned as
+  closed solids with their caps on.
 """
 
 from __future__ import annotations
@@ -171,6 +175,63 @@ def rebuild_inner_bottom(mesh, axis: list[float], cut_z: float, profile: list[li
         raise UserError("rebuild_inner_bottom: the rebuilt mesh is not closed")
     if out.volume < 0:
         out.invert()
+    return out
+
+
+def _smoothed_normals(mesh, rounds: int) -> np.ndarray:
+    """Vertex normals averaged with their neighbours' ``rounds`` times (a scan's normals
+    are noisy at the scale of its triangles; an offset along them would wrinkle)."""
+    normals = np.array(mesh.vertex_normals)
+    if rounds <= 0:
+        return normals
+    edges = mesh.edges_unique
+    for _ in range(rounds):
+        summed = normals.copy()
+        np.add.at(summed, edges[:, 0], normals[edges[:, 1]])
+        np.add.at(summed, edges[:, 1], normals[edges[:, 0]])
+        normals = summed / np.linalg.norm(summed, axis=1, keepdims=True)
+    return normals
+
+
+@repair("hollow")
+def hollow(mesh, cut_z: float, wall: float, smooth: int = 2):
+    """See the module docstring: every vertex below the cut gets a twin ``wall`` inside it
+    along its (``smooth``-times averaged) normal; the twins make the inner surface, and
+    each edge of the cut's loop is joined to its twin's by a quad of the rim."""
+    import trimesh
+
+    if not mesh.is_watertight:
+        raise UserError("hollow: the mesh is not closed (repair it first: largest_component)")
+    if not 0.0 < wall < 0.02:
+        raise UserError(f"hollow: wall must be a thickness in (0, 0.02) m, got {wall}")
+    base = float(mesh.vertices[:, 2].min())
+    height = float(mesh.vertices[:, 2].max()) - base
+    if not 2 * wall < cut_z < height:
+        raise UserError(f"hollow: cut_z must lie between the base and the top (0-{height:.4f})")
+    cut = base + cut_z
+    v, f, *_ = trimesh.intersections.slice_faces_plane(
+        mesh.vertices,
+        mesh.faces,
+        plane_normal=np.array([0.0, 0.0, -1.0]),
+        plane_origin=np.array([0.0, 0.0, cut]),
+    )
+    body = trimesh.Trimesh(v, f, process=True)
+    v, f = body.vertices, body.faces
+    directed = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
+    rim = directed[trimesh.grouping.group_rows(np.sort(directed, axis=1), require_count=1)]
+    rim = rim.reshape(-1, 2)
+    if len(rim) == 0:
+        raise UserError("hollow: the cut leaves no opening")
+    inner = v - wall * _smoothed_normals(body, smooth)
+    inner[np.unique(rim), 2] = cut  # the rim is flat
+    n = len(v)
+    a, b = rim[:, 0], rim[:, 1]
+    faces = np.concatenate(
+        [f, f[:, ::-1] + n, np.stack([b, a, a + n], 1), np.stack([b, a + n, b + n], 1)]
+    )
+    out = trimesh.Trimesh(np.concatenate([v, inner]), faces, process=True)
+    if not out.is_watertight or out.volume <= 0:
+        raise UserError("hollow: the hollowed mesh is not closed (a smaller wall may help)")
     return out
 
 

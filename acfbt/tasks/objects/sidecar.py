@@ -22,6 +22,7 @@ traceback. The format::
         axis: [[0, 0, 0.0], [0, 0, 0.1]]    # endpoints e1 -> e2, distinct
         faces: rest          # which mesh faces are this part (see below)
         cavity: {floor_z: 0.008, rim_z: 0.1, radius_bottom: 0.035, radius_top: 0.035}
+        # optional in cavity: aspect: 0.7 (an elliptical frustum: y radius / x radius)
       handle:
         keypoint: [0.076, 0, 0.055]
         axis: [[0.082, 0, 0.055], [0.04, 0, 0.055]]
@@ -42,7 +43,9 @@ other part took (at most one part). Two parts may not claim the same face; faces
 claims render as ``body``.
 
 ``cavity`` (containers only) is the liquid volume in the object frame: particles are
-spawned and counted in it. ``cavity: closed`` says the container holds no liquid.
+spawned and counted in it: a frustum about the object's z axis, round, or with
+``aspect`` (0-1, default 1) an ellipse whose y radius is that share of its x radius (put an
+oval body's long side on x). ``cavity: closed`` says the container holds no liquid.
 
 Checking the sidecar against its mesh (face ranges, selections that take nothing, the
 resting height, keypoints far from the mesh) happens in ``acfbt.tasks.objects.mesh``.
@@ -64,7 +67,17 @@ from acfbt.tasks.objects.decompose import CollisionParams
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 """Metres per mesh unit."""
 
-TOP_KEYS = ("units", "category", "transform", "mass", "friction", "collision", "parts", "linked")
+TOP_KEYS = (
+    "units",
+    "category",
+    "transform",
+    "mass",
+    "friction",
+    "collision",
+    "parts",
+    "linked",
+)
+
 REQUIRED_KEYS = {
     "units": "m, cm or mm",
     "category": "the object category",
@@ -74,6 +87,7 @@ REQUIRED_KEYS = {
 TRANSFORM_KEYS = ("rotate_deg", "translate")
 PART_KEYS = ("keypoint", "axis", "faces", "cavity")
 CAVITY_KEYS = ("floor_z", "rim_z", "radius_bottom", "radius_top")
+CAVITY_OPTIONAL = ("aspect",)
 PART_CLASSES = tuple(p.value for p in PartClass)
 CATEGORIES = tuple(c.value for c in Category)
 MAX_SIDECAR_BYTES = 1_000_000
@@ -99,6 +113,8 @@ class CavitySpec:
     rim_z: float
     radius_bottom: float
     radius_top: float
+    aspect: float = 1.0
+    """y radius / x radius (1: round)."""
 
 
 @dataclass
@@ -441,7 +457,7 @@ class _Parser:
     def cavity(self, node: YNode) -> CavitySpec | None:
         if node.value == "closed":
             return None
-        if not self.mapping(node, "cavity", CAVITY_KEYS):
+        if not self.mapping(node, "cavity", CAVITY_KEYS + CAVITY_OPTIONAL):
             return None
         values = {}
         for key in CAVITY_KEYS:
@@ -459,6 +475,18 @@ class _Parser:
                 f"below rim_z ({values['rim_z']:g})",
             )
             return None
+        if "aspect" in node.value:
+            aspect = self.positive(node.value["aspect"], "cavity aspect")
+            if aspect is None:
+                return None
+            if aspect > 1.0:
+                self.fail(
+                    node.value["aspect"],
+                    f"cavity aspect is the y radius over the x radius, at most 1, got {aspect:g} "
+                    "(turn the object so that its long side lies on x)",
+                )
+                return None
+            values["aspect"] = aspect
         return CavitySpec(**values)
 
     def linked(self, node: YNode, parts: dict[str, PartSpec]) -> dict[str, str]:
