@@ -1,0 +1,57 @@
+# The paper's tree `drink_serve.yaml` on its YCB task (ACF-YCB-DrinkServe-v1): the same skills and
+# parameters, with scanned YCB objects in their own colours instead of procedural ones.
+name: ycb_drink_serve
+task: ACF-YCB-DrinkServe-v1
+perception: oracle
+include: [common.yaml]
+tree:
+  sequence:
+    - detect: {}
+    - select: {category: bowl, as: receiver}
+    - call: pour_into
+      with: {category: mug, receiver: "{receiver}"}
+    - call: pour_into
+      with: {category: bottle, receiver: "{receiver}"}
+    - select: {category: spoon, as: spoon}
+    - call: robust_grasp
+      with: {object: "{spoon}", part: stir, hold: end}
+    - call: robust_lift
+    - stir: {in: "{receiver}", strokes: 3}
+    - call: robust_place
+    - call: robust_release
+subtrees:
+  pour_into:
+    params: {category: str, receiver: object}
+    tree:
+      sequence:
+        - select: {category: "{category}", as: pourer}
+        - call: robust_grasp
+          with: {object: "{pourer}"}
+        - fallback:
+            # carrying and pouring only while the hand holds the pourer (scenario "a pourer
+            # slips from the hand mid-carry")
+            - call: carry_and_pour
+              with: {pourer: "{pourer}", receiver: "{receiver}"}
+            # it slipped (the hand is empty): let go, find it again, pick it up, pour
+            - sequence:
+                - inverter: {holding: {}}
+                - call: robust_release
+                - select: {category: "{category}", as: pourer}
+                - call: robust_grasp
+                  with: {object: "{pourer}"}
+                - call: carry_and_pour
+                  with: {pourer: "{pourer}", receiver: "{receiver}"}
+        - call: robust_place
+          with: {spots: [clear]}
+        - call: robust_release
+        - home: {}
+  carry_and_pour:
+    params: {pourer: object, receiver: object}
+    tree:
+      guard:
+        condition: {holding: {object: "{pourer}"}}
+        child:
+          sequence:
+            - call: robust_lift
+            - call: robust_pour
+              with: {receiver: "{receiver}"}
