@@ -15,13 +15,13 @@ import json
 import shlex
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path, PurePosixPath
 from typing import Any
 
 from acfbt.run.results import TrialRecord, keep_latest, scan_results
 from acfbt.run.stats import RowStats, row_stats
-from acfbt.run.suite import PAPER_SUITE
+from acfbt.run.suite import PAPER_SUITE, YCB_SUITE
 from acfbt.run.suite import Row as SuiteRow
 from acfbt.run.taxonomy import failure_class
 from acfbt.seeds import describe
@@ -73,6 +73,13 @@ class Inputs:
 
 PAPER_ROWS = {Path(f).stem: (name, rate, i) for i, (name, f, rate, _) in enumerate(PAPER_SUITE)}
 """Library tree file stem -> (paper row name, paper rate in %, paper order)."""
+YCB = "YCB "
+"""The prefix of a YCB row's name on the page: its table is the YCB one."""
+YCB_ROWS = {
+    Path(f).stem: (YCB + name, rate, len(PAPER_SUITE) + 1 + i)
+    for i, (name, f, rate, _) in enumerate(YCB_SUITE)
+}
+"""Library tree file stem of the YCB suite -> (page row name, paper rate in %, order)."""
 
 
 def _in_library(tree: Path) -> bool:
@@ -84,7 +91,7 @@ def _row_name(record: TrialRecord) -> tuple[str, float | None, int]:
     """(row name, paper rate, order): a library tree of the paper's table by its row there
     (wherever the checkout that ran it lay), any other tree by its own row name."""
     tree = Path(record.tree)
-    paper = PAPER_ROWS.get(tree.stem) if _in_library(tree) else None
+    paper = (PAPER_ROWS.get(tree.stem) or YCB_ROWS.get(tree.stem)) if _in_library(tree) else None
     if paper is not None:
         return paper[0], paper[1] / 100.0, paper[2]
     return record.row or tree.stem, None, len(PAPER_SUITE)
@@ -452,13 +459,27 @@ def render(inputs: Inputs, command: str, chart: str | None) -> str:
         "```",
         "",
     ]
-    for perception in _perceptions(rows):
-        mine = [r for r in rows if r.perception == perception]
-        lines += [f"## Task success: {perception} perception", ""]
-        lines += _table(mine)
-        lines += ["", "Failure classes per row:", ""]
-        lines += _failures(mine)
-        lines.append("")
+    for ycb in (False, True):
+        for perception in _perceptions(rows):
+            mine = [r for r in rows if r.perception == perception and r.name.startswith(YCB) == ycb]
+            if not mine:
+                continue
+            if ycb:
+                mine = [replace(r, name=r.name[len(YCB) :]) for r in mine]
+                lines += [
+                    f"## Task success with YCB objects: {perception} perception",
+                    "",
+                    "The paper's tasks and trees with the YCB objects' scans (`--suite ycb`: "
+                    "the `ACF-YCB-*` tasks, their distractors YCB objects too, all in their "
+                    "own colours).",
+                    "",
+                ]
+            else:
+                lines += [f"## Task success: {perception} perception", ""]
+            lines += _table(mine)
+            lines += ["", "Failure classes per row:", ""]
+            lines += _failures(mine)
+            lines.append("")
     if chart:
         lines += [f"![success rates with 95 % Wilson intervals]({chart})", ""]
     lines += _accuracy(inputs.accuracy)

@@ -163,3 +163,56 @@ def test_the_ycb_suite_is_the_paper_rows_on_the_ycb_trees():
     assert [r.name for r in rows] == [name for name, *_ in PAPER_SUITE]
     assert all(r.tree.name.startswith("ycb_") and r.trials == 100 for r in rows)
     assert [r.paper_rate for r in rows] == [rate / 100 for _, _, rate, _ in PAPER_SUITE]
+
+
+@pytest.mark.slow
+def test_a_finger_passing_near_the_mustard_bottles_shoulder_leaves_it_standing():
+    """Scenario "a finger near a scanned bottle's shoulder": a finger-sized box (the Panda
+    finger's collision box) is brought to 1 cm off the shoulder of the hollowed mustard
+    bottle from 24 directions at 4 heights. With a 2.5 or 4 mm wall cut into 126-203
+    slender parts, PhysX's persistent contact manifolds reported 2-4 cm penetrations there
+    and flung the bottle at up to 12 m/s; the shipped 6 mm wall must leave it standing."""
+    import sapien
+
+    from acfbt.tasks.objects.asset_check import _scene_task
+    from acfbt.tasks.registry import make_env
+
+    env = make_env(_scene_task(ycb.read_asset("006_mustard_bottle"), 0), evaluate_every_step=False)
+    try:
+        env.reset(seed=0)
+        u = env.unwrapped
+        body = u.object("object").actor._bodies[0]
+        builder = u.scene.create_actor_builder()
+        builder.add_box_collision(half_size=[0.0088, 0.0076, 0.0092])
+        builder.initial_pose = sapien.Pose([2.0, 2.0, 2.0])
+        finger = builder.build_kinematic(name="finger")._bodies[0]
+        for _ in range(100):
+            u.scene.step()
+        rest = u.object_pose("object")
+        flung = []
+        for height in (0.12, 0.135, 0.145, 0.155):
+            for angle in np.linspace(0, 2 * np.pi, 24, endpoint=False):
+                direction = np.array([np.cos(angle), np.sin(angle), 0.0])
+                start = rest[:3, 3] + [0, 0, height]
+                finger.entity.set_pose(sapien.Pose(start + 0.15 * direction))
+                for k in range(1, 120):  # 1 mm a step, to 1 cm off the collision shapes
+                    finger.set_kinematic_target(sapien.Pose(start + (0.15 - 0.001 * k) * direction))
+                    u.scene.step()
+                    gaps = [
+                        p.separation
+                        for c in u.scene.px.get_contacts()
+                        if {"finger", "object"}
+                        <= {b.entity.name.split("_", 1)[-1] for b in c.bodies}
+                        for p in c.points
+                    ]
+                    if np.linalg.norm(body.linear_velocity) > 0.05:
+                        flung.append((height, round(float(np.degrees(angle)))))
+                        break
+                    if gaps and min(gaps) < 0.01:
+                        break
+                finger.entity.set_pose(sapien.Pose([2.0, 2.0, 2.0]))
+                for _ in range(3):
+                    u.scene.step()
+        assert not flung, f"the bottle moved when the finger came near at {flung}"
+    finally:
+        env.close()
