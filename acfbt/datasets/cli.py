@@ -17,7 +17,7 @@ def generate_command(
     scenes: int = typer.Option(
         ..., "--scenes", help="number of scenes (each gives one sample per camera)"
     ),
-    split: str = typer.Option("train", "--split", help="train|val|test|novel"),
+    split: str = typer.Option("train", "--split", help="train|val|test|novel|ycb"),
     seed: int = typer.Option(
         0, "--seed", help="base seed; scene i uses a seed derived from (seed, i)"
     ),
@@ -25,6 +25,12 @@ def generate_command(
     workers: int = typer.Option(1, "--workers", help="parallel simulator processes"),
     num_objects: int = typer.Option(
         None, "--num-objects", help="objects per scene (env default if omitted)"
+    ),
+    objects: str = typer.Option(
+        "procedural",
+        "--objects",
+        help="procedural (ACF-Scene-v1's families) or ycb (the YCB objects' scans in their "
+        "own colours, the scenes of ACF-YCB-Scene-v1: for --split ycb, testing only)",
     ),
     task: str = typer.Option(
         None,
@@ -34,10 +40,21 @@ def generate_command(
     ),
 ) -> None:
     """Render scenes from ACF-Scene-v1 (or a task's) into OUT/SPLIT (resumes an interrupted run)."""
-    from acfbt.datasets.generate import TaskScenes, generate_dataset
+    from acfbt.datasets.generate import OBJECTS, TaskScenes, generate_dataset, ycb_scenes
     from acfbt.errors import UserError
 
-    factory = None
+    if objects not in OBJECTS:
+        console.print(f"[red]unknown --objects {objects!r}; expected {' or '.join(OBJECTS)}[/red]")
+        raise typer.Exit(2)
+    if objects == "ycb" and task is not None:
+        console.print("[red]--objects ycb renders ACF-YCB-Scene-v1; --task names another[/red]")
+        raise typer.Exit(2)
+    if (objects == "ycb") != (split == "ycb"):
+        console.print(
+            "[red]--split ycb holds the YCB scenes and only them: use --objects ycb with it[/red]"
+        )
+        raise typer.Exit(2)
+    factory = ycb_scenes() if objects == "ycb" else None
     if task is not None:
         from acfbt.core.located import TreeValidationError
         from acfbt.tasks.registry import get_task

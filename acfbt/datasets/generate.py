@@ -24,7 +24,11 @@ from acfbt.perception.storage import (
     write_sample,
 )
 
-SPLITS = ("train", "val", "test", "novel")
+SPLITS = ("train", "val", "test", "novel", "ycb")
+"""``ycb``: the YCB objects' scenes (``--objects ycb``), for testing only."""
+OBJECTS = ("procedural", "ycb")
+YCB_SCENE_TASK = "ACF-YCB-Scene-v1"
+"""The task whose scenes ``--objects ycb`` renders (acfbt/tasks/library/ycb_scene.yaml)."""
 CLUTTER = ("uncluttered", "cluttered", "mixed")
 
 EnvFactory = Callable[..., object]
@@ -58,6 +62,13 @@ class TaskScenes:
         if count is not None:
             kwargs["num_distractors"] = count
         return make_env(self.task, **kwargs)
+
+
+def ycb_scenes() -> TaskScenes:
+    """The env factory of ``--objects ycb``: the scenes of ``ACF-YCB-Scene-v1``."""
+    from acfbt.tasks.registry import get_task
+
+    return TaskScenes(get_task(YCB_SCENE_TASK))
 
 
 def scene_clutter(clutter: str, scene: int) -> str:

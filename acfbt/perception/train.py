@@ -66,14 +66,25 @@ def last_state_path(out: Path) -> Path:
     return out.with_name(out.stem + ".last.pt")
 
 
+def _test_only(dataset: ACFDataset) -> ACFDataset:
+    """``dataset``, refused when it holds views of the test-only YCB split: no YCB mesh or
+    image of one is used in training or model selection."""
+    if any(r.get("split") == "ycb" for r in dataset.records):
+        raise UserError(
+            f"{dataset.dir}: the YCB split is for testing only (acfbt perception evaluate "
+            "--split ycb); train on the procedural splits"
+        )
+    return dataset
+
+
 def _datasets(data: Path, net: NetworkConfig, cfg: TrainConfig):
     data = Path(data)
     if (data / "train" / MANIFEST).is_file():
-        train = ACFDataset(data, "train", net)
+        train = _test_only(ACFDataset(data, "train", net))
         if (data / "val" / MANIFEST).is_file():
-            return train, ACFDataset(data, "val", net)
+            return train, _test_only(ACFDataset(data, "val", net))
     else:
-        train = ACFDataset(data, None, net)
+        train = _test_only(ACFDataset(data, None, net))
     n = len(train)
     if n < 2:
         return train, train
