@@ -190,3 +190,27 @@ def test_a_tree_is_named_as_from_the_checkout_root(recorded, shown):
     from acfbt.run.page import shown_tree
 
     assert shown_tree(Path(recorded)) == shown
+
+
+def test_ycb_rows_get_a_table_of_their_own_beside_the_paper_rows(app, records):
+    """A record of a YCB library tree (``ycb_grasp_mug.yaml``) is the YCB table's Grasp Mug
+    row, not the procedural table's."""
+    import json
+
+    lines = (records / "oracle.jsonl").read_text().splitlines()
+    ycb = []
+    for line in lines:
+        r = json.loads(line)
+        if Path(r["tree"]).name == "grasp_mug.yaml":
+            r["tree"] = str(Path(r["tree"]).with_name("ycb_grasp_mug.yaml"))
+            r["seed"] += 1000
+            ycb.append(json.dumps(r))
+    assert ycb
+    (records / "ycb.jsonl").write_text("\n".join(ycb) + "\n")
+    res = _report(app, "oracle.jsonl", "ycb.jsonl", "-o", "results.md")
+    assert res.exit_code == 0, res.output
+    page = (records / "results.md").read_text()
+    procedural, _, with_ycb = page.partition("## Task success with YCB objects: oracle perception")
+    assert with_ycb, page
+    assert "| Grasp Mug |" in procedural and "| Grasp Mug |" in with_ycb.split("## ")[0]
+    assert "YCB Grasp Mug" not in page.replace("![", "")
