@@ -51,6 +51,16 @@ def largest_component(mesh):
     return max(mesh.split(only_watertight=False), key=lambda piece: len(piece.faces))
 
 
+def _boundary(faces: np.ndarray) -> np.ndarray:
+    """The edges (as they run in their faces) that only one face of ``faces`` has: where
+    a cut left the surface open."""
+    import trimesh
+
+    directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    once = trimesh.grouping.group_rows(np.sort(directed, axis=1), require_count=1)
+    return directed[np.asarray(once).reshape(-1)]
+
+
 def _loop(edges: np.ndarray) -> list[int]:
     """The vertices of boundary ``edges`` in order around their one closed loop."""
     nxt: dict[int, list[int]] = defaultdict(list)
@@ -135,8 +145,7 @@ def rebuild_inner_bottom(mesh, axis: list[float], cut_z: float, profile: list[li
     keep = np.ones(len(f), dtype=bool)
     keep[list(region)] = False
     kept = f[keep]
-    edges = np.sort(np.concatenate([kept[:, [0, 1]], kept[:, [1, 2]], kept[:, [2, 0]]]), axis=1)
-    boundary = edges[trimesh.grouping.group_rows(edges, require_count=1).reshape(-1)]
+    boundary = np.sort(_boundary(kept), axis=1)
 
     def angle(k: int) -> float:
         d = verts[k, :2] - centre
@@ -217,9 +226,7 @@ def hollow(mesh, cut_z: float, wall: float, smooth: int = 2):
     )
     body = trimesh.Trimesh(v, f, process=True)
     v, f = body.vertices, body.faces
-    directed = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
-    rim = directed[trimesh.grouping.group_rows(np.sort(directed, axis=1), require_count=1)]
-    rim = rim.reshape(-1, 2)
+    rim = _boundary(f)
     if len(rim) == 0:
         raise UserError("hollow: the cut leaves no opening")
     inner = v - wall * _smoothed_normals(body, smooth)
