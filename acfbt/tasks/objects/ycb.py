@@ -19,6 +19,7 @@ from other bytes or settings is refused with that command as the hint.
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
 import importlib.util
 from dataclasses import dataclass
@@ -166,13 +167,21 @@ def scene_fields(asset: YcbAsset, mesh: Path) -> dict:
     }
 
 
+@functools.cache
+def _distractor_source(asset_id: str, root: Path) -> tuple[YcbAsset, Path, str]:
+    """(asset, checked mesh path, category) of a distractor, read once per process (every
+    reset draws distractors: the package file is hashed once, not at each)."""
+    import yaml
+
+    asset = read_asset(asset_id)
+    data = yaml.safe_load(asset.acfs.read_text(encoding="utf-8"))
+    return asset, mesh_path(asset), str(data["category"])
+
+
 def ycb_category(asset_id: str) -> str:
     """The category of the shipped asset ``asset_id``, from its sidecar (without checking
     the sidecar against its mesh: a distractor pool is filtered by it)."""
-    import yaml
-
-    data = yaml.safe_load(read_asset(asset_id).acfs.read_text(encoding="utf-8"))
-    return str(data["category"])
+    return _distractor_source(asset_id, ASSETS)[2]
 
 
 def distractor_model(asset_id: str):
@@ -180,8 +189,8 @@ def distractor_model(asset_id: str):
     colours)."""
     from acfbt.tasks.objects.mesh import load_mesh_object
 
-    asset = read_asset(asset_id)
-    model = load_mesh_object(mesh_path(asset), asset.acfs, 1.0, asset.collision)
+    asset, mesh, _ = _distractor_source(asset_id, ASSETS)
+    model = load_mesh_object(mesh, asset.acfs, 1.0, asset.collision)
     model.colors = asset.colors or None
     return model
 
