@@ -10,7 +10,7 @@ import trimesh
 
 from acfbt.core.located import TreeValidationError
 from acfbt.errors import UserError
-from acfbt.tasks.envs.base import Role, _own_colors
+from acfbt.tasks.envs.base import _own_colors
 from acfbt.tasks.envs.task_env import role_of
 from acfbt.tasks.liquid import fill_positions
 from acfbt.tasks.objects import ycb
@@ -55,9 +55,13 @@ def test_a_scene_object_drawn_from_two_ycb_objects_is_either_with_the_same_setti
     assert "ycb 025_mug/006_mustard_bottle" in task.objects_in_words()
 
 
-def test_a_single_mesh_object_draws_nothing_from_the_seeds_stream():
-    role = Role("a", (), mesh=("m", "s", 1.0, None))
-    assert not role.alternatives  # Role.build consumes no random number for it
+def test_a_single_mesh_object_draws_nothing_from_the_seeds_stream(tmp_path):
+    task = _task(tmp_path, "    - {ycb: 025_mug, as: a}\n")
+    role = role_of(task.scene.object("a"), REACH)
+    rng, untouched = np.random.default_rng(7), np.random.default_rng(7)
+    model = role.build(rng, "train")
+    assert model.category == "mug" and dict(model.colors) == {"container": (0.72, 0.06, 0.06)}
+    assert rng.random() == untouched.random()  # the scene's later draws are as before
 
 
 @pytest.mark.parametrize(
