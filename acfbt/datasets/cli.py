@@ -32,6 +32,13 @@ def generate_command(
         help="procedural (ACF-Scene-v1's families) or ycb (the YCB objects' scans in their "
         "own colours, the scenes of ACF-YCB-Scene-v1: for --split ycb, testing only)",
     ),
+    appearance: str = typer.Option(
+        None,
+        "--appearance",
+        help="plain (the scene's own colours, the lights' intensity varied) or randomized "
+        "(materials drawn apart from category, table looks, light colours and directions, "
+        "camera jitter); default: randomized for train and val, plain for the test splits",
+    ),
     task: str = typer.Option(
         None,
         "--task",
@@ -75,6 +82,7 @@ def generate_command(
         workers=workers,
         num_objects=num_objects,
         env_factory=factory,
+        appearance=appearance,
     )
     console.print(f"dataset split written to {d}")
 

@@ -30,6 +30,16 @@ OBJECTS = ("procedural", "ycb")
 YCB_SCENE_TASK = "ACF-YCB-Scene-v1"
 """The task whose scenes ``--objects ycb`` renders (acfbt/tasks/library/ycb_scene.yaml)."""
 CLUTTER = ("uncluttered", "cluttered", "mixed")
+APPEARANCES = ("plain", "randomized")
+"""``acfbt.tasks.appearance``'s levels (kept here so the CLI imports no simulator)."""
+
+
+def default_appearance(split: str) -> str:
+    """The appearance a split is rendered with unless told: training and model selection
+    see ``randomized`` scenes; the test splits (test, novel, ycb) ``plain`` ones, the
+    objects in the colours their scene gives them."""
+    return "randomized" if split in ("train", "val") else "plain"
+
 
 EnvFactory = Callable[..., object]
 
@@ -93,8 +103,10 @@ class SceneWriter:
         clutter: str,
         num_objects: int | None,
         env_factory: EnvFactory | None = None,
+        appearance: str = "plain",
     ) -> None:
         self.dir, self.split, self.seed, self.clutter = Path(split_dir), split, seed, clutter
+        self.appearance = appearance
         self.num_objects = num_objects
         self.factory = env_factory or default_env_factory
         self.envs: dict[str, object] = {}
@@ -116,13 +128,21 @@ class SceneWriter:
         env.reset(seed=s)
         world = getattr(env, "unwrapped", env)
         if hasattr(world, "randomize_appearance"):
-            world.randomize_appearance(np.random.default_rng([self.seed, scene, 1]))
+            world.randomize_appearance(
+                np.random.default_rng([self.seed, scene, 1]), appearance=self.appearance
+            )
         obs = world.observe()
         parts = world.ground_truth_parts()
         records = []
         for camera, frame in sorted(obs.items()):
             name = f"{scene:06d}_{camera}.npz"
-            meta = {"scene": scene, "scene_seed": s, "split": self.split, "clutter": clutter}
+            meta = {
+                "scene": scene,
+                "scene_seed": s,
+                "split": self.split,
+                "clutter": clutter,
+                "appearance": self.appearance,
+            }
             write_sample(self.dir / name, frame, parts, meta)
             records.append(
                 {
@@ -159,10 +179,22 @@ def generate_dataset(
     num_objects: int | None = None,
     env_factory: EnvFactory | None = None,
     progress: bool = True,
+    appearance: str | None = None,
 ) -> Path:
-    """Write ``scenes`` scenes into ``out/split`` (resuming); returns the split directory."""
+    """Write ``scenes`` scenes into ``out/split`` (resuming); returns the split directory.
+    ``appearance`` (default: :func:`default_appearance` of the split) is how scenes are
+    randomised; the YCB split keeps its objects' own colours."""
     if split not in SPLITS:
         raise UserError(f"unknown split {split!r}; expected one of: {', '.join(SPLITS)}")
+    appearance = appearance or default_appearance(split)
+    if appearance not in APPEARANCES:
+        raise UserError(
+            f"unknown appearance {appearance!r}; expected one of: {', '.join(APPEARANCES)}"
+        )
+    if split == "ycb" and appearance != "plain":
+        raise UserError(
+            "the YCB split shows the YCB objects in their own colours: --appearance plain"
+        )
     if clutter not in CLUTTER:
         raise UserError(f"unknown clutter {clutter!r}; expected one of: {', '.join(CLUTTER)}")
     if scenes < 0 or workers < 1:
@@ -180,12 +212,14 @@ def generate_dataset(
     with bar:
         task = bar.add_task(f"generate {split}", total=scenes, completed=scenes - len(todo))
         if workers == 1 or len(todo) <= 1:
-            writer = SceneWriter(split_dir, split, seed, clutter, num_objects, env_factory)
+            writer = SceneWriter(
+                split_dir, split, seed, clutter, num_objects, env_factory, appearance
+            )
             for i in todo:
                 append_manifest(split_dir, writer.write_scene(i))
                 bar.advance(task)
         else:
-            args = (split_dir, split, seed, clutter, num_objects, env_factory)
+            args = (split_dir, split, seed, clutter, num_objects, env_factory, appearance)
             with cf.ProcessPoolExecutor(
                 workers,
                 mp_context=mp.get_context("spawn"),

@@ -156,6 +156,39 @@ def _color(rng: np.random.Generator) -> tuple[float, float, float]:
     return tuple(float(c) for c in colorsys.hsv_to_rgb(hue, sat, val))
 
 
+def _render_shapes(actor) -> list:
+    """The render shapes of a (single-scene) ManiSkill actor."""
+    body = actor._objs[0].find_component_by_type(sapien.render.RenderBodyComponent)
+    return list(body.render_shapes)
+
+
+def _paint(shape, material, parts=None) -> None:
+    """Give a render shape (or the listed parts of a mesh shape) a drawn material."""
+    if parts is None:
+        parts = shape.parts if hasattr(shape, "parts") else [shape]
+    for part in parts:
+        m = part.material
+        m.base_color = [*material.color, 1.0]
+        m.metallic = material.metallic
+        m.roughness = material.roughness
+        m.base_color_texture = (
+            None
+            if material.texture is None
+            else sapien.render.RenderTexture2D(material.texture, "R8G8B8A8Unorm")
+        )
+
+
+def _quat_x_to(direction: np.ndarray) -> list[float]:
+    """A (w, x, y, z) rotation taking +x onto ``direction`` (a light shines along its +x)."""
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    axis = np.cross([1.0, 0.0, 0.0], d)
+    s, c = np.linalg.norm(axis), d[0]
+    if s < 1e-9:
+        return [1.0, 0.0, 0.0, 0.0] if c > 0 else [0.0, 0.0, 0.0, 1.0]
+    half = np.arctan2(s, c) / 2
+    return [float(np.cos(half)), *(np.sin(half) * axis / s).tolist()]
+
+
 class ACFTableEnv(BaseEnv):
     """Base of the ACF tasks (see each task's docstring for randomisations and success)."""
 
@@ -477,14 +510,49 @@ class ACFTableEnv(BaseEnv):
         return report
 
     # --- cameras -------------------------------------------------------------------------
-    def randomize_appearance(self, rng: np.random.Generator) -> None:
-        """Domain randomisation for datasets: light intensity and direction."""
-        for light in self.scene.sub_scenes[0].entities:
-            for comp in light.components:
+    def randomize_appearance(self, rng: np.random.Generator, appearance: str = "plain") -> None:
+        """Domain randomisation for datasets (``acfbt.tasks.appearance``): ``plain`` varies
+        the lights' intensity; ``randomized`` also draws every object's materials apart
+        from its category, the table's look, the lights' colour and direction, the ambient
+        light and the cameras' poses."""
+        from acfbt.tasks import appearance as look
+
+        if appearance not in look.APPEARANCES:
+            raise ValueError(
+                f"unknown appearance {appearance!r}; expected one of: {', '.join(look.APPEARANCES)}"
+            )
+        if appearance == "plain":
+            for light in self.scene.sub_scenes[0].entities:
+                for comp in light.components:
+                    if isinstance(comp, sapien.render.RenderDirectionalLightComponent):
+                        comp.color = np.clip(rng.uniform(0.6, 1.4) * np.ones(3), 0, 3).tolist()
+                    if isinstance(comp, sapien.render.RenderPointLightComponent):
+                        comp.color = np.clip(rng.uniform(0.5, 1.5) * np.ones(3), 0, 3).tolist()
+            return
+        for obj in self.plan.objects:
+            shapes = _render_shapes(obj.actor)
+            parts = sorted({s.name.split("#")[0] for s in shapes})
+            materials = look.object_materials(rng, parts)
+            for shape in shapes:
+                _paint(shape, materials[shape.name.split("#")[0]])
+        kind, table = look.table_material(rng)
+        if kind != "wood":  # the wood keeps its own texture (a texture hides base_color)
+            top = _render_shapes(self.table_scene.table)[0]
+            _paint(top, table, parts=top.parts[:1])
+        for entity in self.scene.sub_scenes[0].entities:
+            for comp in entity.components:
                 if isinstance(comp, sapien.render.RenderDirectionalLightComponent):
-                    comp.color = np.clip(rng.uniform(0.6, 1.4) * np.ones(3), 0, 3).tolist()
-                if isinstance(comp, sapien.render.RenderPointLightComponent):
-                    comp.color = np.clip(rng.uniform(0.5, 1.5) * np.ones(3), 0, 3).tolist()
+                    comp.color = look.light_color(rng)
+                    entity.set_pose(sapien.Pose(q=_quat_x_to(look.light_direction(rng))))
+        ambient = rng.uniform(0.1, 0.5)
+        self.scene.sub_scenes[0].render_system.ambient_light = [ambient] * 3
+        jitter = look.CAMERA_JITTER
+        for name, eye in zip(RGBD_CAMERAS, (self.rig.left_eye, self.rig.right_eye)):
+            pose = sapien_utils.look_at(
+                eye=np.asarray(eye) + rng.uniform(-jitter, jitter, 3),
+                target=np.asarray(self.rig.target) + rng.uniform(-jitter, jitter, 3),
+            )
+            self.scene.sensors[name].camera.set_local_pose(pose.sp)
 
     def observe(self, cameras: tuple[str, ...] = RGBD_CAMERAS) -> dict[str, CameraFrame]:
         """Render the RGB-D cameras now (rendering happens only when asked)."""
