@@ -42,6 +42,12 @@ def train_command(
         "cosine", "--lr-schedule", help="cosine (annealed to 5 % of --lr) | constant"
     ),
     threads: int = typer.Option(2, "--threads", min=1, help="torch CPU threads"),
+    init: Path = typer.Option(
+        None,
+        "--init",
+        help="start from this checkpoint's weights and network (fine-tuning; a fresh "
+        "optimiser and schedule; --variant and the size options are then the checkpoint's)",
+    ),
 ) -> None:
     """Train ACFNet (Adam, seeded, validation each epoch, best checkpoint kept)."""
     from acfbt.perception.dense import VARIANTS
@@ -60,6 +66,7 @@ def train_command(
         out,
         variant=variant,
         resume=resume,
+        init=init,
         num_threads=threads,
         network=NetworkConfig(
             variant=variant, base_channels=base_channels, input_width=width, input_height=height

@@ -193,9 +193,12 @@ class SyntheticSceneEnv:
             self.cameras[name] = look_at(eye, [0.0, 0.0, 0.04])
         return {}, {}
 
-    def randomize_appearance(self, rng: np.random.Generator) -> None:
+    def randomize_appearance(self, rng: np.random.Generator, appearance: str = "plain") -> None:
+        """Object and table colours: ``plain`` from a middle range, ``randomized`` from the
+        whole range (blacks and whites included)."""
+        low, high = (40, 230) if appearance == "plain" else (0, 255)
         for o in self.objects:
-            o.colour = rng.uniform(40, 230, 3)
+            o.colour = rng.uniform(low, high, 3)
         self.table_colour = rng.uniform(60, 200, 3)
 
     def intrinsics(self) -> np.ndarray:

@@ -117,8 +117,15 @@ def train(
     resume: bool = False,
     progress: bool = True,
     num_threads: int = 2,
+    init: Path | None = None,
 ) -> dict:
-    """Train on ``data`` (``data/train`` [+ ``data/val``], or a split dir); returns the history."""
+    """Train on ``data`` (``data/train`` [+ ``data/val``], or a split dir); returns the history.
+    ``init``: start from that checkpoint's weights and network config (fine-tuning) with a
+    fresh optimiser and schedule."""
+    if init is not None and resume:
+        raise UserError(
+            "--init starts a new run from a checkpoint's weights; --resume continues one"
+        )
     cfg = config or TrainConfig()
     weights = weights or LossWeights()
     torch.set_num_threads(num_threads)
@@ -133,6 +140,11 @@ def train(
             )
         state = torch.load(last, map_location="cpu", weights_only=True)
         net_cfg = NetworkConfig(**state["config"])
+    elif init is not None:
+        if not Path(init).is_file():
+            raise UserError(f"--init {init}: no such checkpoint")
+        initial = torch.load(init, map_location="cpu", weights_only=True)
+        net_cfg = NetworkConfig(**initial["config"])
     else:
         net_cfg = (
             NetworkConfig(**network.to_dict())
@@ -141,6 +153,8 @@ def train(
         )
     torch.manual_seed(cfg.seed)
     model = ACFNet(net_cfg)
+    if init is not None:
+        model.load_state_dict(initial["model"])
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     start, best, history = 0, math.inf, []
     if state is not None:

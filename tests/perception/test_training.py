@@ -134,3 +134,30 @@ def test_acfnet_estimator_returns_world_frame_objects(tiny_dataset, small_config
     est = make_estimator("acfnet", checkpoint=out, num_threads=1)
     objects = est.estimate(env.observe())
     assert all(o.frame == "world" and o.object_id.startswith("det_") for o in objects)
+
+
+def test_init_starts_from_a_checkpoints_weights(tiny_dataset, small_config, tmp_path):
+    """``--init``: a new run that starts where the given checkpoint's weights are (the
+    fine-tuning recipe), with its network config, and refuses ``--resume`` beside it."""
+    import pytest
+
+    from acfbt.errors import UserError
+
+    first = tmp_path / "first.pt"
+    cfg = TrainConfig(epochs=3, batch_size=2, lr=3e-3)
+    train(tiny_dataset, first, network=small_config, config=cfg, progress=False, num_threads=1)
+    ds = ACFDataset(tiny_dataset, "train", small_config)
+    trained = _loss(load_model(first), ds)
+    scratch = tmp_path / "scratch.pt"
+    tiny = TrainConfig(epochs=1, batch_size=2, lr=1e-6, max_steps_per_epoch=1)
+    train(tiny_dataset, scratch, network=small_config, config=tiny, progress=False, num_threads=1)
+    tuned = tmp_path / "tuned.pt"
+    train(tiny_dataset, tuned, init=first, config=tiny, progress=False, num_threads=1)
+    assert load_model(tuned).config == small_config
+    # one step at a tiny rate: the fine-tuned net is still the first one, not a fresh one
+    assert abs(_loss(load_model(tuned), ds) - trained) < 0.02 * trained
+    assert _loss(load_model(scratch), ds) > 1.2 * trained
+    with pytest.raises(UserError, match="--resume"):
+        train(tiny_dataset, tuned, init=first, resume=True, progress=False, num_threads=1)
+    with pytest.raises(UserError, match="no such checkpoint"):
+        train(tiny_dataset, tuned, init=tmp_path / "none.pt", progress=False, num_threads=1)
