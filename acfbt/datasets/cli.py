@@ -39,6 +39,12 @@ def generate_command(
         "(materials drawn apart from category, table looks, light colours and directions, "
         "camera jitter); default: randomized for train and val, plain for the test splits",
     ),
+    shapes: str = typer.Option(
+        "paper",
+        "--shapes",
+        help="paper (the families' shapes, as the tasks use them) or rich (most objects from "
+        "wider variants: thin utensils, round handles, tapered, curved and box bodies)",
+    ),
     task: str = typer.Option(
         None,
         "--task",
@@ -83,6 +89,7 @@ def generate_command(
         num_objects=num_objects,
         env_factory=factory,
         appearance=appearance,
+        shapes=shapes,
     )
     console.print(f"dataset split written to {d}")
 

@@ -31,6 +31,8 @@ YCB_SCENE_TASK = "ACF-YCB-Scene-v1"
 """The task whose scenes ``--objects ycb`` renders (acfbt/tasks/library/ycb_scene.yaml)."""
 CLUTTER = ("uncluttered", "cluttered", "mixed")
 APPEARANCES = ("plain", "randomized")
+SHAPES = ("paper", "rich")
+"""``paper``: the families' shapes; ``rich``: most objects from ``acfbt.tasks.objects.rich``."""
 """``acfbt.tasks.appearance``'s levels (kept here so the CLI imports no simulator)."""
 
 
@@ -104,9 +106,10 @@ class SceneWriter:
         num_objects: int | None,
         env_factory: EnvFactory | None = None,
         appearance: str = "plain",
+        shapes: str = "paper",
     ) -> None:
         self.dir, self.split, self.seed, self.clutter = Path(split_dir), split, seed, clutter
-        self.appearance = appearance
+        self.appearance, self.shapes = appearance, shapes
         self.num_objects = num_objects
         self.factory = env_factory or default_env_factory
         self.envs: dict[str, object] = {}
@@ -117,6 +120,8 @@ class SceneWriter:
             kw = {"clutter": clutter, "split": "novel" if self.split == "novel" else "train"}
             if self.num_objects is not None:
                 kw["num_objects"] = self.num_objects
+            if self.shapes != "paper":
+                kw["shapes"] = self.shapes
             self.envs[clutter] = self.factory(**kw)
         return self.envs[clutter]
 
@@ -142,6 +147,7 @@ class SceneWriter:
                 "split": self.split,
                 "clutter": clutter,
                 "appearance": self.appearance,
+                "shapes": self.shapes,
             }
             write_sample(self.dir / name, frame, parts, meta)
             records.append(
@@ -180,10 +186,12 @@ def generate_dataset(
     env_factory: EnvFactory | None = None,
     progress: bool = True,
     appearance: str | None = None,
+    shapes: str = "paper",
 ) -> Path:
     """Write ``scenes`` scenes into ``out/split`` (resuming); returns the split directory.
     ``appearance`` (default: :func:`default_appearance` of the split) is how scenes are
-    randomised; the YCB split keeps its objects' own colours."""
+    randomised; the YCB split keeps its objects' own colours. ``shapes="rich"`` draws most
+    of ACF-Scene-v1's objects from the richer variants (not for a task's scenes)."""
     if split not in SPLITS:
         raise UserError(f"unknown split {split!r}; expected one of: {', '.join(SPLITS)}")
     appearance = appearance or default_appearance(split)
@@ -191,6 +199,10 @@ def generate_dataset(
         raise UserError(
             f"unknown appearance {appearance!r}; expected one of: {', '.join(APPEARANCES)}"
         )
+    if shapes not in SHAPES:
+        raise UserError(f"unknown shapes {shapes!r}; expected one of: {', '.join(SHAPES)}")
+    if shapes != "paper" and env_factory is not None:
+        raise UserError("--shapes rich widens ACF-Scene-v1's objects; a task's scenes keep theirs")
     if split == "ycb" and appearance != "plain":
         raise UserError(
             "the YCB split shows the YCB objects in their own colours: --appearance plain"
@@ -213,13 +225,15 @@ def generate_dataset(
         task = bar.add_task(f"generate {split}", total=scenes, completed=scenes - len(todo))
         if workers == 1 or len(todo) <= 1:
             writer = SceneWriter(
-                split_dir, split, seed, clutter, num_objects, env_factory, appearance
+                split_dir, split, seed, clutter, num_objects, env_factory, appearance, shapes
             )
             for i in todo:
                 append_manifest(split_dir, writer.write_scene(i))
                 bar.advance(task)
         else:
-            args = (split_dir, split, seed, clutter, num_objects, env_factory, appearance)
+            args = (
+                split_dir, split, seed, clutter, num_objects, env_factory, appearance, shapes
+            )  # fmt: skip
             with cf.ProcessPoolExecutor(
                 workers,
                 mp_context=mp.get_context("spawn"),

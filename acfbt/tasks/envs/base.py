@@ -273,7 +273,7 @@ class ACFTableEnv(BaseEnv):
         )
         for i in range(n):
             kind = pool[int(rng.integers(len(pool)))]
-            model = _distractor(kind, rng, self.split)
+            model = self.distractor_model(kind, rng)
             objects.append(
                 PlacedObject(f"distractor_{i}", None, model, np.zeros(2), 0.0, _color(rng))
             )
@@ -310,6 +310,10 @@ class ACFTableEnv(BaseEnv):
             if count > 0:
                 liquids.append(LiquidSpec(name, count, color))
         return ScenePlan(objects, liquids)
+
+    def distractor_model(self, kind: str, rng: np.random.Generator) -> ObjectModel:
+        """The model of a distractor drawn as ``kind`` (a family or ``ycb:ID``)."""
+        return _distractor(kind, rng, self.split)
 
     def _load_scene(self, options: dict):
         self.table_scene = TableSceneBuilder(self, robot_init_qpos_noise=0.02)

@@ -16,14 +16,27 @@ class SceneEnv(ACFTableEnv):
 
     **Randomisations:** ``num_objects`` objects of any category (default 3-4 uncluttered,
     5-7 cluttered), or exactly the listed ``categories``; shapes from the train or novel
-    split, colours, yaws, positions.
+    split (``shapes="rich"``: most from ``acfbt.tasks.objects.rich``'s wider variants),
+    colours, yaws, positions.
     """
+
+    SHAPES = ("paper", "rich")
 
     default_distractors = {"uncluttered": (3, 4), "cluttered": (5, 7)}
 
     def __init__(
-        self, *args, num_objects: int | None = None, categories: list[str] | None = None, **kwargs
+        self,
+        *args,
+        num_objects: int | None = None,
+        categories: list[str] | None = None,
+        shapes: str = "paper",
+        **kwargs,
     ):
+        if shapes not in self.SHAPES:
+            raise ValueError(
+                f"unknown shapes {shapes!r}; expected one of: {', '.join(self.SHAPES)}"
+            )
+        self.shapes = shapes
         anywhere = clutter_spec(kwargs.get("clutter", "uncluttered")).workspace
         self.roles = tuple(
             Role(f"object_{i}", (c,), region=anywhere) for i, c in enumerate(categories or ())
@@ -31,3 +44,12 @@ class SceneEnv(ACFTableEnv):
         if categories is not None and num_objects is None:
             num_objects = 0
         super().__init__(*args, num_distractors=num_objects, **kwargs)
+
+    def distractor_model(self, kind, rng):
+        """``shapes="rich"``: a family's object is drawn from the richer variants (most of
+        the time); otherwise as every scene draws it."""
+        if self.shapes == "rich" and not kind.startswith("ycb:"):
+            from acfbt.tasks.objects.rich import rich_model
+
+            return rich_model(kind, rng)
+        return super().distractor_model(kind, rng)
