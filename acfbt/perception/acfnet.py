@@ -15,6 +15,7 @@ from acfbt.perception.dense import seed_grid
 from acfbt.perception.estimators import register_estimator
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
 from acfbt.perception.inference import (
+    CATEGORY_RULES,
     ROBOT_MIN_CONFIDENCE,
     DecodeConfig,
     PartDetection,
@@ -23,6 +24,8 @@ from acfbt.perception.inference import (
 from acfbt.perception.network import ACFNet, NetworkConfig, network_input, to_prediction
 
 DEFAULT_CHECKPOINT = Path(__file__).parent / "checkpoints" / "acfnet.pt"
+GENERAL_CHECKPOINT = DEFAULT_CHECKPOINT.with_name("acfnet_general.pt")
+"""ACFNet fine-tuned on randomized appearance and rich shapes (README: its recipe)."""
 TRAIN_HINT = (
     "acfbt dataset generate --out data/acf --scenes 2000 --split train --seed 0 && "
     "acfbt dataset generate --out data/acf --scenes 200 --split val --seed 1 && "
@@ -77,13 +80,19 @@ class ACFNetEstimator:
         merge_radius_m: float = 0.03,
         num_threads: int = 1,
         min_keypoint_z: float | None = -0.02,
+        categories: str = "height",
     ) -> None:
         # one thread, whatever the cores or the evaluation's workers: torch's results differ
         # in the last bits with the thread count, and so would the episode (one drink serve
         # took 65.3 simulated seconds on one thread, 65.65 on two): `acfbt run` and an
         # evaluation worker give the same episode for a seed
         torch.set_num_threads(max(1, num_threads))
-        decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE))
+        if categories not in CATEGORY_RULES:
+            raise UserError(
+                f"acfnet: unknown categories {categories!r}; expected one of: "
+                f"{', '.join(CATEGORY_RULES)}"
+            )
+        decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE), categories=categories)
         self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)
         self.merge_radius_m = merge_radius_m
         self.min_keypoint_z = min_keypoint_z
@@ -105,3 +114,13 @@ class ACFNetEstimator:
         fused = suppress_interpenetrating(fused)
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused
+
+
+@register_estimator("acfnet-general")
+def general_estimator(
+    checkpoint: str | Path | None = None, categories: str = "shape", **options
+) -> ACFNetEstimator:
+    """``acfnet-general``: the network trained for objects it has not seen (appearance drawn
+    apart from category, the rich shapes; never a YCB view), containers told by their
+    shape. ``acfnet`` stays the paper objects' estimator, as its results were measured."""
+    return ACFNetEstimator(checkpoint or GENERAL_CHECKPOINT, categories=categories, **options)

@@ -98,15 +98,28 @@ def evaluate_command(
     as_json: bool = typer.Option(False, "--json", help="print the report as JSON"),
     plot: Path = typer.Option(None, "--plot", help="write AP-vs-threshold curves to this PNG"),
     limit: int = typer.Option(None, "--limit", help="evaluate at most this many views"),
+    categories: str = typer.Option(
+        "height",
+        "--categories",
+        help="how containers get their category: height (keypoint height, the paper "
+        "families' proportions) or shape (height over seen width, and a linked handle)",
+    ),
 ) -> None:
     """Per-part mAP at 10°|2cm, 15°|2cm, 10°|5cm, 15°|5cm, mug detection AP, latency."""
+    from acfbt.perception.inference import CATEGORY_RULES
+
+    if categories not in CATEGORY_RULES:
+        raise UserError(
+            f"unknown --categories {categories!r}; expected one of: {', '.join(CATEGORY_RULES)}"
+        )
     import torch
 
     from acfbt.perception.acfnet import FramePredictor, load_model
     from acfbt.perception.evaluate import evaluate_dataset, plot_accuracy
+    from acfbt.perception.inference import DecodeConfig
 
     torch.set_num_threads(2)
-    predictor = FramePredictor(load_model(checkpoint))
+    predictor = FramePredictor(load_model(checkpoint), decode=DecodeConfig(categories=categories))
     report, acc = evaluate_dataset(data, predictor.predict, split=split, limit=limit)
     if plot is not None:
         plot_accuracy(acc, plot)

@@ -42,7 +42,9 @@ class ACFDataset(Dataset):
     ) -> None:
         self.dir = split_directory(root, split)
         self.config = config or NetworkConfig()
-        records = read_manifest(self.dir)
+        # in file order (scene, camera), not the order parallel workers finished them in: a
+        # training run's batches are then the same for the same dataset
+        records = sorted(read_manifest(self.dir), key=lambda r: r["file"])
         if not records:
             raise DatasetError(
                 f"dataset {self.dir} is empty ({self.dir / MANIFEST} has no samples)"

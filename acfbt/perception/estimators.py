@@ -55,7 +55,7 @@ def register_estimator(name: str, *, source: str = BUILTIN):
     return REGISTRY.decorator(name, source=source)
 
 
-BUILTIN_NAMES = ("oracle", "acfnet")
+BUILTIN_NAMES = ("oracle", "acfnet", "acfnet-general")
 """The names ``BUILTIN_MODULES`` register (so listing names imports neither torch nor a plugin)."""
 
 

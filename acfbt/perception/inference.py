@@ -77,7 +77,25 @@ class DecodeConfig:
     min_confidence: dict = field(default_factory=dict)
     """Per part class: detections less confident are dropped before parts are joined into
     objects (empty for the AP metrics, which rank every detection; see ``ROBOT_MIN_CONFIDENCE``)."""
+    categories: str = "height"
+    """How a container's category is decided with the table known: ``height`` (its keypoint
+    height, the thresholds above: the paper families' proportions) or ``shape`` (its
+    height over its seen width, and a linked handle; the thresholds below)."""
+    bowl_max_shape: float = 0.85
+    """``shape``: a container whose height (twice its keypoint's height above the table)
+    over its seen width (twice the 90th-percentile voter distance from the vertical through
+    its keypoint) is below this is a bowl; above ``bottle_min_shape`` a bottle; between, a
+    mug; with a linked handle a mug from ``mug_with_handle_min_shape`` up. Chosen on the
+    rich val split (``--shapes rich``: mugs 6-12 cm tall, bowls 4-9 cm, bottles 10-22 cm,
+    whose heights overlap) with the general checkpoint: each threshold the middle of the
+    range within 0.5 % of the best; 368 of 395 matched containers right, against 318 by
+    ``height``."""
+    bottle_min_shape: float = 1.5
+    mug_with_handle_min_shape: float = 0.65
 
+
+CATEGORY_RULES = ("height", "shape")
+"""``DecodeConfig.categories``: how a container's category is decided."""
 
 ROBOT_MIN_CONFIDENCE = {
     PartClass.CONTAINER: 0.3,
@@ -224,6 +242,20 @@ def associate(
     return groups
 
 
+def container_shape(p: PartDetection, height_above_table) -> float:
+    """Height over seen width of a standing container: its height is twice its keypoint's
+    height above the table (the keypoint is its centre), its width twice the
+    90th-percentile distance of its voters from the vertical through the keypoint."""
+    rel = p.points - p.keypoint
+    up = np.asarray([height_above_table(p.keypoint + e) for e in np.eye(3)]) - height_above_table(
+        p.keypoint
+    )
+    along = rel @ up
+    radial = np.linalg.norm(rel - along[:, None] * up, axis=1)
+    width = 2.0 * float(np.percentile(radial, 90)) if len(radial) else 0.0
+    return 2.0 * float(height_above_table(p.keypoint)) / max(width, 1e-6)
+
+
 def container_aspect(p: PartDetection) -> float:
     """Height / width of a container: height from the endpoints (else the voters' extent
     along the axis), width as twice the 90th-percentile voter distance from the axis line."""
@@ -264,6 +296,13 @@ def categorise(
     if PartClass.CONTAINER in kinds and height_above_table is not None:
         if not kinds <= {PartClass.CONTAINER, PartClass.HANDLE}:
             return None
+        if cfg.categories == "shape":
+            shape = container_shape(by[PartClass.CONTAINER], height_above_table)
+            if PartClass.HANDLE in kinds and shape >= cfg.mug_with_handle_min_shape:
+                return Category.MUG
+            if shape < cfg.bowl_max_shape:
+                return Category.BOWL
+            return Category.BOTTLE if shape > cfg.bottle_min_shape else Category.MUG
         h = float(height_above_table(by[PartClass.CONTAINER].keypoint))
         mug_min = (
             cfg.mug_with_handle_min_height_m if PartClass.HANDLE in kinds else cfg.mug_min_height_m

@@ -103,3 +103,16 @@ def test_listed_names_are_the_loaded_ones():
     listed = estimators.estimator_names()
     estimators.REGISTRY.load()
     assert set(listed) == set(estimators.REGISTRY.entries)
+
+
+def test_acfnet_general_is_the_general_checkpoint_deciding_containers_by_shape():
+    import torch
+
+    from acfbt.perception.acfnet import GENERAL_CHECKPOINT, load_model
+
+    general, paper = make_estimator("acfnet-general"), make_estimator("acfnet")
+    assert general.predictor.decode.categories == "shape"
+    assert paper.predictor.decode.categories == "height"
+    shipped = load_model(GENERAL_CHECKPOINT).state_dict()
+    for name, weights in general.predictor.model.state_dict().items():
+        assert torch.equal(weights, shipped[name])

@@ -219,3 +219,58 @@ def test_a_less_confident_container_inside_another_of_its_category_is_dropped():
     # the more confident one stays, whichever comes first
     first = _container("first", Category.BOWL, [0.04, -0.14, 0.03], 0.3)
     assert [o.object_id for o in suppress_interpenetrating([first, real])] == ["real"]
+
+
+def _standing(height, width, cam2world, handle=False):
+    """A container detection ``height`` tall whose voters spread over ``width``, with a
+    handle beside it when asked."""
+    container = _detection("container", [0.0, 0.0, height / 2], cam2world)
+    ring = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    rot, origin = cam2world[:3, :3], cam2world[:3, 3]
+    world = np.stack(
+        [width / 2 * np.cos(ring), width / 2 * np.sin(ring), np.linspace(0, height, 40)], 1
+    )
+    container.points = (world - origin) @ rot
+    parts = [container]
+    if handle:
+        parts.append(
+            _detection("handle", [0.0, width / 2 + 0.02, height / 2], cam2world, (0.0, -1.0, 0.0))
+        )
+    return parts
+
+
+@pytest.mark.parametrize(
+    "height,width,handle,category",
+    [
+        (0.055, 0.16, False, "bowl"),  # wide and low
+        (0.09, 0.08, False, "mug"),  # as tall as wide: a mug whose handle went unseen
+        (0.19, 0.08, False, "bottle"),  # tall and narrow
+        (0.24, 0.14, True, "mug"),  # a pitcher: tall, with a handle
+        (0.04, 0.15, True, "bowl"),  # a false handle beside a flat bowl is dropped
+    ],
+)
+def test_the_shape_rule_tells_containers_by_height_over_width_and_a_handle(
+    height, width, handle, category
+):
+    """``categories: shape``: a pitcher with a handle stands as tall as a bottle, so the
+    keypoint height alone calls it a bottle; its handle and proportions make it a mug."""
+    cam2world = np.eye(4)
+    cam2world[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
+    cam2world[:3, 3] = [-0.6, 0.0, 0.4]
+    k = np.array([[200.0, 0, 80], [0, 200.0, 60], [0, 0, 1]])
+    parts = _standing(height, width, cam2world, handle)
+    shape = DecodeConfig(categories="shape")
+    (obj,) = decode_objects(parts, k, "cam", cfg=shape, cam2world=cam2world)
+    assert obj.category.value == category
+    assert (PartClass.HANDLE in obj.parts) == (handle and category == "mug")
+    if category == "mug" and height > 0.2:  # what the height rule makes of the pitcher
+        (by_height,) = decode_objects(parts, k, "cam", cam2world=cam2world)
+        assert by_height.category.value == "bottle"
+
+
+def test_an_unknown_category_rule_is_refused():
+    from acfbt.errors import UserError
+    from acfbt.perception.acfnet import ACFNetEstimator
+
+    with pytest.raises(UserError, match="unknown categories 'tall'"):
+        ACFNetEstimator(categories="tall")

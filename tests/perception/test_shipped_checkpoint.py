@@ -10,7 +10,12 @@ from __future__ import annotations
 import pytest
 
 from acfbt.datasets.generate import generate_dataset
-from acfbt.perception.acfnet import DEFAULT_CHECKPOINT, FramePredictor, load_model
+from acfbt.perception.acfnet import (
+    DEFAULT_CHECKPOINT,
+    GENERAL_CHECKPOINT,
+    FramePredictor,
+    load_model,
+)
 from acfbt.perception.evaluate import evaluate_dataset
 
 
@@ -34,8 +39,12 @@ VECTOR_CHECKPOINT = DEFAULT_CHECKPOINT.with_name("acfnet_vector.pt")
 
 @pytest.mark.parametrize(
     "checkpoint,variant",
-    [(DEFAULT_CHECKPOINT, "endpoints"), (VECTOR_CHECKPOINT, "vector")],
-    ids=["endpoints", "vector"],
+    [
+        (DEFAULT_CHECKPOINT, "endpoints"),
+        (VECTOR_CHECKPOINT, "vector"),
+        (GENERAL_CHECKPOINT, "endpoints"),
+    ],
+    ids=["endpoints", "vector", "general"],
 )
 def test_shipped_checkpoint_reaches_half_map_at_15deg_5cm(fresh_test_scenes, checkpoint, variant):
     assert checkpoint.stat().st_size <= 20 * 2**20

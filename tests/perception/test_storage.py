@@ -157,3 +157,20 @@ def test_a_part_made_of_several_shapes_is_labelled_whole():
     ]
     t = build_targets(frame, [container, handle], seed_grid(frame, (w, h)))
     assert (t.cls == class_index(container.part)).sum() == 96
+
+
+def test_a_dataset_reads_its_views_in_file_order_whatever_order_workers_wrote(tiny_dataset):
+    """Parallel workers append scenes as they finish; training batches must not depend on
+    that order."""
+    import shutil
+
+    from acfbt.perception.storage import MANIFEST
+
+    split = tiny_dataset / "train"
+    order = [r["file"] for r in ACFDataset(tiny_dataset, "train").records]
+    assert order == sorted(order)
+    shuffled = split.parent / "shuffled"
+    shutil.copytree(split, shuffled)
+    lines = (shuffled / MANIFEST).read_text().splitlines()
+    (shuffled / MANIFEST).write_text("\n".join(reversed(lines)) + "\n")
+    assert [r["file"] for r in ACFDataset(shuffled).records] == order
