@@ -255,6 +255,27 @@ class BottleFamily(Family):
         )
 
 
+def spoon_rim(
+    kit: ShapeKit, cx: float, hl: float, hw: float, plate: float, rim: float, wall: float
+) -> None:
+    """A low rim of ``wall``-thick bars along a head plate's sides and tip (centre ``cx``,
+    ``hl`` long, ``hw`` wide, ``plate`` thick): it makes the head concave."""
+    for sx, sy, hx, hy in (
+        (cx, hw / 2 - wall, hl / 2, wall),
+        (cx, -hw / 2 + wall, hl / 2, wall),
+        (cx + hl / 2 - wall, 0, wall, hw / 2),
+    ):
+        kit.box("scoop", [sx, sy, plate + rim / 2], [hx, hy, rim / 2])
+
+
+def scoop_frame(cx: float, plate: float) -> PartFrame:
+    """A head's scoop frame: on the plate's top at its centre, pointing up."""
+    return PartFrame(
+        np.array([cx, 0.0, plate]),
+        (np.array([cx, 0.0, plate]), np.array([cx, 0.0, plate + 0.05])),
+    )
+
+
 class _UtensilFamily(Family):
     """A straight handle (the stir part) along +x from tail to head, and a head at +x.
 
@@ -283,17 +304,8 @@ class _UtensilFamily(Family):
             cx = hl / 2 - 0.004
             kit.box("scoop", [cx, 0, plate / 2], [hl / 2, hw / 2, plate / 2])
             if self.head_kind == "spoon":  # a low rim makes the head concave
-                rim = p["rim_height"]
-                for sx, sy, hx, hy in (
-                    (cx, hw / 2 - 0.002, hl / 2, 0.002),
-                    (cx, -hw / 2 + 0.002, hl / 2, 0.002),
-                    (cx + hl / 2 - 0.002, 0, 0.002, hw / 2),
-                ):
-                    kit.box("scoop", [sx, sy, plate + rim / 2], [hx, hy, rim / 2])
-            parts["scoop"] = PartFrame(
-                np.array([cx, 0.0, plate]),
-                (np.array([cx, 0.0, plate]), np.array([cx, 0.0, plate + 0.05])),
-            )
+                spoon_rim(kit, cx, hl, hw, plate, p["rim_height"], 0.002)
+            parts["scoop"] = scoop_frame(cx, plate)
             linked = {"stir": "scoop", "scoop": "stir"}
             reach = L + hl
         else:  # hammer head across the handle end

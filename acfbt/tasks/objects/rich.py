@@ -28,6 +28,8 @@ from acfbt.tasks.objects.families import (
     PartFrame,
     _container_frame,
     get_family,
+    scoop_frame,
+    spoon_rim,
 )
 from acfbt.tasks.objects.shapes import ShapeKit
 
@@ -251,17 +253,8 @@ def rich_utensil(category: str, rng: np.random.Generator) -> ObjectModel:
         else:
             kit.box("scoop", [cx, 0, plate / 2], [hl / 2, hw / 2, plate / 2])
             if category == "spoon":
-                rim = _u(rng, 0.002, 0.008)
-                for sx, sy, hx, hy in (
-                    (cx, hw / 2 - 0.0015, hl / 2, 0.0015),
-                    (cx, -hw / 2 + 0.0015, hl / 2, 0.0015),
-                    (cx + hl / 2 - 0.0015, 0, 0.0015, hw / 2),
-                ):
-                    kit.box("scoop", [sx, sy, plate + rim / 2], [hx, hy, rim / 2])
-        parts["scoop"] = PartFrame(
-            np.array([cx, 0.0, plate]),
-            (np.array([cx, 0.0, plate]), np.array([cx, 0.0, plate + 0.05])),
-        )
+                spoon_rim(kit, cx, hl, hw, plate, _u(rng, 0.002, 0.008), 0.0015)
+        parts["scoop"] = scoop_frame(cx, plate)
         linked = {"stir": "scoop", "scoop": "stir"}
         reach = length + hl
     params = {"rich": 1.0, "handle_length": length, "handle_thickness": t}
