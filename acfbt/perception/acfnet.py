@@ -12,10 +12,9 @@ from acfbt.core.acf import ObjectACFs, camera_to_world
 from acfbt.core.observation import CameraFrame
 from acfbt.errors import UserError
 from acfbt.perception.dense import seed_grid
-from acfbt.perception.estimators import register_estimator
+from acfbt.perception.estimators import CATEGORY_RULES, register_estimator
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
 from acfbt.perception.inference import (
-    CATEGORY_RULES,
     ROBOT_MIN_CONFIDENCE,
     DecodeConfig,
     PartDetection,

@@ -106,7 +106,7 @@ def evaluate_command(
     ),
 ) -> None:
     """Per-part mAP at 10°|2cm, 15°|2cm, 10°|5cm, 15°|5cm, mug detection AP, latency."""
-    from acfbt.perception.inference import CATEGORY_RULES
+    from acfbt.perception.estimators import CATEGORY_RULES
 
     if categories not in CATEGORY_RULES:
         raise UserError(

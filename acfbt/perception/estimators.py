@@ -58,6 +58,16 @@ def register_estimator(name: str, *, source: str = BUILTIN):
 BUILTIN_NAMES = ("oracle", "acfnet", "acfnet-general")
 """The names ``BUILTIN_MODULES`` register (so listing names imports neither torch nor a plugin)."""
 
+CATEGORY_RULES = ("height", "shape")
+"""How ACFNet decodes a container's category (``DecodeConfig.categories``)."""
+
+BUILTIN_OPTION_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
+    "acfnet": {"categories": CATEGORY_RULES},
+    "acfnet-general": {"categories": CATEGORY_RULES},
+}
+"""Options of built-in estimators with a fixed set of values: a tree file's validation
+checks them, before any simulator or network is loaded."""
+
 
 def estimator_names() -> list[str]:
     """Every estimator name, built-in and plugin, sorted, without loading any of them."""

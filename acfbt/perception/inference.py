@@ -94,9 +94,6 @@ class DecodeConfig:
     mug_with_handle_min_shape: float = 0.65
 
 
-CATEGORY_RULES = ("height", "shape")
-"""``DecodeConfig.categories``: how a container's category is decided."""
-
 ROBOT_MIN_CONFIDENCE = {
     PartClass.CONTAINER: 0.3,
     PartClass.HANDLE: 0.15,

@@ -74,6 +74,15 @@ def known_estimators() -> set[str] | None:
     return _lazy_names("acfbt.perception.estimators", "estimator_names")
 
 
+def _option_choices(estimator: str) -> dict[str, tuple[str, ...]]:
+    """The fixed-choice options of a built-in estimator (none when unknown)."""
+    try:
+        from acfbt.perception.estimators import BUILTIN_OPTION_CHOICES
+    except ImportError:
+        return {}
+    return BUILTIN_OPTION_CHOICES.get(estimator, {})
+
+
 def _lazy_names(module: str, function: str) -> set[str] | None:
     try:
         mod = importlib.import_module(module)
@@ -428,6 +437,15 @@ class _Validator:
                     f"unknown estimator {name_node.value!r}{suggest(name_node.value, known)}"
                 )
             )
+        choices = _option_choices(name_node.value)
+        for key, allowed in choices.items():
+            if key in options and options[key] not in allowed:
+                self.errors.append(
+                    node.value[key].error(
+                        f"{name_node.value} option {key!r} is {options[key]!r}; expected one "
+                        f"of: {', '.join(allowed)}"
+                    )
+                )
         return PerceptionSpec(name=name_node.value, options=options)
 
     # --- nodes ------------------------------------------------------------------------------

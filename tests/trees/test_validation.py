@@ -542,3 +542,16 @@ def test_an_unknown_node_says_how_a_plugin_would_provide_it(tmp_path):
         "1:8: unknown node 'sweep_table' (if a plugin provides it, install its package:"
         " 'acfbt skills' lists the skills and conditions installed)"
     ]
+
+
+def test_an_acfnet_category_rule_is_checked_before_any_simulator(tmp_path):
+    text = """\
+    task: ACF-Pour-v1
+    perception: {name: acfnet-general, categories: tall}
+    tree: {detect: {}}
+    """
+    assert errors(tmp_path, text) == [
+        "2:48: acfnet-general option 'categories' is 'tall'; expected one of: height, shape"
+    ]
+    ok = "task: ACF-Pour-v1\nperception: {name: acfnet, categories: shape}\ntree: {detect: {}}\n"
+    assert errors(tmp_path, ok) == []
