@@ -23,6 +23,8 @@ from acfbt.perception.storage import (
     repair_manifest,
     write_sample,
 )
+from acfbt.tasks.appearance import APPEARANCES
+from acfbt.tasks.objects.rich import SHAPES
 
 SPLITS = ("train", "val", "test", "novel", "ycb")
 """``ycb``: the YCB objects' scenes (``--objects ycb``), for testing only."""
@@ -30,10 +32,6 @@ OBJECTS = ("procedural", "ycb")
 YCB_SCENE_TASK = "ACF-YCB-Scene-v1"
 """The task whose scenes ``--objects ycb`` renders (acfbt/tasks/library/ycb_scene.yaml)."""
 CLUTTER = ("uncluttered", "cluttered", "mixed")
-APPEARANCES = ("plain", "randomized")
-SHAPES = ("paper", "rich")
-"""``paper``: the families' shapes; ``rich``: most objects from ``acfbt.tasks.objects.rich``."""
-"""``acfbt.tasks.appearance``'s levels (kept here so the CLI imports no simulator)."""
 
 
 def default_appearance(split: str) -> str:

@@ -20,8 +20,6 @@ class SceneEnv(ACFTableEnv):
     colours, yaws, positions.
     """
 
-    SHAPES = ("paper", "rich")
-
     default_distractors = {"uncluttered": (3, 4), "cluttered": (5, 7)}
 
     def __init__(
@@ -32,10 +30,10 @@ class SceneEnv(ACFTableEnv):
         shapes: str = "paper",
         **kwargs,
     ):
-        if shapes not in self.SHAPES:
-            raise ValueError(
-                f"unknown shapes {shapes!r}; expected one of: {', '.join(self.SHAPES)}"
-            )
+        from acfbt.tasks.objects.rich import SHAPES
+
+        if shapes not in SHAPES:
+            raise ValueError(f"unknown shapes {shapes!r}; expected one of: {', '.join(SHAPES)}")
         self.shapes = shapes
         anywhere = clutter_spec(kwargs.get("clutter", "uncluttered")).workspace
         self.roles = tuple(

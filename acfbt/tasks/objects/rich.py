@@ -33,6 +33,9 @@ from acfbt.tasks.objects.families import (
 )
 from acfbt.tasks.objects.shapes import ShapeKit
 
+SHAPES = ("paper", "rich")
+"""A dataset scene's shapes: ``paper`` (the families'), ``rich`` (these variants, mostly)."""
+
 RICH_SHARE = 0.6
 """Share of the objects of a ``--shapes rich`` scene drawn from these variants (the rest
 from the families' training ranges)."""
