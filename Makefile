@@ -11,6 +11,7 @@ OUT := out
 
 setup: system $(STAMP)
 	@$(PY) scripts/check-render.py
+	@$(PY) -m compileall -q acfbt  # bytecode, as pip writes for installed packages: commands start faster
 
 system:
 	@bash scripts/install-system.sh

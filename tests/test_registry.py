@@ -16,7 +16,7 @@ class Thing:
 
 
 def _plugins(monkeypatch, *points: EntryPoint) -> None:
-    monkeypatch.setattr(core_registry, "entry_points", lambda group: list(points))
+    monkeypatch.setattr(core_registry, "declared", lambda group: list(points))
 
 
 def test_duplicates_and_lookups():

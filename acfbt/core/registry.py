@@ -12,17 +12,31 @@ broken plugin fails only the commands that need it).
 
 from __future__ import annotations
 
+import functools
 import importlib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from importlib.metadata import entry_points
+from importlib.metadata import EntryPoint, EntryPoints, entry_points
 from typing import Any, Generic, TypeVar
 
 T = TypeVar("T")
 
 BUILTIN = "built-in"
 """The source of an entry registered by acfbt itself."""
+
+
+@functools.cache
+def _installed() -> EntryPoints:
+    """Every installed distribution's entry points, read once per process (each
+    ``entry_points(group=...)`` call reads every distribution's metadata again: six
+    registries cost a fifth of a second at start-up)."""
+    return entry_points()
+
+
+def declared(group: str) -> list[EntryPoint]:
+    """The entry points installed packages declare under ``group``."""
+    return list(_installed().select(group=group))
 
 
 class RegistryError(RuntimeError):
@@ -111,7 +125,7 @@ class Registry(Generic[T]):
         self.loaded = True
         for module in self.builtin_modules:
             importlib.import_module(module)
-        for ep in entry_points(group=self.group):
+        for ep in declared(self.group):
             source = ep.dist.name if ep.dist is not None else ep.value
             try:
                 obj = ep.load()
@@ -146,7 +160,7 @@ class Registry(Generic[T]):
 
     def plugin_names(self) -> set[str]:
         """The names plugins declare, without importing any of them."""
-        return {ep.name for ep in entry_points(group=self.group)}
+        return {ep.name for ep in declared(self.group)}
 
     @contextmanager
     def isolated(self, load_builtins: bool = False) -> Iterator[dict[str, Any]]:

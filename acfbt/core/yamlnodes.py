@@ -56,6 +56,12 @@ class YamlLoadError(Exception):
         super().__init__("\n".join(map(str, errors)))
 
 
+LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader where PyYAML was built with it (parsing a library tree takes a
+tenth of the time), else the pure-Python one; both keep the marks. A document libyaml
+refuses is read again by the pure-Python loader, whose messages say what it found."""
+
+
 def _mark(file: str, mark: yaml.Mark | None) -> tuple[int, int]:
     if mark is None:
         return 1, 1
@@ -67,11 +73,14 @@ MAX_DEPTH = 200
 nodes deep); deeper is a located error before anything recursive reads the document."""
 
 
-def check_depth(text: str, file: str, max_depth: int = MAX_DEPTH) -> None:
+def check_depth(
+    text: str, file: str, max_depth: int = MAX_DEPTH, loader_type: type = LOADER
+) -> None:
     """``YamlLoadError`` at the first collection nested deeper than ``max_depth``. PyYAML's
-    event parser is iterative, so this never exhausts the stack the composer would."""
+        event parsers (libyaml's and the pure-Python one) are iterative, so this never exhausts
+    the stack the composer would."""
     depth = 0
-    for event in yaml.parse(text, Loader=yaml.SafeLoader):
+    for event in yaml.parse(text, Loader=loader_type):
         if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > max_depth:
@@ -88,9 +97,18 @@ def parse_yaml(text: str, file: str) -> YNode:
     """Parse one YAML document into ``YNode`` s; ``YamlLoadError`` on syntax errors,
     duplicate keys, non-string keys or nesting deeper than ``MAX_DEPTH``. An empty
     document is an empty mapping."""
-    loader = yaml.SafeLoader(text)
     try:
-        check_depth(text, file)
+        return _parse(text, file, LOADER)
+    except YamlLoadError:
+        if LOADER is yaml.SafeLoader:
+            raise
+        return _parse(text, file, yaml.SafeLoader)
+
+
+def _parse(text: str, file: str, loader_type: type) -> YNode:
+    loader = loader_type(text)
+    try:
+        check_depth(text, file, loader_type=loader_type)
         root = loader.get_single_node()
         if root is None:
             return YNode({}, file, 1, 1)
