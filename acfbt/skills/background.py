@@ -107,6 +107,21 @@ def outstanding() -> frozenset[Job | Hold]:
     return frozenset(_outstanding)
 
 
+def abandon_all() -> int:
+    """Abandon every outstanding job and release every hold; how many there were. Work
+    left over from an earlier run (a skill built but never ticked to its end, or never
+    halted) belongs to no skill of the next run, whose executor would otherwise wait on
+    it for ever, never stepping the world (scenario "a job left over from an earlier
+    run")."""
+    left = list(_outstanding)
+    for item in left:
+        if isinstance(item, Job):
+            item.cancel()
+        else:
+            item.release()
+    return len(left)
+
+
 def on_main(fn: Callable[[], Any]) -> Any:
     """``fn()`` on the ticking thread, in the next pause between two ticks (one call per
     pause): work that must not run in the worker, such as asking the renderer for pictures

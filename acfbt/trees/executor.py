@@ -89,6 +89,7 @@ def run_tree(
     every tick (live display, video). The episode is not closed here.
     """
     start_wall = time.perf_counter()
+    background.abandon_all()  # nothing outstanding belongs to this run's skills yet
     built = built or build_tree(spec, episode.context)
     root = built.root
     sink, owned = _open(trace)
