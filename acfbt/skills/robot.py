@@ -25,6 +25,7 @@ from acfbt.skills.motion.held import (
     HELD_FILTER_MARGIN,
     TABLE_FILTER_Z,
     HeldObject,
+    grow_to_seen,
     held_box_in_tcp,
     held_size,
     object_exclusion,
@@ -380,9 +381,11 @@ class RobotSession:
         acfs_world: ObjectACFs,
         table_z: float = 0.0,
         part: str | None = None,
+        seen_at_rest: ObjectACFs | None = None,
     ) -> None:
         """Remember the grasped object and attach its stand-in box (``held.held_size``) to
-        the planner."""
+        the planner; with ``seen_at_rest`` (its frames where it stood) the box is grown over
+        the camera points seen of it there (``held.grow_to_seen``)."""
         tcp = self.tcp_pose()
         size = held_size(acfs_world, table_z)
         self.held = HeldObject(
@@ -393,6 +396,9 @@ class RobotSession:
             size,
             part,
         )
+        if seen_at_rest is not None and self.camera_points:
+            table = self.planner.table_top_z
+            grow_to_seen(self.held, seen_at_rest, self.camera_points, table or table_z)
         pose, half = held_box_in_tcp(self.held)
         self.planner.attach_box(2 * half, pose)
         # the object's points seen where it stood are gone with it (its box, and whatever

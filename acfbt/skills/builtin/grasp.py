@@ -74,6 +74,12 @@ class GraspParams(SkillParams):
         description="the widest (m) the hand closes across: a container's candidates where "
         "the depth points show the body wider across the fingers are not tried",
     )
+    held_box: Literal["prior", "seen"] = Field(
+        default="prior",
+        description="the box standing in for the held object while planning: its "
+        "category's size prior (prior), or that grown over the depth points seen of it "
+        "where it stood (seen), for objects not shaped like the procedural families",
+    )
     hold: Literal["any", "end"] = Field(
         default="any",
         description="end: take a utensil toward its handle's end first (candidates offset "
@@ -207,6 +213,7 @@ class Grasp(ScriptedSkill):
                 self._object.object_id,
                 cand.object_after_closing(self._object),
                 part=cand.part.value,
+                seen_at_rest=self._object if self.params.held_box == "seen" else None,
             )
             return None
 

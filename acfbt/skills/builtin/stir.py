@@ -7,11 +7,14 @@ the scoop axis; lift out.
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import numpy as np
 from pydantic import Field
 
-from acfbt.skills.api import Ref, SkillParams
+from acfbt.skills.api import Ref, SkillParams, strategies
 from acfbt.skills.motion.cartesian import ik_chain, rotation_about
+from acfbt.skills.motion.held import reach_beyond
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, summarise_reasons
 from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
@@ -29,6 +32,20 @@ class StirParams(SkillParams):
         default=0.006, ge=0.0, le=0.03, description="stop this far above the container keypoint (m)"
     )
     speed: float = Field(default=0.4, gt=0.0, le=1.0, description="speed scale of the strokes")
+    berths: list[Annotated[float, Field(ge=0.0, le=0.1)]] = strategies(
+        [0.0],
+        "buffers (m) kept around the seen points for the move above the container, tried "
+        "in this order (0: the planner's own 1 cm): a wide one first keeps a long "
+        "utensil's head off a neighbour's rim while the arm turns it head-down",
+    )
+    tip_clearance: float | None = Field(
+        default=None,
+        ge=0.0,
+        le=0.05,
+        description="keep the utensil's end (its held box's, beyond the scoop keypoint) this "
+        "far (m) above the table, over the container's floor, raising the descent where "
+        "the paper's rule would go deeper; none: the paper's rule alone",
+    )
 
 
 @register_skill("stir")
@@ -66,6 +83,7 @@ class Stir(ScriptedSkill):
                 return out
 
             bottom = container.keypoint + p.clearance * container.axis
+            bottom = self._over_the_floor(bottom, container.axis)
             above = bottom + (depth_to_rim + 0.06) * container.axis
             stroke_axis = rotation @ scoop.axis
             strokes = []
@@ -94,7 +112,11 @@ class Stir(ScriptedSkill):
 
         def to_above():
             robot.set_obstacles()
-            result = robot.plan_qpos(q_above, "above the container")
+            for berth in p.berths:
+                with robot.point_buffer(berth):
+                    result = robot.plan_qpos(q_above, "above the container")
+                if result.success:
+                    break
             if not result.success:
                 raise SkillFailure(f"planner found no path above the container: {result.status}")
             return robot.stream(result)
@@ -111,6 +133,17 @@ class Stir(ScriptedSkill):
             Phase(f"stir {p.strokes} strokes", lambda: timed(strokes_path, p.speed)),
             Phase("lift the spoon out", lambda: timed(np.vstack([robot.q(), [q_above]]), 0.3)),
         ]
+
+    def _over_the_floor(self, bottom: np.ndarray, axis: np.ndarray) -> np.ndarray:
+        """``bottom`` raised along the container ``axis`` until the head-down utensil's end
+        is ``tip_clearance`` above the table (scenario "scanned spoon's end on the bowl's
+        floor": its scoop keypoint sits 3 cm from its end, and the paper's depth drove the
+        end into the floor, where the particles jammed and the bowl was thrown)."""
+        table_z, held = self.robot.table_top_z, self.robot.held
+        if self.params.tip_clearance is None or table_z is None or axis[2] < 0.5:
+            return bottom
+        lowest = table_z + self.params.tip_clearance + max(0.0, reach_beyond(held, "scoop"))
+        return bottom + max(0.0, lowest - float(bottom[2])) / float(axis[2]) * axis
 
     def done_message(self) -> str:
         return f"stirred in {self._receiver}"

@@ -29,6 +29,13 @@ DEBRIS_FOOTPRINT_MARGIN = 0.02
 HELD_FILTER_MARGIN = 0.015
 """Camera points this close to the held object's box are taken as the object itself."""
 
+SEEN_BOX_MARGIN = 0.015
+"""Metres around the held object's box within which the points seen where it stood are
+taken as its own, to grow the box over them (``grow_to_seen``; scenario "scanned spoon
+outside its prior box": the scan's bowl hangs 4.6 mm out of the box its category's size
+prior gives where the cameras see it, and a path found free dragged it over a bowl's
+rim)."""
+
 
 @dataclass
 class HeldObject:
@@ -43,6 +50,9 @@ class HeldObject:
     """Extents (m) of the box standing in for it while planning."""
     part: str | None = None
     """The part the gripper took it by (``handle``, ``container``, ``stir``), if known."""
+    box: tuple[np.ndarray, np.ndarray] | None = None
+    """Pose (TCP frame) and half extents of its box once grown over the points seen of it
+    (``grow_to_seen``); None: the box from its frames and ``size``."""
 
 
 def held_size(acfs_world: ObjectACFs, table_z: float) -> np.ndarray:
@@ -62,6 +72,8 @@ def held_box_in_tcp(held: HeldObject) -> tuple[np.ndarray, np.ndarray]:
     Containers: centred on the container keypoint, z along the container axis.
     Utensils: x along the stir axis, centred between the stir and scoop keypoints
     (or 4 cm toward the head), z along the world vertical at grasp time."""
+    if held.box is not None:
+        return held.box
     acfs = held.acfs_in_tcp
     up = np.linalg.inv(held.grasp_tcp_world)[:3, :3] @ np.array([0.0, 0.0, 1.0])
     pose = np.eye(4)
@@ -86,6 +98,54 @@ def held_box_in_tcp(held: HeldObject) -> tuple[np.ndarray, np.ndarray]:
         )
         pose[:3, 3] = head - 0.5 * held.size[0] * x
     return pose, held.size / 2
+
+
+def reach_beyond(held: HeldObject, part: str) -> float:
+    """How far (m) the held object's box reaches beyond ``part``'s keypoint along the box's
+    x axis (a utensil's stir axis, toward the head): where a spoon held head-down ends
+    below its scoop keypoint."""
+    pose, half = held_box_in_tcp(held)
+    x = pose[:3, 0]
+    end = pose[:3, 3] + half[0] * x
+    return float(np.dot(end - held.acfs_in_tcp.part(part).keypoint, x))
+
+
+def grow_to_seen(
+    held: HeldObject,
+    at_rest: ObjectACFs,
+    points: list[np.ndarray],
+    table_z: float,
+    margin: float = SEEN_BOX_MARGIN,
+) -> int:
+    """Grow ``held``'s box to cover the camera points (world) seen within ``margin`` of it
+    where the object stood (``at_rest``: its world frames before the fingers closed), so
+    the box follows the object's real shape rather than its category's size prior; the
+    points are measured in the box's own frame, so an object squared up by the closing
+    fingers keeps them. Returns how many points the box was fitted to (0: left as it was)."""
+    tcp = held.grasp_tcp_world
+    before = HeldObject(
+        held.object_id,
+        at_rest.transformed(np.linalg.inv(tcp), "tcp"),
+        tcp,
+        at_rest,
+        held.size,
+        held.part,
+    )
+    box_tcp, half = held_box_in_tcp(before)
+    box_world = tcp @ box_tcp
+    seen = np.concatenate([np.asarray(p, dtype=np.float64).reshape(-1, 3) for p in points])
+    seen = seen[seen[:, 2] > table_z + TABLE_FILTER_Z]
+    local = (seen - box_world[:3, 3]) @ box_world[:3, :3]
+    local = local[np.all(np.abs(local) <= half + margin, axis=1)]
+    if not len(local):
+        return 0
+    low, high = np.minimum(-half, local.min(axis=0)), np.maximum(half, local.max(axis=0))
+    pose, _ = held_box_in_tcp(held)
+    pose = pose.copy()
+    pose[:3, 3] += pose[:3, :3] @ ((low + high) / 2)
+    held.size = high - low
+    held.box = (pose, held.size / 2)
+    return len(local)
 
 
 def without_debris_under(

@@ -11,6 +11,7 @@ subtrees:
       object: object
       part: {type: any, default: null}
       hold: {type: str, default: any}
+      held_box: {type: str, default: prior}
     tree:
       retry:
         times: 3
@@ -21,6 +22,7 @@ subtrees:
                 object: "{object}"
                 part: "{part}"
                 hold: "{hold}"
+                held_box: "{held_box}"
                 candidates: [primary, turned_30, turned_45]
                 berths: [0.025, 0.0]
 

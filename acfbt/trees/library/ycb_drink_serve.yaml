@@ -1,5 +1,10 @@
 # The paper's tree `drink_serve.yaml` on its YCB task (ACF-YCB-DrinkServe-v1): the same skills and
-# parameters, with scanned YCB objects in their own colours instead of procedural ones.
+# parameters, with scanned YCB objects in their own colours instead of procedural ones; the
+# spoon's held box is grown over what the cameras saw of it (`held_box: seen`), the stir
+# keeps its end 1 cm over the table (`tip_clearance`: the scan's scoop keypoint sits 3 cm
+# from its end) and turns it head-down with a 2.5 cm berth around the seen points first
+# (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the bowl's
+# floor").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -14,9 +19,9 @@ tree:
       with: {category: bottle, receiver: "{receiver}"}
     - select: {category: spoon, as: spoon}
     - call: robust_grasp
-      with: {object: "{spoon}", part: stir, hold: end}
+      with: {object: "{spoon}", part: stir, hold: end, held_box: seen}
     - call: robust_lift
-    - stir: {in: "{receiver}", strokes: 3}
+    - stir: {in: "{receiver}", strokes: 3, tip_clearance: 0.01, berths: [0.025, 0.0]}
     - call: robust_place
     - call: robust_release
 subtrees:
