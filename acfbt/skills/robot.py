@@ -232,6 +232,19 @@ class RobotSession:
 
         return self._record(label, self._unstuck(plan))
 
+    def plan_qpos_with_berths(
+        self, q_goal: np.ndarray, label: str, berths: Sequence[float]
+    ) -> PlanResult:
+        """``plan_qpos`` with each of ``berths`` (m) around the seen points in turn until one
+        finds a path (a berth that blocks the start or goal fails, and the next is tried);
+        the last attempt's result."""
+        for berth in berths:
+            with self.point_buffer(berth):
+                result = self.plan_qpos(q_goal, label)
+            if result.success:
+                break
+        return result
+
     def plan_qpos(self, q_goal: np.ndarray, label: str) -> PlanResult:
         def plan() -> PlanResult:
             return self.planner.plan_to_qpos(q_goal, self.qpos(), fingers=self._fingers())

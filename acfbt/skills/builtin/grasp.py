@@ -195,7 +195,9 @@ class Grasp(ScriptedSkill):
 
         def to_pre_grasp():
             robot.set_obstacles()  # the free move must avoid the target too
-            result = self._free_move(ranked.q_pre_grasp)
+            result = robot.plan_qpos_with_berths(
+                ranked.q_pre_grasp, "pre-grasp", self.params.berths
+            )
             if not result.success:
                 raise SkillFailure(
                     f"planner found no path to pre-grasp ({cand.label}): {result.status}"
@@ -227,17 +229,6 @@ class Grasp(ScriptedSkill):
                 gripper=GRIPPER_CLOSED,
             ),
         ]
-
-    def _free_move(self, q_goal):
-        """RRT to the pre-grasp with each of ``berths`` around the seen points in turn
-        (a berth that blocks the start or goal fails, and the next is tried)."""
-        robot = self.robot
-        for berth in self.params.berths:
-            with robot.point_buffer(berth):
-                result = robot.plan_qpos(q_goal, "pre-grasp")
-            if result.success:
-                break
-        return result
 
     def recover(self, phase: Phase, message: str):
         self._last_error = message

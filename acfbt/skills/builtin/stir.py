@@ -112,11 +112,7 @@ class Stir(ScriptedSkill):
 
         def to_above():
             robot.set_obstacles()
-            for berth in p.berths:
-                with robot.point_buffer(berth):
-                    result = robot.plan_qpos(q_above, "above the container")
-                if result.success:
-                    break
+            result = robot.plan_qpos_with_berths(q_above, "above the container", p.berths)
             if not result.success:
                 raise SkillFailure(f"planner found no path above the container: {result.status}")
             return robot.stream(result)
