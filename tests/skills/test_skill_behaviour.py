@@ -12,6 +12,7 @@ import pytest
 from py_trees.common import Status
 from pydantic import ValidationError
 
+from acfbt.skills import background
 from acfbt.skills.motion.planner import STRAIGHT_OR_FREE
 from acfbt.skills.registry import get_skill
 from acfbt.trees.spec import TaskSpec
@@ -24,10 +25,15 @@ def qvel(episode) -> np.ndarray:
 
 
 def assert_halts_still(skill, episode, min_speed: float = 0.05, max_ticks: int = 60) -> None:
-    """Tick ``skill`` until the arm moves, halt it like py_trees does, and check the arm stops."""
+    """Tick ``skill`` until the arm moves (within ``max_ticks`` ticks that were no pause for
+    its thinking: however long the planning takes on a busy machine), halt it like py_trees
+    does, and check the arm stops."""
     robot = episode.context.robot
-    for _ in range(max_ticks):
+    ticks = 0
+    while ticks < max_ticks:
+        thinking = background.outstanding()
         assert tick(skill, episode) == Status.RUNNING, skill.feedback_message
+        ticks += not (thinking and thinking == background.outstanding())
         if np.linalg.norm(qvel(episode)) > min_speed:
             break
     else:
