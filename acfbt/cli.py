@@ -77,21 +77,36 @@ def tasks_command(as_json: bool = typer.Option(False, "--json", help="print a JS
     console.print(table)
 
 
-def _register_subcommands() -> None:
-    """Attach the commands of other packages (kept in their own modules)."""
-    from acfbt.bench import bench
+COMMAND_MODULES: dict[str, tuple[str, ...]] = {
+    "acfbt.trees.cli": ("run", "validate", "render", "report-run", "schema", "skills"),
+    "acfbt.run.cli": ("eval", "report"),
+    "acfbt.run.assets": ("assets",),
+    "acfbt.perception.cli": ("perception",),
+    "acfbt.datasets.cli": ("dataset",),
+    "acfbt.skills.cli": ("new",),
+}
+"""The modules that contribute commands, with the commands each registers (a test keeps
+this true)."""
 
-    app.command(
-        "bench", help="Run benchmarks (all, or the named ones) and print measured figures."
-    )(bench)
-    for module in (
-        "acfbt.trees.cli",
-        "acfbt.run.cli",
-        "acfbt.run.assets",
-        "acfbt.perception.cli",
-        "acfbt.datasets.cli",
-        "acfbt.skills.cli",
-    ):
+
+def _register_subcommands(argv: list[str]) -> None:
+    """Attach the commands of other packages (kept in their own modules): only the module
+    of the command ``argv`` names, so a command imports no other command's code (``acfbt
+    validate`` starts in half a second); every module for help, a listing or an unknown
+    name."""
+    name = argv[0] if argv and not argv[0].startswith("-") else None
+    if name == "tasks":  # this module's own command
+        return
+    modules = [m for m, names in COMMAND_MODULES.items() if name in names]
+    if name == "bench" or not modules:
+        from acfbt.bench import bench
+
+        app.command(
+            "bench", help="Run benchmarks (all, or the named ones) and print measured figures."
+        )(bench)
+    if name == "bench":
+        return
+    for module in modules or COMMAND_MODULES:
         try:
             mod = __import__(module, fromlist=["register"])
         except ModuleNotFoundError as exc:
@@ -129,7 +144,7 @@ def main() -> None:
     err = Console(stderr=True)
     usage_errors = _click_errors()
     try:
-        _register_subcommands()
+        _register_subcommands(sys.argv[1:])
         rc = app(prog_name="acfbt", standalone_mode=False)
     except (UserError, RegistryError) as exc:
         err.print(f"[red]error:[/red] {escape(str(exc))}", highlight=False, soft_wrap=True)

@@ -8,7 +8,8 @@ import pytest
 
 from acfbt.bench.validate import HEAVY_MODULES, run_command_probe
 
-LIBRARY = Path(__file__).resolve().parents[1] / "acfbt" / "trees" / "library"
+ROOT = Path(__file__).resolve().parents[1]
+LIBRARY = ROOT / "acfbt" / "trees" / "library"
 
 
 @pytest.mark.parametrize(
@@ -26,3 +27,35 @@ def test_no_simulator_or_network_is_imported(args):
     probe = run_command_probe(*args)
     assert probe["exit"] in (0, None), probe
     assert probe["heavy"] == [], f"acfbt {args[0]} loaded {probe['heavy']} of {HEAVY_MODULES}"
+
+
+def test_each_command_module_registers_the_commands_the_cli_maps_it_to():
+    import typer
+
+    from acfbt.cli import COMMAND_MODULES
+
+    for module, names in COMMAND_MODULES.items():
+        app = typer.Typer()
+        __import__(module, fromlist=["register"]).register(app)
+        registered = {c.name for c in app.registered_commands} | {
+            g.name for g in app.registered_groups
+        }
+        assert registered == set(names), module
+
+
+def test_a_command_imports_no_other_commands_module():
+    import json
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys; sys.argv = ['acfbt', 'validate', 'acfbt/trees/library/stir.yaml']\n"
+        "from acfbt.cli import main, COMMAND_MODULES\n"
+        "try:\n    main()\nexcept SystemExit as e:\n    code = e.code\n"
+        "print(json.dumps([code, sorted(m for m in COMMAND_MODULES if m in sys.modules)]))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", "import json\n" + probe], capture_output=True, text=True, cwd=ROOT
+    )
+    code, loaded = json.loads(out.stdout.strip().splitlines()[-1])
+    assert code in (0, None) and loaded == ["acfbt.trees.cli"], out.stderr

@@ -17,7 +17,7 @@ from acfbt.perception.train import TrainConfig, train
 def _cli():
     from acfbt.cli import _register_subcommands, app
 
-    _register_subcommands()
+    _register_subcommands([])
     return app
 
 

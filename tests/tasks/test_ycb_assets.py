@@ -106,7 +106,7 @@ def test_a_bowl_framed_on_its_side_fails_the_drop_check(assets, edit):
 def test_acfbt_assets_check_and_list(runner):
     from acfbt.cli import _register_subcommands, app
 
-    _register_subcommands()
+    _register_subcommands([])
     listed = runner.invoke(app, ["assets", "list", "--json"])
     assert listed.exit_code == 0, listed.output
     assert {r["id"] for r in json.loads(listed.stdout)} >= {BOWL}
@@ -123,7 +123,7 @@ def test_acfbt_assets_build_remakes_stale_parts(assets, runner, edit):
 
     edit(assets / BOWL / "acf.yaml", "threshold: 0.05", "threshold: 0.06")
     assert not check_asset(BOWL, sim=False)["ok"]
-    _register_subcommands()
+    _register_subcommands([])
     built = runner.invoke(app, ["assets", "build", BOWL])
     assert built.exit_code == 0, built.output
     record = json.loads((assets / BOWL / "collision" / "decomposition.json").read_text())

@@ -198,7 +198,7 @@ def test_main_exit_codes(monkeypatch, episodes, fixtures, tmp_path, capsys):
 
     app = typer.Typer(no_args_is_help=True, add_completion=False)
     monkeypatch.setattr(top, "app", app)
-    monkeypatch.setattr(top, "_register_subcommands", lambda: tree_cli.register(app))
+    monkeypatch.setattr(top, "_register_subcommands", lambda argv=None: tree_cli.register(app))
 
     def main(*args):
         monkeypatch.setattr("sys.argv", ["acfbt", *args])
