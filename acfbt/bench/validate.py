@@ -1,6 +1,6 @@
 """``acfbt bench validate``: ``acfbt validate`` of one library tree (``wall_s``, ``rss_mb``: the
-speed target's figures) and of the whole tree library, each in a fresh process, beside a
-process that only loads numpy."""
+speed target's figures, the median of several fresh processes) and of the whole tree
+library, each in a fresh process, beside a process that only loads numpy."""
 
 from __future__ import annotations
 
@@ -16,6 +16,10 @@ HEAVY_MODULES = ("sapien", "mani_skill", "torch", "mplib")
 
 ONE_TREE = "drink_serve.yaml"
 """The library tree whose validation alone is timed too (the speed target: 0.5 s)."""
+
+REPEATS = 5
+"""Fresh processes timed for the one tree and for the numpy-only reference: their median is
+the figure (one process's wall time on a busy 2-core machine varies by a fifth)."""
 
 _COMMAND_PROBE = """
 import json, resource, sys, time
@@ -51,14 +55,23 @@ def run_command_probe(*args: str) -> dict[str, Any]:
     return json.loads(res.stderr.strip().splitlines()[-1])
 
 
+def _median_run(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The run with the median wall time (an odd number of runs)."""
+    return sorted(runs, key=lambda r: r["wall_s"])[len(runs) // 2]
+
+
 def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, Any]:
     """``acfbt validate`` of the whole tree library in a fresh process (wall time with the
     imports, peak memory, which heavy modules it loaded) beside a process that only loads
-    numpy, measured in the same run; ``acfbt validate`` of one library tree alone; then each file's validation time in this process."""
+    numpy, measured in the same run; ``acfbt validate`` of one library tree alone (the median
+    of ``REPEATS`` processes, beside the median numpy-only process); then each file's
+    validation time in this process."""
     paths = sorted(LIBRARY.glob("*.yaml")) if paths is None else paths
     command = run_command_probe("validate", *map(str, paths))
-    one = run_command_probe("validate", str(LIBRARY / ONE_TREE))
-    reference = run_command_probe("--numpy-only")
+    ones = [run_command_probe("validate", str(LIBRARY / ONE_TREE)) for _ in range(REPEATS)]
+    references = [run_command_probe("--numpy-only") for _ in range(REPEATS)]
+    one = _median_run(ones)
+    reference = _median_run(references)
     per_file: dict[str, float] = {}
     invalid = 0
     start_all = time.perf_counter()
@@ -71,10 +84,11 @@ def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, A
     return {
         "tree": ONE_TREE,
         "wall_s": round(one["wall_s"], 3),
+        "wall_s_runs": [round(r["wall_s"], 3) for r in ones],
         "rss_mb": round(one["rss_mb"], 1),
         "library_wall_s": round(command["wall_s"], 3),
         "library_rss_mb": round(command["rss_mb"], 1),
-        "heavy_modules_loaded": sorted(set(command["heavy"]) | set(one["heavy"])),
+        "heavy_modules_loaded": sorted(set(command["heavy"]).union(*(r["heavy"] for r in ones))),
         "numpy_process_wall_s": round(reference["wall_s"], 3),
         "numpy_process_rss_mb": round(reference["rss_mb"], 1),
         "wall_ratio_to_numpy_process": round(one["wall_s"] / reference["wall_s"], 2),

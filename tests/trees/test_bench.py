@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from acfbt.bench.tree import bench_tree_overhead
-from acfbt.bench.validate import bench_validate_library
+from acfbt.bench.validate import REPEATS, bench_validate_library
 
 
 def test_bench_tree_overhead():
@@ -17,6 +17,8 @@ def test_bench_validate_library(fixtures):
     out = bench_validate_library(paths)
     assert out["files"] == len(paths) and out["invalid"] == 0
     assert out["wall_s"] > 0 and out["rss_mb"] > 0 and out["heavy_modules_loaded"] == []
+    runs = out["wall_s_runs"]
+    assert len(runs) == REPEATS and out["wall_s"] == sorted(runs)[REPEATS // 2]  # the median
 
 
 def test_live_display_updates():
