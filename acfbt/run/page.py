@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path, PurePosixPath
 from typing import Any
 
-from acfbt.run.results import TrialRecord, keep_latest, scan_results
+from acfbt.run.results import TrialRecord, in_library, keep_latest, scan_results, shown_tree
 from acfbt.run.stats import RowStats, row_stats
 from acfbt.run.suite import PAPER_SUITE, YCB_SUITE
 from acfbt.run.suite import Row as SuiteRow
@@ -82,16 +82,11 @@ YCB_ROWS = {
 """Library tree file stem of the YCB suite -> (page row name, paper rate in %, order)."""
 
 
-def _in_library(tree: Path) -> bool:
-    """Whether ``tree`` is a tree of the package's library (wherever that checkout lay)."""
-    return tree.parent.name == "library" and tree.parent.parent.name == "trees"
-
-
 def _row_name(record: TrialRecord) -> tuple[str, float | None, int]:
     """(row name, paper rate, order): a library tree of the paper's table by its row there
     (wherever the checkout that ran it lay), any other tree by its own row name."""
     tree = Path(record.tree)
-    paper = (PAPER_ROWS.get(tree.stem) or YCB_ROWS.get(tree.stem)) if _in_library(tree) else None
+    paper = (PAPER_ROWS.get(tree.stem) or YCB_ROWS.get(tree.stem)) if in_library(tree) else None
     if paper is not None:
         return paper[0], paper[1] / 100.0, paper[2]
     return record.row or tree.stem, None, len(PAPER_SUITE)
@@ -180,18 +175,6 @@ def _check_accuracy(data: Any) -> None:
     for key in ("latency_ms", "images"):
         if data.get(key) is not None and not isinstance(data[key], (int, float)):
             raise ValueError(f"{what}: '{key}' is not a number")
-
-
-def shown_tree(tree: Path) -> str:
-    """A tree as a command run from the checkout's root names it, wherever the checkout
-    lay: a library tree by its place in the package, an example's by its place under
-    ``examples/``, any other as recorded."""
-    if _in_library(tree):
-        return f"acfbt/trees/library/{tree.name}"
-    if "examples" in tree.parts:
-        last = len(tree.parts) - 1 - tree.parts[::-1].index("examples")
-        return Path(*tree.parts[last:]).as_posix()
-    return str(tree)
 
 
 def eval_commands(path: str, records: list[TrialRecord]) -> list[str]:

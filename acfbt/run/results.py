@@ -20,6 +20,30 @@ CRASH = "CRASH"
 """The status of a trial whose worker process died."""
 
 
+def in_library(tree: Path) -> bool:
+    """Whether ``tree`` is a tree of the package's library (wherever that checkout lay)."""
+    return tree.parent.name == "library" and tree.parent.parent.name == "trees"
+
+
+def shown_tree(tree: Path) -> str:
+    """A tree as a command run from the checkout's root names it, wherever the checkout
+    lay: a library tree by its place in the package, an example's by its place under
+    ``examples/``, any other as recorded."""
+    if in_library(tree):
+        return f"acfbt/trees/library/{tree.name}"
+    if "examples" in tree.parts:
+        last = len(tree.parts) - 1 - tree.parts[::-1].index("examples")
+        return Path(*tree.parts[last:]).as_posix()
+    return str(tree)
+
+
+def trial_key(tree: str, perception: str, seed: int) -> tuple[str, str, int]:
+    """Which trial a record is of: its tree as :func:`shown_tree` names it (a library tree or
+    an example is the same trial in any checkout, so ``--resume`` continues a file begun in
+    another clone), the perception and the seed."""
+    return (shown_tree(Path(tree)), perception, seed)
+
+
 @dataclass
 class TrialRecord:
     """One finished trial.
@@ -62,7 +86,7 @@ class TrialRecord:
 
     @property
     def key(self) -> tuple[str, str, int]:
-        return (self.tree, self.perception, self.seed)
+        return trial_key(self.tree, self.perception, self.seed)
 
     def to_json(self) -> dict[str, Any]:
         out = asdict(self)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from acfbt.errors import UserError
+from acfbt.run.results import trial_key
 
 PAPER_SUITE: tuple[tuple[str, str, float, int], ...] = (
     ("Grasp Mug", "grasp_mug.yaml", 62.65, 340),
@@ -76,7 +77,7 @@ class Trial:
 
     @property
     def key(self) -> tuple[str, str, int]:
-        return (self.tree, self.perception, self.seed)
+        return trial_key(self.tree, self.perception, self.seed)
 
 
 def _load_row(

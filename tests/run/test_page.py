@@ -187,7 +187,7 @@ def test_a_benchmark_curve_is_a_table_and_the_pour_curve_a_chart(app, records):
     ],
 )
 def test_a_tree_is_named_as_from_the_checkout_root(recorded, shown):
-    from acfbt.run.page import shown_tree
+    from acfbt.run.results import shown_tree
 
     assert shown_tree(Path(recorded)) == shown
 

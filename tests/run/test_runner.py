@@ -154,3 +154,30 @@ def test_workers_share_the_cores_without_oversubscription(tmp_path, calls, fixtu
     assert {p.read_text() for p in calls.iterdir()} == {
         f"OMP_NUM_THREADS=3 LP_NUM_THREADS={share} OPENBLAS_NUM_THREADS=1"
     }
+
+
+def test_resume_continues_a_file_begun_in_another_checkout(tmp_path, calls, fixtures):
+    """A library tree is the same trial wherever the checkout lies (a clone made to run
+    an evaluation at one commit): ``--resume`` in another clone skips what the first did. A
+    user's tree elsewhere stays its own trial."""
+    text = (fixtures / "scoping.yaml").read_text()
+    trees = {}
+    for clone in ("first", "second", "mine"):
+        folder = tmp_path / clone / ("trees" if clone == "mine" else "acfbt/trees/library")
+        folder.mkdir(parents=True)
+        trees[clone] = folder / "scoping.yaml"
+        trees[clone].write_text(text)
+    out = tmp_path / "results.jsonl"
+    evaluate(plan_trials(tree_rows([trees["first"]], trials=3), seed=0), out=out, **FAKES)
+    assert len(invocations(calls)) == 3
+
+    resumed = evaluate(
+        plan_trials(tree_rows([trees["second"]], trials=4), seed=0), out=out, resume=True, **FAKES
+    )
+    assert [r.seed for r in resumed] == [0, 1, 2, 3]
+    assert invocations(calls) == [("scoping", s) for s in (0, 1, 2, 3)]  # only seed 3 ran
+
+    evaluate(
+        plan_trials(tree_rows([trees["mine"]], trials=1), seed=0), out=out, resume=True, **FAKES
+    )
+    assert invocations(calls) == [("scoping", s) for s in (0, 0, 1, 2, 3)]  # a tree of its own
