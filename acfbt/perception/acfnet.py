@@ -12,7 +12,7 @@ from acfbt.core.acf import ObjectACFs, camera_to_world
 from acfbt.core.observation import CameraFrame
 from acfbt.errors import UserError
 from acfbt.perception.dense import seed_grid
-from acfbt.perception.estimators import CATEGORY_RULES, register_estimator
+from acfbt.perception.estimators import check_category_rule, register_estimator
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
 from acfbt.perception.inference import (
     ROBOT_MIN_CONFIDENCE,
@@ -86,11 +86,7 @@ class ACFNetEstimator:
         # took 65.3 simulated seconds on one thread, 65.65 on two): `acfbt run` and an
         # evaluation worker give the same episode for a seed
         torch.set_num_threads(max(1, num_threads))
-        if categories not in CATEGORY_RULES:
-            raise UserError(
-                f"acfnet: unknown categories {categories!r}; expected one of: "
-                f"{', '.join(CATEGORY_RULES)}"
-            )
+        check_category_rule(categories, "categories", source="acfnet: ")
         decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE), categories=categories)
         self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)
         self.merge_radius_m = merge_radius_m

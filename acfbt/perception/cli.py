@@ -106,12 +106,9 @@ def evaluate_command(
     ),
 ) -> None:
     """Per-part mAP at 10°|2cm, 15°|2cm, 10°|5cm, 15°|5cm, mug detection AP, latency."""
-    from acfbt.perception.estimators import CATEGORY_RULES
+    from acfbt.perception.estimators import check_category_rule
 
-    if categories not in CATEGORY_RULES:
-        raise UserError(
-            f"unknown --categories {categories!r}; expected one of: {', '.join(CATEGORY_RULES)}"
-        )
+    check_category_rule(categories, "--categories")
     import torch
 
     from acfbt.perception.acfnet import FramePredictor, load_model

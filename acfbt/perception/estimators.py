@@ -14,6 +14,7 @@ from typing import Any, Protocol, runtime_checkable
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.observation import CameraFrame
 from acfbt.core.registry import BUILTIN, Registry, RegistryError
+from acfbt.errors import UserError
 
 ENTRY_POINT_GROUP = "acfbt.perception"
 BUILTIN_MODULES = ("acfbt.perception.oracle", "acfbt.perception.acfnet")
@@ -60,6 +61,16 @@ BUILTIN_NAMES = ("oracle", "acfnet", "acfnet-general")
 
 CATEGORY_RULES = ("height", "shape")
 """How ACFNet decodes a container's category (``DecodeConfig.categories``)."""
+
+
+def check_category_rule(value: str, what: str, source: str = "") -> None:
+    """``UserError`` unless ``value`` is one of ``CATEGORY_RULES``; ``what`` names the
+    option or flag it was given as, ``source`` (``"acfnet: "``) what took it."""
+    if value not in CATEGORY_RULES:
+        raise UserError(
+            f"{source}unknown {what} {value!r}; expected one of: {', '.join(CATEGORY_RULES)}"
+        )
+
 
 BUILTIN_OPTION_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
     "acfnet": {"categories": CATEGORY_RULES},
