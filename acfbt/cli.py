@@ -63,6 +63,7 @@ def tasks_command(as_json: bool = typer.Option(False, "--json", help="print a JS
                 "objects": task.objects_in_words(),
                 "goal": task.goal.words(),
                 "max_sim_time": task.max_sim_time,
+                "physics": {"pcm": task.physics.pcm},
             }
         )
     for name, why in REGISTRY.broken.items():

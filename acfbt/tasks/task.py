@@ -86,6 +86,16 @@ class Scene:
 
 
 @dataclass(frozen=True)
+class Physics:
+    """The task's simulator settings where they differ from ManiSkill's defaults."""
+
+    pcm: bool = True
+    """PhysX's persistent contact manifolds. Off for a scene where a scanned utensil's
+    slender convex parts stir a bowl full of particles: the manifolds flung particles and
+    bowl at metres per second (scenario "a scanned spoon stirring a bowl of two pours")."""
+
+
+@dataclass(frozen=True)
 class GoalNode:
     """A goal tree: a predicate with its (validated, YAML-named) parameters, or a combinator
     (``all``, ``any``, ``not``) with children."""
@@ -122,6 +132,7 @@ class TaskDef:
     max_sim_time: float = DEFAULT_MAX_SIM_TIME
     source: str = "built-in"
     file: str = ""
+    physics: Physics = field(default_factory=Physics)
 
     def objects_in_words(self) -> str:
         """``pourer: bottle (60 particles), cup: mug (novel)``."""

@@ -25,6 +25,7 @@ goal naming an object the scene does not declare, a bad clutter level. The forma
         - poured: {from: pourer, into: cup, ratio: 0.7}
         - upright: {object: pourer}
     max_sim_time: 120
+    physics: {pcm: false}                 # optional: PhysX settings (pcm: persistent contact manifolds)
 """
 
 from __future__ import annotations
@@ -47,12 +48,14 @@ from acfbt.tasks.task import (
     REACH,
     Distractors,
     GoalNode,
+    Physics,
     Scene,
     SceneObject,
     TaskDef,
 )
 
-TOP_KEYS = ("id", "description", "scene", "goal", "max_sim_time")
+TOP_KEYS = ("id", "description", "scene", "goal", "max_sim_time", "physics")
+PHYSICS_KEYS = ("pcm",)
 SCENE_KEYS = ("objects", "distractors", "clutter", "split", "region")
 OBJECT_KEYS = (
     "family", "mesh", "ycb", "acfs", "as", "scale", "split", "fill", "yaw", "region",
@@ -165,9 +168,24 @@ class _Parser:
             else:
                 limit = float(v["max_sim_time"].value)
         description = v["description"].value if "description" in v else ""
-        if scene is None or goal is None:
+        physics = self.physics(v["physics"]) if "physics" in v else Physics()
+        if scene is None or goal is None or physics is None:
             return None
-        return TaskDef(task_id, scene, goal, str(description or ""), limit, source, self.file)
+        return TaskDef(
+            task_id, scene, goal, str(description or ""), limit, source, self.file, physics
+        )
+
+    def physics(self, node: YNode) -> Physics | None:
+        """``physics: {pcm: false}``: the simulator settings a task changes."""
+        if not node.is_map:
+            self.err(node, "'physics' must be a mapping such as {pcm: false}")
+            return None
+        _unknown_keys(node, PHYSICS_KEYS, "physics", self.errors)
+        pcm = node.value.get("pcm")
+        if pcm is not None and not isinstance(pcm.value, bool):
+            self.err(pcm, f"'pcm' must be true or false, got {pcm.value!r}")
+            return None
+        return Physics(pcm=True if pcm is None else pcm.value)
 
     # --- scene --------------------------------------------------------------------------
     def scene(self, node: YNode) -> Scene | None:

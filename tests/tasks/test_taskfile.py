@@ -140,8 +140,33 @@ def test_a_task_file_on_its_own_and_its_errors(tmp_path):
         "1:18: 'scene' needs 'objects': a list of objects, each with 'as'",
         "2:13: 'all' takes a list of goals",
         "3:1: unknown task key 'max_sim'; did you mean 'max_sim_time'? (keys: id, description, "
-        "scene, goal, max_sim_time)",
+        "scene, goal, max_sim_time, physics)",
     ]
+
+
+def test_a_task_turns_the_contact_manifolds_off_and_its_mistakes_are_located(tmp_path):
+    head = "scene:\n  objects: [{family: mug, as: mug}]\ngoal:\n  upright: {object: mug}\n"
+    path = tmp_path / "T-v1.yaml"
+    path.write_text(head)
+    assert load_task_file(path).physics.pcm is True  # ManiSkill's default
+    path.write_text(head + "physics: {pcm: false}\n")
+    assert load_task_file(path).physics.pcm is False
+    for physics, message in [
+        ("{pcm: no_thanks}", "5:16: 'pcm' must be true or false, got 'no_thanks'"),
+        ("{pmc: false}", "5:11: unknown physics key 'pmc'; did you mean 'pcm'? (keys: pcm)"),
+        ("false", "5:10: 'physics' must be a mapping such as {pcm: false}"),
+    ]:
+        path.write_text(head + f"physics: {physics}\n")
+        with pytest.raises(TreeValidationError) as err:
+            load_task_file(path)
+        assert [f"{e.line}:{e.col}: {e.message}" for e in err.value.errors] == [message]
+
+
+def test_the_ycb_drink_serve_alone_turns_the_contact_manifolds_off():
+    from acfbt.tasks.registry import get_task, task_ids
+
+    off = {i for i in task_ids() if not get_task(i).physics.pcm}
+    assert off == {"ACF-YCB-DrinkServe-v1"}
 
 
 def test_acfbt_validate_checks_task_files_too(tmp_path):

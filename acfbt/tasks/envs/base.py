@@ -16,7 +16,7 @@ import torch
 from mani_skill.envs.sapien_env import BaseEnv
 from mani_skill.utils import common, sapien_utils
 from mani_skill.utils.scene_builder.table import TableSceneBuilder
-from mani_skill.utils.structs.types import SimConfig
+from mani_skill.utils.structs.types import SceneConfig, SimConfig
 
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.observation import CameraFrame, PartLabel
@@ -234,9 +234,14 @@ class ACFTableEnv(BaseEnv):
         super().__init__(*args, robot_uids=robot_uids, **kwargs)
 
     # --- ManiSkill configuration hooks ---------------------------------------------------
+    pcm: bool = True
+    """PhysX's persistent contact manifolds (a task's ``physics: {pcm: false}`` turns them off)."""
+
     @property
     def _default_sim_config(self):
-        return SimConfig(sim_freq=200, control_freq=20)
+        if self.pcm:
+            return SimConfig(sim_freq=200, control_freq=20)
+        return SimConfig(sim_freq=200, control_freq=20, scene_config=SceneConfig(enable_pcm=False))
 
     @property
     def _default_sensor_configs(self):

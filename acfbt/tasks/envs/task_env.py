@@ -97,6 +97,7 @@ class TaskEnv(ACFTableEnv):
 
     def __init__(self, *args, task: TaskDef, **kwargs) -> None:
         self.task = task
+        self.pcm = task.physics.pcm
         scene = task.scene
         self.roles = tuple(role_of(o, scene.region) for o in scene.objects)
         self.distractor_categories = scene.distractors.pool(tuple(FAMILIES))

@@ -16,3 +16,7 @@ goal:
     - poured: {from: bottle, into: receiver}
     - stirred: {in: receiver, with: spoon}
 max_sim_time: 120
+# the bowl holds both pours when the spoon stirs it: PhysX's persistent contact manifolds
+# between the scanned spoon's slender convex parts and that pile flung particles and bowl
+# (scenario "a scanned spoon stirring a bowl of two pours")
+physics: {pcm: false}

@@ -1,10 +1,13 @@
-# The paper's tree `drink_serve.yaml` on its YCB task (ACF-YCB-DrinkServe-v1): the same skills and
-# parameters, with scanned YCB objects in their own colours instead of procedural ones; the
-# spoon's held box is grown over what the cameras saw of it (`held_box: seen`), the stir
-# keeps its end 1 cm over the table (`tip_clearance`: the scan's scoop keypoint sits 3 cm
-# from its end) and turns it head-down with a 2.5 cm berth around the seen points first
-# (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the bowl's
-# floor").
+# The paper's tree `drink_serve.yaml` on its YCB task (ACF-YCB-DrinkServe-v1): the same skills,
+# with scanned YCB objects in their own colours instead of procedural ones. What differs,
+# each a parameter or a subtree a tree author can see:
+# - the spoon's held box is grown over what the cameras saw of it (`held_box: seen`), the
+#   stir keeps its end 1 cm over the table (`tip_clearance`: the scan's scoop keypoint sits
+#   3 cm from its end) and turns it head-down with a 2.5 cm berth around the seen points
+#   first (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the
+#   bowl's floor");
+# - where the hand cannot take the mug first, the bottle is poured first (scenario "a mug
+#   the hand cannot take first").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -13,10 +16,23 @@ tree:
   sequence:
     - detect: {}
     - select: {category: bowl, as: receiver}
-    - call: pour_into
-      with: {category: mug, receiver: "{receiver}"}
-    - call: pour_into
-      with: {category: bottle, receiver: "{receiver}"}
+    # the mug, then the bottle; where the hand cannot take the mug (a neighbour beside its
+    # handle), the bottle first and then the mug, which the bottle no longer crowds
+    - fallback:
+        - sequence:
+            - call: pour_into
+              with: {category: mug, receiver: "{receiver}"}
+            - set: {key: mug_poured, value: true}
+            - call: pour_into
+              with: {category: bottle, receiver: "{receiver}"}
+        - sequence:
+            - inverter: {holding: {}}
+            - call: pour_into
+              with: {category: bottle, receiver: "{receiver}"}
+            - fallback:
+                - check: {key: mug_poured, exists: true}
+                - call: pour_into
+                  with: {category: mug, receiver: "{receiver}"}
     - select: {category: spoon, as: spoon}
     - call: robust_grasp
       with: {object: "{spoon}", part: stir, hold: end, held_box: seen}

@@ -1,0 +1,62 @@
+"""Scenario "a mug the hand cannot take first".
+
+In the YCB drink serve the mug may stand where no grasp candidate of its handle is free at
+first (a neighbour beside the handle, the handle turned away): the pours in their fixed
+order, mug then bottle, fail at the first grasp and nothing is poured. With the rule (the
+``fallback`` in ``acfbt/trees/library/ycb_drink_serve.yaml``) the bottle is poured first
+and the mug after it, and both pours reach the bowl.
+"""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from acfbt.trees.executor import run_tree
+from acfbt.trees.loader import load_tree
+
+LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+SEED = 14  # a development seed where it happens
+
+IN_ORDER = """\
+    - call: pour_into
+      with: {category: mug, receiver: "{receiver}"}
+    - call: pour_into
+      with: {category: bottle, receiver: "{receiver}"}
+"""
+
+
+def _pours(tmp_path: Path, rule_on: bool) -> Path:
+    """The library tree's pours (its subtrees too), without the spoon's part."""
+    library = (LIBRARY / "ycb_drink_serve.yaml").read_text()
+    tree = library[library.index("tree:") : library.index("    - select: {category: spoon")]
+    if not rule_on:
+        start = tree.index("    # the mug, then the bottle")
+        tree = tree[:start] + IN_ORDER
+    head = "name: pours\ntask: ACF-YCB-DrinkServe-v1\nperception: oracle\n"
+    head += "include: [acfbt:common.yaml]\n"
+    path = tmp_path / ("with" if rule_on else "without") / "pours.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(head + tree + library[library.index("subtrees:") :])
+    return path
+
+
+def _poured(pool, path: Path):
+    """Whether the mug's and the bottle's pours (the task's goal, in that order) reached
+    the bowl, and the run's result."""
+    spec = load_tree(path)
+    result = run_tree(spec, pool.get(spec.task, spec.perception, SEED), 120.0, seed=SEED)
+    pours = [g["ok"] for g in result.goal if g["predicate"] == "poured"]
+    return dict(zip(("mug", "bottle"), pours, strict=True)), result
+
+
+@pytest.mark.slow
+def test_the_bottle_is_poured_first_where_the_mug_cannot_be_taken(pool, tmp_path):
+    poured, result = _poured(pool, _pours(tmp_path, rule_on=False))
+    assert poured == {"mug": False, "bottle": False}  # the situation: the first grasp fails
+    assert result.status == "FAILURE" and result.sim_time < 5.0  # before any motion
+
+    poured, result = _poured(pool, _pours(tmp_path, rule_on=True))
+    assert poured == {"mug": True, "bottle": True}, textwrap.shorten(result.reason, 300)
