@@ -67,7 +67,7 @@ def bench_eval_workers(
             out[f"trials_per_min_{k}w"] = 60.0 * len(records) / elapsed
             # the same run without worker start-up: k workers each busy for their trials'
             # wall time (what a long run approaches once every worker has built its env; the
-            # env's build takes the renderer's shader compile, so no trial carries it)
+            # env's build takes the renderer's first picture, so no trial carries it)
             busy_s = max(sum(r.wall_time for r in records) / k, 1e-9)
             out[f"trials_per_min_{k}w_after_startup"] = 60.0 * len(records) / busy_s
             out[f"wall_s_{k}w"] = elapsed

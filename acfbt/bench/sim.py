@@ -32,7 +32,7 @@ def bench_sim(steps: int = 100, frames: int = 10, resets: int = 5, seed: int = 0
         sps0 * env.unwrapped.sim_freq / env.unwrapped.control_freq
     )
     u = env.unwrapped
-    u.observe()  # the first picture compiles shaders
+    u.observe()  # the first picture builds the renderer's pipelines
     start = time.perf_counter()
     for _ in range(frames):
         u.observe(cameras=("left",))

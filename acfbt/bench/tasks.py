@@ -20,7 +20,7 @@ def bench_episodes(
     seeds: tuple[int, ...] = (0, 1), trees: tuple[str, ...] = PAPER_TREES
 ) -> dict[str, Any]:
     """Simulated and wall seconds per episode of each paper task (oracle perception, env
-    reused across seeds as in batch evaluation; the first render's shader compile excluded)."""
+    reused across seeds as in batch evaluation; the first picture's pipeline build excluded)."""
     from acfbt.run.episode_factory import EpisodePool
     from acfbt.trees.executor import run_tree
     from acfbt.trees.loader import load_tree

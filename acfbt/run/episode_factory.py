@@ -78,9 +78,9 @@ def _build(task_spec: TaskSpec):
         )
     except ValueError as exc:
         raise UserError(f"task {task_spec.id}: {exc}") from None
-    # the first picture in a process compiles the renderer's shaders (about 9 s on lavapipe,
-    # 19 s when two workers compile at once): part of building the env, not of the first
-    # episode's first observation, whose wall time would otherwise carry it
+    # the first picture in a process builds the renderer's pipelines (about 0.5 s on
+    # lavapipe, with acfbt.tasks.brdf_lut's table in place of SAPIEN's 5-s one): part of
+    # building the env, not of the first episode's first observation
     env.unwrapped.observe()
     return env, RobotSession(env)
 

@@ -21,6 +21,7 @@ from mani_skill.utils.structs.types import SceneConfig, SimConfig
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.observation import CameraFrame, PartLabel
 from acfbt.core.robot import PANDA_READY_QPOS, ROBOT_BASE
+from acfbt.tasks.brdf_lut import give_table
 from acfbt.tasks.cameras import GL_TO_CV, HUMAN_CAMERA, RGBD_CAMERAS, CameraRig
 from acfbt.tasks.geometry import pose_matrix, yaw_quat
 from acfbt.tasks.layout import Footprint, PlacementError, Workspace, clutter_spec, place_footprints
@@ -253,6 +254,10 @@ class ACFTableEnv(BaseEnv):
 
     def _load_agent(self, options: dict):
         super()._load_agent(options, sapien.Pose(p=list(ROBOT_BASE)))
+
+    def _setup_sensors(self, options: dict):
+        super()._setup_sensors(options)
+        give_table(self.scene)  # else the first picture spends ~5 s generating SAPIEN's own
 
     # --- scene ---------------------------------------------------------------------------
     @property
