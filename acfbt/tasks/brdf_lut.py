@@ -28,8 +28,7 @@ TEXTURE_NAME = "BRDFLUT"
 def _hammersley(n: int) -> np.ndarray:
     """(n, 2) points of the Hammersley set: i/n and the radical inverse of i in base 2."""
     i = np.arange(n, dtype=np.uint32)
-    bits = i.copy()
-    bits = ((bits << 16) | (bits >> 16)) & 0xFFFFFFFF
+    bits = (i << 16) | (i >> 16)
     bits = ((bits & 0x55555555) << 1) | ((bits & 0xAAAAAAAA) >> 1)
     bits = ((bits & 0x33333333) << 2) | ((bits & 0xCCCCCCCC) >> 2)
     bits = ((bits & 0x0F0F0F0F) << 4) | ((bits & 0xF0F0F0F0) >> 4)

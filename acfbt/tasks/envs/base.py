@@ -240,9 +240,9 @@ class ACFTableEnv(BaseEnv):
 
     @property
     def _default_sim_config(self):
-        if self.pcm:
-            return SimConfig(sim_freq=200, control_freq=20)
-        return SimConfig(sim_freq=200, control_freq=20, scene_config=SceneConfig(enable_pcm=False))
+        return SimConfig(
+            sim_freq=200, control_freq=20, scene_config=SceneConfig(enable_pcm=self.pcm)
+        )
 
     @property
     def _default_sensor_configs(self):
