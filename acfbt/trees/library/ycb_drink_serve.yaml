@@ -7,7 +7,8 @@
 #   first (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the
 #   bowl's floor");
 # - where the hand cannot take the mug first, the bottle is poured first (scenario "a mug
-#   the hand cannot take first").
+#   the hand cannot take first"), after letting go of what the first branch may have left
+#   in the world model's hand (scenario "a pourer the hand lost twice").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -27,6 +28,9 @@ tree:
               with: {category: bottle, receiver: "{receiver}"}
         - sequence:
             - inverter: {holding: {}}
+            # a pourer that slipped from the hand in the first branch is still the world
+            # model's held object: let it go first (scenario "a pourer the hand lost twice")
+            - release: {back_off: 0}
             - call: pour_into
               with: {category: bottle, receiver: "{receiver}"}
             - fallback:
