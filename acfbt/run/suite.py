@@ -59,7 +59,8 @@ class Row:
     paper_rate: float | None = None
 
     def key(self, seed: int) -> tuple[str, str, int]:
-        return (str(self.tree), self.perception, seed)
+        """The key of this row's trial with ``seed``, as its records' (:func:`trial_key`)."""
+        return trial_key(str(self.tree), self.perception, seed)
 
 
 @dataclass(frozen=True)

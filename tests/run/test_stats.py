@@ -58,3 +58,15 @@ def test_summarize_counts_only_planned_seeds():
     assert s.mean_sim_time == pytest.approx(2.0)  # errors excluded from the means
     assert s.ci95 == pytest.approx(wilson(1, 4))
     assert s.to_json()["paper_rate"] == 0.5
+
+
+def test_summarize_finds_a_library_trees_records_from_another_checkout():
+    """A library tree's row (an absolute path in this checkout) counts the records its trials
+    wrote, and those a clone elsewhere wrote (``acfbt eval`` printed 0 of them before)."""
+    here = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library" / "grasp_mug.yaml"
+    row = Row(name="grasp_mug", tree=here, trials=2, perception="oracle")
+    recs = [_rec(10, True), _rec(11, False, "t/grasp: missed", status="FAILURE")]
+    recs[0].tree = str(here)
+    recs[1].tree = "/tmp/elsewhere/acfbt/trees/library/grasp_mug.yaml"
+    (s,) = summarize([row], recs, seed=10)
+    assert (s.trials, s.successes) == (2, 1)
