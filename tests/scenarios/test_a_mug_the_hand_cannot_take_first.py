@@ -17,7 +17,8 @@ import pytest
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
-LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+from .drink_serve import ycb_pours
+
 SEED = 14  # a development seed where it happens
 
 IN_ORDER = """\
@@ -29,18 +30,16 @@ IN_ORDER = """\
 
 
 def _pours(tmp_path: Path, rule_on: bool) -> Path:
-    """The library tree's pours (its subtrees too), without the spoon's part."""
-    library = (LIBRARY / "ycb_drink_serve.yaml").read_text()
-    tree = library[library.index("tree:") : library.index("    - select: {category: spoon")]
-    if not rule_on:
-        start = tree.index("    # the mug, then the bottle")
-        tree = tree[:start] + IN_ORDER
-    head = "name: pours\ntask: ACF-YCB-DrinkServe-v1\nperception: oracle\n"
-    head += "include: [acfbt:common.yaml]\n"
-    path = tmp_path / ("with" if rule_on else "without") / "pours.yaml"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(head + tree + library[library.index("subtrees:") :])
-    return path
+    """The library tree's pours, with the rule or in their fixed order."""
+
+    def in_order(library: str) -> str:
+        start = library.index("    # the mug, then the bottle")
+        return (
+            library[:start] + IN_ORDER + library[library.index("    - select: {category: spoon") :]
+        )
+
+    folder = tmp_path / ("with" if rule_on else "without")
+    return ycb_pours(folder) if rule_on else ycb_pours(folder, in_order)
 
 
 def _poured(pool, path: Path):

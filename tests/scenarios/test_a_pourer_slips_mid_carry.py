@@ -18,13 +18,13 @@ from pathlib import Path
 
 import pytest
 
-from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.trees.builder import build_tree
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 from acfbt.trees.spec import PerceptionSpec, TaskSpec
 
-LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+from .drink_serve import LIBRARY, slip
+
 SEED = 3  # a development seed
 CARRY = "carry_and_pour"
 
@@ -88,10 +88,7 @@ def _slip_while_lifting(pool, path: Path):
     def on_tick(info) -> None:
         running = [b for b, _ in lifts if b.status.name == "RUNNING"]
         if not slipped and running and robot.held is not None:
-            robot.gripper = GRIPPER_OPEN  # the hand lets go: the stream's command too
-            stream = getattr(running[0], "_stream", None)
-            if stream is not None and hasattr(stream, "set_gripper"):
-                stream.set_gripper(GRIPPER_OPEN)
+            slip(robot, running[0])
             slipped.append(info.sim_time)
 
     trace = io.StringIO()

@@ -25,25 +25,21 @@ from acfbt.trees.builder import build_tree
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
-LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+from .drink_serve import slip, ycb_pours
+
 SEED = 0  # a development seed where both pours go through without a slip
 RULE = "            - release: {back_off: 0}\n"
 FIRST_BRANCH = "pours/fallback/sequence[0]/"  # the mug first, then the bottle
 
 
 def _pours(tmp_path: Path, rule_on: bool) -> Path:
-    """The library tree's pours (its subtrees too), without the spoon's part."""
-    library = (LIBRARY / "ycb_drink_serve.yaml").read_text()
-    assert library.count(RULE) == 1, "the rule's line is not in the library tree"
-    if not rule_on:
-        library = library.replace(RULE, "")
-    tree = library[library.index("tree:") : library.index("    - select: {category: spoon")]
-    head = "name: pours\ntask: ACF-YCB-DrinkServe-v1\nperception: oracle\n"
-    head += "include: [acfbt:common.yaml]\n"
-    path = tmp_path / ("with" if rule_on else "without") / "pours.yaml"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(head + tree + library[library.index("subtrees:") :])
-    return path
+    """The library tree's pours, with the rule or without it."""
+
+    def cut(library: str) -> str:
+        assert library.count(RULE) == 1, "the rule's line is not in the library tree"
+        return library if rule_on else library.replace(RULE, "")
+
+    return ycb_pours(tmp_path / ("with" if rule_on else "without"), cut)
 
 
 def _slip_twice(pool, path: Path):
@@ -67,10 +63,7 @@ def _slip_twice(pool, path: Path):
             and held.startswith("bottle")
             and robot.gripper != GRIPPER_OPEN
         ):
-            robot.gripper = GRIPPER_OPEN  # the hand lets go: the stream's command too
-            stream = getattr(running[0], "_stream", None)
-            if stream is not None and hasattr(stream, "set_gripper"):
-                stream.set_gripper(GRIPPER_OPEN)
+            slip(robot, running[0])
             slips.append(info.sim_time)
 
     trace = io.StringIO()
