@@ -4,9 +4,13 @@ development seeds, against the physics floor measured in the same run.
 For each seed the episode runs once (the env reused as in evaluation, the renderer warmed),
 charging every tick's simulated seconds to the skill running at its end. The *floor* is a
 plain rollout of the same scene (the same seed's reset, particles included) for the same
-simulated time with the arm holding still: what the physics alone costs. ``startup_s`` is
-``acfbt run``'s own figure (command start to first tick) from a fresh process, after one
-run that warms the caches.
+simulated time with the arm holding still: what the physics alone costs. Beside it,
+``physics_wall_s`` is the wall time the episode itself spent inside its control steps
+(physics of the moving scene and the controller) and ``physics_over_floor`` its ratio to the
+floor: how far physics alone puts the episode above the floor, before any planning,
+perception or rendering (``non_physics_wall_s``: the rest of its wall, all of those and the
+tree's ticks). ``startup_s`` is ``acfbt run``'s own figure (command start to first tick)
+from a fresh process, after one run that warms the caches.
 """
 
 from __future__ import annotations
@@ -73,7 +77,7 @@ def bench_episode(
 
     spec = load_tree(LIBRARY / f"{tree}.yaml")
     perceive = PerceptionSpec(name=perception)
-    sims, walls, floors, iks, ratios, ticks_ms = [], [], [], [], [], []
+    sims, walls, floors, iks, ratios, ticks_ms, physics = [], [], [], [], [], [], []
     per_skill: dict[str, float] = defaultdict(float)
     successes = 0
     pool = EpisodePool()
@@ -82,6 +86,7 @@ def bench_episode(
             episode = pool.get(spec.task, perceive, seed)
             planner = episode.robot.planner
             ik_before = planner.ik_solves
+            step_wall_before = episode.robot.step_wall_s
             clock = {"t": 0.0}
 
             def on_tick(info, clock=clock) -> None:
@@ -95,13 +100,14 @@ def bench_episode(
             walls.append(time.perf_counter() - start)
             sims.append(result.sim_time)
             iks.append(planner.ik_solves - ik_before)
+            physics.append(episode.robot.step_wall_s - step_wall_before)
             successes += bool(result.task_success)
             ratios += [g["value"]["ratio"] for g in result.goal or [] if g["predicate"] == "poured"]
             floors.append(floor_wall_s(pool.get(spec.task, perceive, seed), result.sim_time))
     finally:
         pool.close()
     n = len(seeds)
-    wall_mean, floor_mean = sum(walls) / n, sum(floors) / n
+    wall_mean, floor_mean, physics_mean = sum(walls) / n, sum(floors) / n, sum(physics) / n
     figures = {
         "tree": tree,
         "perception": perception,
@@ -114,6 +120,9 @@ def bench_episode(
         "wall_time_mean_s": round(wall_mean, 2),
         "floor_wall_s": round(floor_mean, 2),
         "floor_ratio": round(wall_mean / floor_mean, 2) if floor_mean > 0 else None,
+        "physics_wall_s": round(physics_mean, 2),
+        "physics_over_floor": round(physics_mean / floor_mean, 2) if floor_mean > 0 else None,
+        "non_physics_wall_s": round(wall_mean - physics_mean, 2),
         "wall_p95_over_median": round(_percentile(walls, 95) / _percentile(walls, 50), 2),
         "ik_solves_p50": int(_percentile(iks, 50)),
         "ik_solves_p95": int(_percentile(iks, 95)),

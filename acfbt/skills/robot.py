@@ -8,6 +8,7 @@ One ``RobotSession`` lives per env; ``reset()`` starts a new episode.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from contextlib import nullcontext
 from dataclasses import dataclass, field
@@ -79,6 +80,9 @@ class RobotSession:
     camera_points: list[np.ndarray] = field(default_factory=list)
     step_listeners: list = field(default_factory=list)
     """Called after every control step (a video recorder's frames); they must not act."""
+    step_wall_s: float = 0.0
+    """Wall seconds spent inside the env's control steps (physics and controller) since the
+    session was made: what ``acfbt bench episode`` sets against the physics floor."""
     _last_exclude: list = field(default_factory=list)
 
     def __post_init__(self) -> None:
@@ -178,7 +182,9 @@ class RobotSession:
 
     # --- stepping ------------------------------------------------------------------------------
     def step(self, action: np.ndarray) -> None:
+        start = time.perf_counter()
         self.env.step(action)
+        self.step_wall_s += time.perf_counter() - start
         for listener in self.step_listeners:  # a video's frames, taken as the sim steps
             listener()
 
