@@ -45,6 +45,11 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
         "drink serve on fixed development seeds: simulated time per skill, wall time against "
         "the physics floor, its tail, IK solves, tick wall time, start-up, pour ratio",
     ),
+    "contact": (
+        "acfbt.bench.contact:bench_contact",
+        "the episode benchmark's drink serves with the particles' contact offset at "
+        "ManiSkill's 0.02 and smaller: outcome and physics wall time side by side",
+    ),
     "pour": (
         "acfbt.bench.pour_speed:bench_pour_speed",
         "a pour's spill and ratio against its tilt and return speeds, and the flow-stop "

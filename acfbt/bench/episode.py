@@ -67,15 +67,26 @@ def startup_s(tree: str = TREE, perception: str = PERCEPTION, seed: int = SEEDS[
 
 
 def bench_episode(
-    seeds: tuple[int, ...] = SEEDS, tree: str = TREE, perception: str = PERCEPTION
+    seeds: tuple[int, ...] = SEEDS,
+    tree: str = TREE,
+    perception: str = PERCEPTION,
+    *,
+    options: dict[str, Any] | None = None,
+    startup: bool = True,
 ) -> dict[str, Any]:
-    """The issue's figures for ``tree`` with ``perception`` on ``seeds`` (see module doc)."""
+    """The issue's figures for ``tree`` with ``perception`` on ``seeds`` (see module doc);
+    ``options`` are task options added to the tree's (``particle_contact_offset``, ...),
+    ``startup=False`` leaves ``startup_s`` out."""
+    from dataclasses import replace
+
     from acfbt.run.episode_factory import EpisodePool
     from acfbt.trees.executor import run_tree
     from acfbt.trees.loader import load_tree
     from acfbt.trees.spec import PerceptionSpec
 
     spec = load_tree(LIBRARY / f"{tree}.yaml")
+    if options:
+        spec = replace(spec, task=replace(spec.task, options={**spec.task.options, **options}))
     perceive = PerceptionSpec(name=perception)
     sims, walls, floors, iks, ratios, ticks_ms, physics = [], [], [], [], [], [], []
     per_skill: dict[str, float] = defaultdict(float)
@@ -129,5 +140,6 @@ def bench_episode(
         "tick_wall_ms_p99": round(_percentile(ticks_ms, 99), 1),
         "pour_ratio_mean": round(sum(ratios) / len(ratios), 3) if ratios else None,
     }
-    figures["startup_s"] = round(startup_s(tree, perception, seeds[0]), 2)
+    if startup:
+        figures["startup_s"] = round(startup_s(tree, perception, seeds[0]), 2)
     return figures

@@ -28,8 +28,11 @@ class LiquidSpec:
     radius: float = PARTICLE_RADIUS
 
 
-def build_particles(scene, spec: LiquidSpec, name: str):
-    """Build ``spec.count`` sphere actors; returns the list of ManiSkill actors."""
+def build_particles(scene, spec: LiquidSpec, name: str, contact_offset: float | None = None):
+    """Build ``spec.count`` sphere actors; returns the list of ManiSkill actors.
+    ``contact_offset``: their PhysX contact offset in metres (None: the scene's, ManiSkill's
+    0.02). PhysX pairs two shapes once they are closer than the sum of their offsets, so a
+    smaller one makes fewer particle contacts to solve: cheaper physics, later contacts."""
     material = sapien.physx.PhysxMaterial(PARTICLE_FRICTION, PARTICLE_FRICTION, 0.0)
     render = sapien.render.RenderMaterial(base_color=[*spec.color, 1.0])
     actors = []
@@ -39,6 +42,12 @@ def build_particles(scene, spec: LiquidSpec, name: str):
         b.add_sphere_visual(radius=spec.radius, material=render)
         b.set_initial_pose(sapien.Pose(p=[0, 0, -1 - 0.02 * i]))
         actors.append(b.build(name=f"{name}_{i}"))
+    if contact_offset is not None:
+        for actor in actors:
+            for entity in actor._objs:
+                body = entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+                for shape in body.get_collision_shapes():
+                    shape.set_contact_offset(contact_offset)
     return actors
 
 

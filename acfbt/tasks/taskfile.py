@@ -67,6 +67,7 @@ TASK_OPTIONS: dict[str, str] = {
     "split": "shape split: train or novel",
     "num_distractors": "an exact number of distractors (an integer >= 0)",
     "num_particles": "liquid particles per filled object (an integer >= 0)",
+    "particle_contact_offset": "the particles' PhysX contact offset: metres, > 0 and <= 0.1",
     "camera_width": "RGB-D camera width in pixels (an integer >= 16)",
     "camera_height": "RGB-D camera height in pixels (an integer >= 16)",
 }
@@ -89,6 +90,11 @@ def _number(node: YNode) -> bool:
 
 def _int(node: YNode, lo: int = 0) -> bool:
     return isinstance(node.value, int) and not isinstance(node.value, bool) and node.value >= lo
+
+
+def _offset(node: YNode) -> bool:
+    value = node.value
+    return isinstance(value, int | float) and not isinstance(value, bool) and 0 < value <= 0.1
 
 
 def _check_clutter(node: YNode, errors: list[TreeError]) -> bool:
@@ -129,6 +135,8 @@ def check_options(node: YNode, errors: list[TreeError], skip: tuple[str, ...] = 
         elif key == "split":
             _check_split(value, errors)
         elif key.startswith("num_") and not _int(value):
+            errors.append(value.error(f"{key} must be {TASK_OPTIONS[key]}"))
+        elif key == "particle_contact_offset" and not _offset(value):
             errors.append(value.error(f"{key} must be {TASK_OPTIONS[key]}"))
         elif key.startswith("camera_") and not _int(value, 16):
             errors.append(value.error(f"{key} must be an integer >= 16"))

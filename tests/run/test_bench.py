@@ -45,3 +45,30 @@ def test_a_tick_is_charged_to_the_running_skill_and_its_phase():
         "grasp: move to pre-grasp"
     )
     assert phase_of("t/wait[2]", "") == "wait"
+
+
+def test_bench_contact_runs_the_default_offset_first_and_divides_by_it(monkeypatch):
+    import acfbt.bench.contact as contact
+
+    asked = []
+
+    def fake_episode(seeds, tree, perception, *, options, startup):
+        asked.append((tuple(seeds), options, startup))
+        fast = "particle_contact_offset" in options
+        return {
+            "successes": "5/5",
+            "sim_time_mean_s": 60.0,
+            "pour_ratio_mean": 0.95,
+            "ik_solves_p50": 700,
+            "wall_time_mean_s": 40.0 if fast else 50.0,
+            "physics_wall_s": 20.0 if fast else 30.0,
+            "floor_wall_s": 3.0,
+            "floor_ratio": 13.3 if fast else 16.7,
+        }
+
+    monkeypatch.setattr(contact, "bench_episode", fake_episode)
+    out = contact.bench_contact(offsets=(0.005,), seeds=(0, 1))
+    assert asked == [((0, 1), {}, False), ((0, 1), {"particle_contact_offset": 0.005}, False)]
+    default, small = out["offsets"]
+    assert default["particle_contact_offset"] == 0.02 and default["physics_ratio"] == 1.0
+    assert small["physics_ratio"] == round(20 / 30, 3) and small["wall_ratio"] == 0.8

@@ -115,13 +115,27 @@ def test_unknown_options_of_a_registered_task_are_errors_before_anything_starts(
     assert _messages(path) == [
         "3:34: unknown clutter level 'messy' (levels: uncluttered, cluttered)",
         "3:41: unknown task option 'particles'; did you mean 'num_particles'? (options: "
-        "clutter, split, num_distractors, num_particles, camera_width, camera_height)",
+        "clutter, split, num_distractors, num_particles, particle_contact_offset, camera_width, "
+        "camera_height)",
     ]
     run = subprocess.run(
         [sys.executable, "-m", "acfbt", "run", str(path)], capture_output=True, text=True
     )
     assert run.returncode == 2 and "Traceback" not in run.stderr
     assert f"{path}:3:34: unknown clutter level 'messy'" in run.stderr + run.stdout
+
+
+@pytest.mark.parametrize("value", ["0", "0.5", "true", "fast"])
+def test_a_particle_contact_offset_out_of_range_is_an_error(tmp_path, value):
+    path = _tree(tmp_path, f"task: {{id: ACF-Pour-v1, particle_contact_offset: {value}}}\n")
+    assert _messages(path) == [
+        "3:50: particle_contact_offset must be the particles' PhysX contact offset: metres, "
+        "> 0 and <= 0.1"
+    ]
+    assert (
+        _messages(_tree(tmp_path, "task: {id: ACF-Pour-v1, particle_contact_offset: 0.005}\n"))
+        == []
+    )
 
 
 def test_a_task_file_on_its_own_and_its_errors(tmp_path):

@@ -249,3 +249,28 @@ def test_per_step_success_can_be_left_to_the_end(env_cache):
         verdicts.append((("success" in info), env.unwrapped.goal_value().text))
     assert verdicts[0][0] and not verdicts[1][0]
     assert verdicts[0][1] == verdicts[1][1]
+
+
+def _particle_offsets(u) -> set[float]:
+    return {
+        round(shape.get_contact_offset(), 6)
+        for actors in u.particles.values()
+        for actor in actors
+        for entity in actor._objs
+        for shape in entity.find_component_by_type(
+            sapien.physx.PhysxRigidDynamicComponent
+        ).get_collision_shapes()
+    }
+
+
+def test_the_particle_contact_offset_option_reaches_every_particle(env_cache):
+    default = env_cache("ACF-Pour-v1")
+    default.reset(seed=2)
+    assert _particle_offsets(default.unwrapped) == {0.02}  # ManiSkill's scene default
+    env = env_cache("ACF-Pour-v1", particle_contact_offset=0.005)
+    env.reset(seed=2)
+    u = env.unwrapped
+    assert _particle_offsets(u) == {0.005}
+    _hold_still(env, 100)  # the liquid still rests in its container
+    report = u.liquid_report("pourer")
+    assert report["pourer"] >= 0.98 * report["total"], report

@@ -207,6 +207,7 @@ class ACFTableEnv(BaseEnv):
         split: str = "train",
         num_distractors: int | None = None,
         num_particles: int | None = None,
+        particle_contact_offset: float | None = None,
         camera_width: int = 320,
         camera_height: int = 240,
         robot_uids: str = "panda",
@@ -222,6 +223,8 @@ class ACFTableEnv(BaseEnv):
         self.num_distractors = num_distractors
         self.num_particles = num_particles
         """Overrides every fill's particle count when set."""
+        self.particle_contact_offset = particle_contact_offset
+        """The particles' PhysX contact offset (m); None keeps the scene's (0.02)."""
         self.rig = CameraRig(width=camera_width, height=camera_height)
         self.plan: ScenePlan | None = None
         self.particles: dict[str, list] = {}
@@ -346,7 +349,7 @@ class ACFTableEnv(BaseEnv):
         self.particles = {}
         for spec in self.plan.liquids:
             self.particles[spec.container] = build_particles(
-                self.scene, spec, f"liquid_{spec.container}"
+                self.scene, spec, f"liquid_{spec.container}", self.particle_contact_offset
             )
         self._map_segmentation()
 
