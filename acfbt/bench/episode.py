@@ -5,12 +5,12 @@ For each seed the episode runs once (the env reused as in evaluation, the render
 charging every tick's simulated seconds to the skill running at its end. The *floor* is a
 plain rollout of the same scene (the same seed's reset, particles included) for the same
 simulated time with the arm holding still: what the physics alone costs. Beside it,
-``physics_wall_s`` is the wall time the episode itself spent inside its control steps
-(physics of the moving scene and the controller) and ``physics_over_floor`` its ratio to the
-floor: how far physics alone puts the episode above the floor, before any planning,
-perception or rendering (``non_physics_wall_s``: the rest of its wall, all of those and the
-tree's ticks). ``startup_s`` is ``acfbt run``'s own figure (command start to first tick)
-from a fresh process, after one run that warms the caches.
+``physics_wall_s`` is the wall time the episode itself spent inside its control steps (the
+moving scene's physics, the controller, the goal's trackers) and ``physics_over_floor`` its
+ratio to the floor: how far physics alone puts the episode above the floor, before any
+planning, perception or rendering (``non_physics_wall_s``: the rest of its wall, all of
+those and the tree's ticks). ``startup_s`` is ``acfbt run``'s own figure (command start to
+first tick) from a fresh process, after one run that warms the caches.
 """
 
 from __future__ import annotations

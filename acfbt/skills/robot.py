@@ -81,8 +81,9 @@ class RobotSession:
     step_listeners: list = field(default_factory=list)
     """Called after every control step (a video recorder's frames); they must not act."""
     step_wall_s: float = 0.0
-    """Wall seconds spent inside the env's control steps (physics and controller) since the
-    session was made: what ``acfbt bench episode`` sets against the physics floor."""
+    """Wall seconds spent inside the env's control steps (physics, controller, the goal's
+    trackers) since the session was made: what ``acfbt bench episode`` sets against the
+    physics floor."""
     _last_exclude: list = field(default_factory=list)
 
     def __post_init__(self) -> None:
