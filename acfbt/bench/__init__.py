@@ -2,7 +2,11 @@
 
 The benchmarks live here, one module each, beside nothing they measure.
 
-Each benchmark is a function returning a flat dict of figures, measured in this run.
+Each benchmark is a function returning a flat dict of figures, measured in this run. Where
+several are asked for, each runs in a fresh process of its own (:func:`run_isolated`): an
+episode can depend on what ran before it in the same process (an oracle drink serve run
+first changes a later ``acfnet`` one), so no benchmark measures in a process another
+benchmark has changed.
 """
 
 from __future__ import annotations
@@ -10,6 +14,8 @@ from __future__ import annotations
 import importlib
 import json
 import platform
+import subprocess
+import sys
 import time
 
 import typer
@@ -94,6 +100,17 @@ def run_benchmark(name: str) -> dict:
     return result
 
 
+def run_isolated(name: str) -> dict:
+    """``run_benchmark(name)`` in a fresh ``python -m acfbt bench NAME --json`` process."""
+    command = [sys.executable, "-m", "acfbt", "bench", name, "--json"]
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    try:
+        return json.loads(done.stdout)[name]
+    except (ValueError, KeyError):
+        tail = done.stderr.strip().splitlines()[-1:] or [f"exit {done.returncode}"]
+        return {"error": f"the benchmark's process failed: {tail[0]}"}
+
+
 def bench(
     names: list[str] = typer.Argument(
         None, help=f"benchmarks to run (default all): {', '.join(BENCHMARKS)}"
@@ -115,7 +132,7 @@ def bench(
     console = Console(stderr=as_json)
     for n in selected:
         console.print(f"[bold]bench {n}[/bold]: {BENCHMARKS[n][1]}")
-        results[n] = run_benchmark(n)
+        results[n] = run_isolated(n) if len(selected) > 1 else run_benchmark(n)
         if not as_json:
             table = Table("figure", "value")
             for k, v in results[n].items():

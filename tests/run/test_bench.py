@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from acfbt.bench.eval import _spin, bench_eval_workers, cpu_scaling_reference
 
 from .trialfns import PROVIDER_FN, TRIAL_FN
@@ -72,3 +74,32 @@ def test_bench_contact_runs_the_default_offset_first_and_divides_by_it(monkeypat
     default, small = out["offsets"]
     assert default["particle_contact_offset"] == 0.02 and default["physics_ratio"] == 1.0
     assert small["physics_ratio"] == round(20 / 30, 3) and small["wall_ratio"] == 0.8
+
+
+def test_several_benchmarks_run_each_in_a_fresh_process(monkeypatch, capsys):
+    import json
+    import subprocess
+    from types import SimpleNamespace
+
+    import acfbt.bench as bench_module
+
+    commands, real_run = [], subprocess.run
+
+    def fake_run(command, **kwargs):
+        if "bench" not in command:  # git, for the commit
+            return real_run(command, **kwargs)
+        commands.append(command)
+        name = command[command.index("bench") + 1]
+        if name == "tree":
+            return SimpleNamespace(
+                stdout="", stderr="Traceback\nRuntimeError: boom\n", returncode=1
+            )
+        return SimpleNamespace(stdout=json.dumps({name: {"figure": 1.5}}), stderr="", returncode=0)
+
+    monkeypatch.setattr(subprocess, "run", fake_run)
+    monkeypatch.setattr(bench_module, "run_benchmark", lambda name: pytest.fail("ran in-process"))
+    bench_module.bench(["sim", "tree"], as_json=True)
+    out = json.loads(capsys.readouterr().out)
+    assert [c[-3:] for c in commands] == [["bench", "sim", "--json"], ["bench", "tree", "--json"]]
+    assert out["sim"] == {"figure": 1.5}
+    assert out["tree"] == {"error": "the benchmark's process failed: RuntimeError: boom"}
