@@ -6,6 +6,7 @@ receiver; counting them inside a container's cavity measures a pour.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,12 +44,17 @@ def build_particles(scene, spec: LiquidSpec, name: str, contact_offset: float | 
         b.set_initial_pose(sapien.Pose(p=[0, 0, -1 - 0.02 * i]))
         actors.append(b.build(name=f"{name}_{i}"))
     if contact_offset is not None:
-        for actor in actors:
-            for entity in actor._objs:
-                body = entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
-                for shape in body.get_collision_shapes():
-                    shape.set_contact_offset(contact_offset)
+        for shape in particle_shapes(actors):
+            shape.set_contact_offset(contact_offset)
     return actors
+
+
+def particle_shapes(actors) -> Iterator:
+    """The PhysX collision shapes of particle actors (one sphere each)."""
+    for actor in actors:
+        for entity in actor._objs:
+            body = entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
+            yield from body.get_collision_shapes()
 
 
 def fill_positions(

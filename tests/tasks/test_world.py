@@ -12,6 +12,7 @@ from acfbt.tasks.layout import (
     footprints_overlap,
     place_footprints,
 )
+from acfbt.tasks.liquid import particle_shapes
 from acfbt.tasks.objects import FAMILIES
 from acfbt.tasks.registry import make_env, task_ids
 
@@ -255,11 +256,7 @@ def _particle_offsets(u) -> set[float]:
     return {
         round(shape.get_contact_offset(), 6)
         for actors in u.particles.values()
-        for actor in actors
-        for entity in actor._objs
-        for shape in entity.find_component_by_type(
-            sapien.physx.PhysxRigidDynamicComponent
-        ).get_collision_shapes()
+        for shape in particle_shapes(actors)
     }
 
 
