@@ -3,10 +3,9 @@
 The benchmarks live here, one module each, beside nothing they measure.
 
 Each benchmark is a function returning a flat dict of figures, measured in this run. Where
-several are asked for, each runs in a fresh process of its own (:func:`run_isolated`): an
-episode can depend on what ran before it in the same process (an oracle drink serve run
-first changes a later ``acfnet`` one), so no benchmark measures in a process another
-benchmark has changed.
+several are asked for, each runs in a fresh process of its own (:func:`run_isolated`), so
+no benchmark measures in a process another has warmed (caches, compiled shaders, a torch
+thread pool) or filled (memory), and a benchmark's figures are those it gives alone.
 """
 
 from __future__ import annotations

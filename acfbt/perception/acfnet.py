@@ -56,12 +56,23 @@ class FramePredictor:
     """Runs ACFNet + decoding on single frames (camera frame); also used by evaluation."""
 
     def __init__(
-        self, model: ACFNet, device: str = "cpu", decode: DecodeConfig | None = None
+        self,
+        model: ACFNet,
+        device: str = "cpu",
+        decode: DecodeConfig | None = None,
+        num_threads: int | None = None,
     ) -> None:
         self.model, self.device, self.decode = model.eval(), device, decode or DecodeConfig()
+        self.num_threads = num_threads
+        """torch threads of every prediction, in whichever thread predicts (None: as set)."""
 
     @torch.no_grad()
     def predict(self, frame: CameraFrame) -> tuple[list[PartDetection], list[ObjectACFs]]:
+        # torch's thread count is per thread: a thread that ran torch before it was set
+        # (a skill's worker thread that read an oracle episode's tensors) keeps its own
+        # count, so it is set here, in the thread that infers
+        if self.num_threads is not None and torch.get_num_threads() != self.num_threads:
+            torch.set_num_threads(self.num_threads)
         grid = seed_grid(frame, self.model.config.input_size)
         x = torch.from_numpy(network_input(frame, grid, self.model.config))[None].to(self.device)
         pred = to_prediction(self.model(x))
@@ -85,10 +96,12 @@ class ACFNetEstimator:
         # in the last bits with the thread count, and so would the episode (one drink serve
         # took 65.3 simulated seconds on one thread, 65.65 on two): `acfbt run` and an
         # evaluation worker give the same episode for a seed
-        torch.set_num_threads(max(1, num_threads))
+        threads = max(1, num_threads)
+        torch.set_num_threads(threads)
         check_category_rule(categories, "categories", source="acfnet: ")
         decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE), categories=categories)
-        self.predictor = FramePredictor(load_model(checkpoint, device), device, decode)
+        model = load_model(checkpoint, device)
+        self.predictor = FramePredictor(model, device, decode, num_threads=threads)
         self.merge_radius_m = merge_radius_m
         self.min_keypoint_z = min_keypoint_z
         self.last_latency_ms: float = 0.0

@@ -97,6 +97,44 @@ def test_acfnet_infers_on_one_thread_whatever_the_cores(monkeypatch):
         torch.set_num_threads(before)
 
 
+def test_acfnet_infers_on_its_thread_count_in_a_thread_that_ran_torch_before(env):
+    """Scenario: a skill's worker thread ran torch (an oracle episode's tensors, at two
+    threads) before the acfnet estimator was made. torch's thread count is per thread, so
+    its estimates must still take the estimator's one thread, and give the same numbers
+    as in the thread that made it: the same seed, the same episode."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import torch
+
+    before = torch.get_num_threads()
+    worker = ThreadPoolExecutor(max_workers=1)
+    try:
+
+        def earlier_torch_work() -> int:
+            torch.set_num_threads(3)  # the count that thread's torch took, before acfnet's
+            return torch.get_num_threads()  # torch's per-thread start-up, done now
+
+        assert worker.submit(earlier_torch_work).result() == 3
+        est = make_estimator("acfnet")
+        frame = next(iter(env.observe().values()))
+        seen: list[tuple[int, dict[str, torch.Tensor]]] = []
+
+        def record(module, inputs, output: dict[str, torch.Tensor]) -> None:
+            seen.append((torch.get_num_threads(), {k: v.clone() for k, v in output.items()}))
+
+        hook = est.predictor.model.register_forward_hook(record)
+        est.predictor.predict(frame)
+        worker.submit(est.predictor.predict, frame).result()
+        hook.remove()
+        (here, here_out), (there, there_out) = seen
+        assert here == there == 1
+        assert here_out.keys() == there_out.keys()
+        assert all(torch.equal(here_out[k], there_out[k]) for k in here_out)
+    finally:
+        worker.shutdown()
+        torch.set_num_threads(before)
+
+
 def test_listed_names_are_the_loaded_ones():
     from acfbt.perception import estimators
 
