@@ -56,7 +56,7 @@ subtrees:
         child:
           sequence:
             - call: robust_lift
-            # the fastest tilt of `acfbt bench pour`'s curve (0.6: no more spill than 0.45)
+            # the fastest tilt of `acfbt bench pour`'s curve (0.6: as little spill as 0.45)
             # and the return at the joint limits (the pourer is empty by then)
             - call: robust_pour
               with: {receiver: "{receiver}", tilt_speed: 0.6, return_speed: 1.0}
