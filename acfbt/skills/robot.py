@@ -35,7 +35,7 @@ from acfbt.skills.motion.held import (
 from acfbt.skills.motion.planner import FREE, MotionPlanner, PlanResult
 from acfbt.skills.motion.seeding import seed_planning
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN, TrajectoryStream, make_action
-from acfbt.skills.motion.timing import time_parameterize
+from acfbt.skills.motion.timing import PANDA_MAX_ACC, PANDA_MAX_VEL, time_parameterize
 from acfbt.skills.motion.upright import upright_joint_line
 
 GRASP_MIN_FINGER = 0.0025
@@ -123,11 +123,6 @@ class RobotSession:
         return self.planner.table_top_z
 
     @property
-    def speed_scale(self) -> float:
-        """The fraction of the joint limits planned motions are timed at."""
-        return self.planner.speed_scale
-
-    @property
     def obstacle_points(self) -> np.ndarray:
         """The obstacle cloud the planner avoids (world, N x 3)."""
         return self.planner.obstacle_points
@@ -209,13 +204,24 @@ class RobotSession:
         g = self.gripper if gripper is None else gripper
         return TrajectoryStream(result.trajectory, gripper=g, settle_steps=2)
 
-    def stream_path(self, joint_path: np.ndarray, speed_scale: float) -> TrajectoryStream:
+    def stream_path(
+        self, joint_path: np.ndarray, speed_scale: float | None = None
+    ) -> TrajectoryStream:
         """Time a joint path (its first row replaced by where the arm is now) under the
-        planner's limits scaled by ``speed_scale``, and stream it with the current gripper."""
+        planner's limits (the tree's ``motion:``) scaled by ``speed_scale`` (a skill's own
+        speed, such as a pour's tilt; the planner's for a planned motion when left out), and
+        stream it with the current gripper."""
         path = np.vstack([self.q(), np.asarray(joint_path)[1:]])
         p = self.planner
-        traj = time_parameterize(path, p.vel_limits, p.acc_limits, p.dt, speed_scale)
+        scale = p.speed_scale if speed_scale is None else speed_scale
+        traj = time_parameterize(path, p.vel_limits, p.acc_limits, p.dt, scale)
         return TrajectoryStream(traj, gripper=self.gripper, settle_steps=2)
+
+    def set_motion_scaling(self, velocity_scaling: float, acceleration_scaling: float) -> None:
+        """Time every motion from now on within these fractions of the Panda's datasheet
+        joint velocity and acceleration limits (a tree's ``motion:``)."""
+        self.planner.vel_limits = PANDA_MAX_VEL * float(velocity_scaling)
+        self.planner.acc_limits = PANDA_MAX_ACC * float(acceleration_scaling)
 
     # --- planning ----------------------------------------------------------------------------
     def _record(self, label: str, result: PlanResult) -> PlanResult:

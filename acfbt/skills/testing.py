@@ -117,7 +117,7 @@ class FakeRobot:
         self.hold_q: np.ndarray | None = None
         self.camera_points: list[np.ndarray] = []
         self.table_top_z: float | None = 0.0
-        self.speed_scale = 1.0
+        self.motion_scaling = (1.0, 0.25)
         self.obstacle_points = np.zeros((0, 3))
         self.base_position = np.asarray(ROBOT_BASE, dtype=np.float64)
         self._q = np.array(PANDA_REST_QPOS, dtype=np.float64)
@@ -184,8 +184,12 @@ class FakeRobot:
             self._tcp = target.copy()
         return HoldStream(self.q(), self.gripper if gripper is None else gripper, steps)
 
-    def stream_path(self, joint_path: np.ndarray, speed_scale: float):
+    def stream_path(self, joint_path: np.ndarray, speed_scale: float | None = None):
         return HoldStream(np.asarray(joint_path)[-1], self.gripper, max(1, len(joint_path)))
+
+    def set_motion_scaling(self, velocity_scaling: float, acceleration_scaling: float) -> None:
+        """Recorded in ``motion_scaling``: the fake times nothing."""
+        self.motion_scaling = (velocity_scaling, acceleration_scaling)
 
     def take_hold(self, object_id: str, acfs_world=None, table_z: float = 0.0, part=None):
         """Hold ``object_id`` (no frames: the fakes plan nothing from them)."""

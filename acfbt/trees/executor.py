@@ -90,6 +90,9 @@ def run_tree(
     """
     start_wall = time.perf_counter()
     background.abandon_all()  # nothing outstanding belongs to this run's skills yet
+    robot = episode.context.robot
+    if robot is not None:  # set on every run: a reused env keeps nothing of the last tree's
+        robot.set_motion_scaling(spec.motion.velocity_scaling, spec.motion.acceleration_scaling)
     built = built or build_tree(spec, episode.context)
     root = built.root
     sink, owned = _open(trace)

@@ -32,13 +32,14 @@ from acfbt.trees.nodes import (
     Option,
     literal_matches,
 )
-from acfbt.trees.spec import NodeSpec, PerceptionSpec, Scope, TaskSpec, TreeSpec
+from acfbt.trees.spec import MotionSpec, NodeSpec, PerceptionSpec, Scope, TaskSpec, TreeSpec
 
 TOP_KEYS = (
     "name",
     "description",
     "task",
     "perception",
+    "motion",
     "tree",
     "subtrees",
     "include",
@@ -334,6 +335,7 @@ class _Validator:
         blackboard = self._blackboard(v.get("blackboard"))
         task = self._task(v["task"], path) if "task" in v else None
         perception = self._perception(v["perception"]) if "perception" in v else PerceptionSpec()
+        motion = self._motion(v["motion"]) if "motion" in v else MotionSpec()
         if "tree" not in v:
             if "subtrees" in v or "include" in v:
                 return None  # a library of subtrees: validated, nothing to run
@@ -355,6 +357,7 @@ class _Validator:
             root=root,
             task=task,
             perception=perception or PerceptionSpec(),
+            motion=motion,
             blackboard=blackboard,
             subtrees=tuple(sorted(self.subtrees)),
             description=str(description.value) if description is not None else "",
@@ -416,6 +419,37 @@ class _Validator:
                 id_node.error(f"unknown task {id_node.value!r}{suggest(id_node.value, known)}")
             )
         return TaskSpec(id=id_node.value, options=options)
+
+    def _motion(self, node: YNode) -> MotionSpec:
+        """``motion: {velocity_scaling: V, acceleration_scaling: A}``, each in (0, 1]."""
+        keys = tuple(MotionSpec.__dataclass_fields__)
+        if not node.is_map:
+            self.errors.append(
+                node.error(f"'motion' must be a mapping with {' and/or '.join(keys)}")
+            )
+            return MotionSpec()
+        values = {}
+        for key, value in node.value.items():
+            if key not in keys:
+                self.errors.append(
+                    node.key_node(key).error(f"unknown 'motion' key {key!r}{suggest(key, keys)}")
+                )
+                continue
+            number = value.value
+            if (
+                isinstance(number, bool)
+                or not isinstance(number, int | float)
+                or not 0 < number <= 1
+            ):
+                self.errors.append(
+                    value.error(
+                        f"'{key}' must be a number in (0, 1] (a fraction of the Panda's "
+                        f"datasheet joint limits), got {number!r}"
+                    )
+                )
+                continue
+            values[key] = float(number)
+        return MotionSpec(**values)
 
     def _perception(self, node: YNode) -> PerceptionSpec | None:
         name_node, options = node, {}

@@ -178,6 +178,23 @@ def tree_schema() -> dict[str, Any]:
                 },
             ]
         },
+        "motion": {
+            "type": "object",
+            "properties": {
+                key: {
+                    "type": "number",
+                    "exclusiveMinimum": 0,
+                    "maximum": 1,
+                    "description": f"fraction of the Panda's datasheet joint {what} limits "
+                    "planned motions are timed at",
+                }
+                for key, what in (
+                    ("velocity_scaling", "velocity"),
+                    ("acceleration_scaling", "acceleration"),
+                )
+            },
+            "additionalProperties": False,
+        },
         "tree": NODE,
         "include": {"oneOf": [{"type": "string"}, {"type": "array", "items": {"type": "string"}}]},
         "blackboard": {"type": "object"},

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from acfbt.skills.api import SkillParams
+from acfbt.skills.motion.timing import ACCELERATION_SCALING, VELOCITY_SCALING
 from acfbt.skills.registry import SkillEntry
 from acfbt.tasks.task import DEFAULT_MAX_SIM_TIME, TaskDef
 
@@ -47,6 +48,16 @@ class PerceptionSpec:
 
     name: str = "oracle"
     options: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class MotionSpec:
+    """``motion:`` of a tree file: the fractions of the Panda's datasheet joint velocity and
+    acceleration limits the tree's motions are timed within, as MoveIt's scaling factors.
+    A skill's own speeds (a pour's tilt, a stir's strokes) are fractions of these limits."""
+
+    velocity_scaling: float = VELOCITY_SCALING
+    acceleration_scaling: float = ACCELERATION_SCALING
 
 
 @dataclass(frozen=True)
@@ -109,6 +120,7 @@ class TreeSpec:
     root: NodeSpec
     task: TaskSpec | None = None
     perception: PerceptionSpec = field(default_factory=PerceptionSpec)
+    motion: MotionSpec = field(default_factory=MotionSpec)
     blackboard: dict[str, Any] = field(default_factory=dict)
     subtrees: tuple[str, ...] = ()
     description: str = ""

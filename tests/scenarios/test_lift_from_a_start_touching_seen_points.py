@@ -41,7 +41,6 @@ class RobotAmongPoints:
     def __init__(self) -> None:
         self.tried: list[str] = []
         self.held = SimpleNamespace(acfs_in_tcp=HeldMug())
-        self.speed_scale = 1.0
 
     def plan_pose(self, pose, label, *, planners=()):
         assert planners == STRAIGHT  # never a free RRT to a fresh IK goal with a container

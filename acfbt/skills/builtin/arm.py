@@ -102,7 +102,7 @@ def plan_lift(robot, pose: np.ndarray, q_goal: np.ndarray | None, planners=LIFT_
                     q_goal, held.part("container").axis, planners=(planner,)
                 )
                 if path is not None:
-                    return robot.stream_path(path, robot.speed_scale)
+                    return robot.stream_path(path)
                 why.append(f"upright: {why_upright}")
             elif planner == "rrt":
                 result = robot.plan_qpos(q_goal, "lift")

@@ -15,10 +15,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Franka Emika Panda joint limits. Velocity: the datasheet (and panda_v2.urdf) values.
-# Acceleration: a conservative quarter of the datasheet's [15, 7.5, 10, 12.5, 15, 20, 20].
-PANDA_VEL_LIMITS = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])
-PANDA_ACC_LIMITS = np.array([3.75, 1.875, 2.5, 3.125, 3.75, 5.0, 5.0])
+# Franka Emika Panda joint limits: the datasheet (and panda_v2.urdf) values.
+PANDA_MAX_VEL = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])
+PANDA_MAX_ACC = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+
+VELOCITY_SCALING = 1.0
+"""The fraction of ``PANDA_MAX_VEL`` motions are timed at unless a tree says otherwise."""
+ACCELERATION_SCALING = 0.25
+"""The fraction of ``PANDA_MAX_ACC`` motions are timed at unless a tree says otherwise: a
+conservative quarter (a tree's ``motion: {acceleration_scaling: ...}`` raises it)."""
+
+PANDA_VEL_LIMITS = PANDA_MAX_VEL * VELOCITY_SCALING
+PANDA_ACC_LIMITS = PANDA_MAX_ACC * ACCELERATION_SCALING
 
 DUPLICATE_TOLERANCE = 1e-6
 """Waypoints closer than this (joint-space norm, rad) to the previous one are dropped."""
