@@ -26,7 +26,7 @@ from acfbt.skills import background
 from acfbt.skills.context import SkillContext
 from acfbt.skills.motion.plan_result import SUCCESS, PlanResult
 from acfbt.skills.motion.stream import GRIPPER_OPEN
-from acfbt.skills.motion.timing import Trajectory
+from acfbt.skills.motion.timing import ACCELERATION_SCALING, VELOCITY_SCALING, Trajectory
 from acfbt.skills.scripted import HoldStream
 
 DT = 0.1
@@ -117,7 +117,7 @@ class FakeRobot:
         self.hold_q: np.ndarray | None = None
         self.camera_points: list[np.ndarray] = []
         self.table_top_z: float | None = 0.0
-        self.motion_scaling = (1.0, 0.25)
+        self.motion_scaling = (VELOCITY_SCALING, ACCELERATION_SCALING)
         self.obstacle_points = np.zeros((0, 3))
         self.base_position = np.asarray(ROBOT_BASE, dtype=np.float64)
         self._q = np.array(PANDA_REST_QPOS, dtype=np.float64)

@@ -16,6 +16,7 @@ from acfbt.trees.nodes import (
     PARAM_TYPES,
     Option,
 )
+from acfbt.trees.spec import MotionSpec
 
 NODE = {"$ref": "#/$defs/node"}
 REF = {
@@ -185,13 +186,10 @@ def tree_schema() -> dict[str, Any]:
                     "type": "number",
                     "exclusiveMinimum": 0,
                     "maximum": 1,
-                    "description": f"fraction of the Panda's datasheet joint {what} limits "
-                    "planned motions are timed at",
+                    "description": f"fraction of the Panda's datasheet joint "
+                    f"{key.removesuffix('_scaling')} limits the tree's motions are timed within",
                 }
-                for key, what in (
-                    ("velocity_scaling", "velocity"),
-                    ("acceleration_scaling", "acceleration"),
-                )
+                for key in MotionSpec.__dataclass_fields__
             },
             "additionalProperties": False,
         },

@@ -8,7 +8,7 @@ task: ACF-DrinkServe-v1
 perception: oracle
 include: [common.yaml]
 # every motion within half the Panda's datasheet accelerations (the library's trees: a
-# quarter), its speeds at the datasheet's
+# quarter), its joint velocities up to the datasheet's
 motion: {acceleration_scaling: 0.5}
 tree:
   sequence:
