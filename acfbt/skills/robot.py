@@ -223,6 +223,11 @@ class RobotSession:
         self.planner.vel_limits = PANDA_MAX_VEL * float(velocity_scaling)
         self.planner.acc_limits = PANDA_MAX_ACC * float(acceleration_scaling)
 
+    def set_ik_restarts(self, restarts: int | None) -> None:
+        """Bound every IK query from now on to ``restarts`` random restarts (a tree's
+        ``motion: {ik_restarts: N}``); None: each caller's own rounds."""
+        self.planner.ik_restarts = None if restarts is None else int(restarts)
+
     # --- planning ----------------------------------------------------------------------------
     def _record(self, label: str, result: PlanResult) -> PlanResult:
         duration = result.trajectory.duration if result.trajectory is not None else 0.0

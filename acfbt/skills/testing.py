@@ -118,6 +118,7 @@ class FakeRobot:
         self.camera_points: list[np.ndarray] = []
         self.table_top_z: float | None = 0.0
         self.motion_scaling = (VELOCITY_SCALING, ACCELERATION_SCALING)
+        self.ik_restarts: int | None = None
         self.obstacle_points = np.zeros((0, 3))
         self.base_position = np.asarray(ROBOT_BASE, dtype=np.float64)
         self._q = np.array(PANDA_REST_QPOS, dtype=np.float64)
@@ -190,6 +191,10 @@ class FakeRobot:
     def set_motion_scaling(self, velocity_scaling: float, acceleration_scaling: float) -> None:
         """Recorded in ``motion_scaling``: the fake times nothing."""
         self.motion_scaling = (velocity_scaling, acceleration_scaling)
+
+    def set_ik_restarts(self, restarts: int | None) -> None:
+        """Recorded in ``ik_restarts``: the fake solves no IK."""
+        self.ik_restarts = restarts
 
     def take_hold(self, object_id: str, acfs_world=None, table_z: float = 0.0, part=None):
         """Hold ``object_id`` (no frames: the fakes plan nothing from them)."""

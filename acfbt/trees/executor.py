@@ -93,6 +93,7 @@ def run_tree(
     robot = episode.context.robot
     if robot is not None:  # set on every run: a reused env keeps nothing of the last tree's
         robot.set_motion_scaling(spec.motion.velocity_scaling, spec.motion.acceleration_scaling)
+        robot.set_ik_restarts(spec.motion.ik_restarts)
     built = built or build_tree(spec, episode.context)
     root = built.root
     sink, owned = _open(trace)

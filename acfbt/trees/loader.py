@@ -421,11 +421,12 @@ class _Validator:
         return TaskSpec(id=id_node.value, options=options)
 
     def _motion(self, node: YNode) -> MotionSpec:
-        """``motion: {velocity_scaling: V, acceleration_scaling: A}``, each in (0, 1]."""
+        """``motion: {velocity_scaling: V, acceleration_scaling: A, ik_restarts: N}``: each
+        scaling in (0, 1], the restarts a whole number >= 1."""
         keys = tuple(MotionSpec.__dataclass_fields__)
         if not node.is_map:
             self.errors.append(
-                node.error(f"'motion' must be a mapping with {' and/or '.join(keys)}")
+                node.error(f"'motion' must be a mapping with any of {', '.join(keys)}")
             )
             return MotionSpec()
         values = {}
@@ -436,6 +437,17 @@ class _Validator:
                 )
                 continue
             number = value.value
+            if key == "ik_restarts":
+                if isinstance(number, bool) or not isinstance(number, int) or number < 1:
+                    self.errors.append(
+                        value.error(
+                            f"'ik_restarts' must be a whole number >= 1 (random IK restarts "
+                            f"per query), got {number!r}"
+                        )
+                    )
+                    continue
+                values[key] = number
+                continue
             if (
                 isinstance(number, bool)
                 or not isinstance(number, int | float)

@@ -190,6 +190,15 @@ def tree_schema() -> dict[str, Any]:
                     f"{key.removesuffix('_scaling')} limits the tree's motions are timed within",
                 }
                 for key in MotionSpec.__dataclass_fields__
+                if key.endswith("_scaling")
+            }
+            | {
+                "ik_restarts": {
+                    "type": "integer",
+                    "minimum": 1,
+                    "description": "the most random restarts one IK query takes (its round "
+                    "and its retry together); left out: each skill's own rounds",
+                }
             },
             "additionalProperties": False,
         },

@@ -54,10 +54,13 @@ class PerceptionSpec:
 class MotionSpec:
     """``motion:`` of a tree file: the fractions of the Panda's datasheet joint velocity and
     acceleration limits the tree's motions are timed within, as MoveIt's scaling factors.
-    A skill's own speeds (a pour's tilt, a stir's strokes) are fractions of these limits."""
+    A skill's own speeds (a pour's tilt, a stir's strokes) are fractions of these limits.
+    ``ik_restarts`` bounds the random restarts of every IK query (None: each caller's own
+    rounds), and with it what a failing candidate search costs."""
 
     velocity_scaling: float = VELOCITY_SCALING
     acceleration_scaling: float = ACCELERATION_SCALING
+    ik_restarts: int | None = None
 
 
 @dataclass(frozen=True)

@@ -139,6 +139,32 @@ def test_nearest_ik_is_the_seeds_own_branch_and_falls_back_to_the_restarts(plann
     assert planner.ik(down_pose(2.0, 0, 0.2), seed, nearest=True) == []
 
 
+def test_ik_restarts_bound_what_a_pose_without_a_solution_costs(planner, monkeypatch):
+    """A tree's ``motion: {ik_restarts: N}``: an unreachable pose costs N restarts in all,
+    not a round and a retry of twice as many; a reachable one is still found."""
+    rounds = []
+    real = planner.mp.IK
+
+    def counted(goal, seed, n_init_qpos, threshold):
+        rounds.append(n_init_qpos)
+        return real(goal, seed, n_init_qpos=n_init_qpos, threshold=threshold)
+
+    monkeypatch.setattr(planner.mp, "IK", counted)
+    unreachable = down_pose(2.0, 0, 0.2)
+
+    def restarts(**options):
+        rounds.clear()
+        assert planner.ik(unreachable, PANDA_REST_QPOS, **options) == []
+        return list(rounds)
+
+    assert restarts(n_seeds=30) == [30, 60]  # unbounded: each caller's own rounds
+    monkeypatch.setattr(planner, "ik_restarts", 30)
+    assert restarts(n_seeds=30) == [30]
+    assert restarts(n_seeds=20, nearest=True) == [1, 20, 10]  # the seed's CLIK is no restart
+    assert restarts(n_seeds=6) == [6, 12]  # within the bound: unchanged
+    assert planner.ik(down_pose(0.1, 0.1, 0.15), PANDA_REST_QPOS, n_seeds=30)
+
+
 def test_obstacle_points_block_a_straight_move_and_rrt_goes_around(planner):
     start_q = planner.ik(down_pose(0.0, -0.2, 0.15), PANDA_REST_QPOS)[0]
     target = down_pose(0.0, 0.2, 0.15)

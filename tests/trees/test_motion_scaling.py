@@ -1,5 +1,6 @@
 """A tree's ``motion:``: the fractions of the Panda's datasheet joint limits its motions
-are timed within, validated with line numbers and set on the robot at every run."""
+are timed within and the bound on IK restarts, validated with line numbers and set on the
+robot at every run."""
 
 from __future__ import annotations
 
@@ -31,6 +32,11 @@ def test_motion_is_read_and_defaults_to_a_quarter_of_the_datasheet_acceleration(
     )
     assert fast.motion.acceleration_scaling == 0.5
     assert fast.motion.velocity_scaling == VELOCITY_SCALING
+    assert plain.motion.ik_restarts is None and fast.motion.ik_restarts is None
+    bounded = load_tree(
+        write(tmp_path, "motion: {ik_restarts: 30}\ntree: {detect: {}}\n", "b.yaml")
+    )
+    assert bounded.motion.ik_restarts == 30
 
 
 @pytest.mark.parametrize(
@@ -51,8 +57,18 @@ def test_motion_is_read_and_defaults_to_a_quarter_of_the_datasheet_acceleration(
             "Panda's datasheet joint limits), got 'fast'",
         ),
         (
+            "{ik_restarts: 0}",
+            "1:23: 'ik_restarts' must be a whole number >= 1 (random IK restarts per query), got 0",
+        ),
+        (
+            "{ik_restarts: 2.5}",
+            "1:23: 'ik_restarts' must be a whole number >= 1 (random IK restarts per query), "
+            "got 2.5",
+        ),
+        (
             "0.5",
-            "1:9: 'motion' must be a mapping with velocity_scaling and/or acceleration_scaling",
+            "1:9: 'motion' must be a mapping with any of velocity_scaling, "
+            "acceleration_scaling, ik_restarts",
         ),
     ],
 )
@@ -72,6 +88,13 @@ def test_every_run_sets_its_trees_scaling_on_the_robot(tmp_path):
     assert robot.motion_scaling == (1.0, 0.5)
     run_tree(plain, FakeEpisode(robot=robot), max_sim_time=2.0)
     assert robot.motion_scaling == (VELOCITY_SCALING, ACCELERATION_SCALING)
+    bounded = load_tree(
+        write(tmp_path, "motion: {ik_restarts: 30}\ntree: {detect: {}}\n", "b.yaml")
+    )
+    run_tree(bounded, FakeEpisode(robot=robot), max_sim_time=2.0)
+    assert robot.ik_restarts == 30
+    run_tree(plain, FakeEpisode(robot=robot), max_sim_time=2.0)
+    assert robot.ik_restarts is None
 
 
 class StillRobot(RobotSession):

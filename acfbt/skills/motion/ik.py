@@ -30,7 +30,11 @@ def solve_ik(
     the restarts only when it does not. For callers that want one solution near the seed:
     ranking grasps, chaining Cartesian waypoints, lifting.
     ``retry``: when the restarts find nothing, a second round of twice as many (the one
-    restart policy that stays inside IK)."""
+    restart policy that stays inside IK).
+
+    ``scene.ik_restarts`` bounds the restarts of both rounds together: a pose that has no
+    collision-free solution costs that many CLIK runs and no more (``n_seeds`` 30 asks for
+    90 without it: the cost of a candidate search that fails)."""
     goal = to_pose7(scene.world_to_base(target_pose_world))
     seed = scene.full_qpos(q_seed)
     if check_collision:
@@ -46,13 +50,16 @@ def solve_ik(
         scene.ik_solves += 1
         return scene.mp.IK(goal, seed.copy(), n_init_qpos=restarts, threshold=threshold)
 
-    sols = []
+    budget = scene.ik_restarts
+    first = n_seeds if budget is None else min(n_seeds, budget)
+    second = (2 * n_seeds if budget is None else min(2 * n_seeds, budget - first)) if retry else 0
+    status, sols = "no IK request", []
     if nearest:
         status, sols = request(1)
-    if not sols:
-        status, sols = request(n_seeds)
-    if not sols and retry:
-        status, sols = request(2 * n_seeds)
+    if not sols and first > 0:
+        status, sols = request(first)
+    if not sols and second > 0:
+        status, sols = request(second)
     arm = [np.asarray(s)[scene.arm_indices].copy() for s in sols]
     seed_arm = seed[scene.arm_indices]
     arm.sort(key=lambda q: float(np.linalg.norm(q - seed_arm)))

@@ -88,6 +88,9 @@ class PlanningScene:
         self.ik_solves = 0
         """mplib IK requests made on this scene (each CLIK from the seed plus its restarts);
         read by ``acfbt bench episode``."""
+        self.ik_restarts: int | None = None
+        """The most random restarts one IK query takes, its first round and its retry
+        together (a tree's ``motion: {ik_restarts: N}``); None: each caller's own rounds."""
 
         self.mp = mplib.Planner(
             urdf=urdf_path,
