@@ -8,8 +8,9 @@ task: ACF-DrinkServe-v1
 perception: oracle
 include: [common.yaml]
 # every motion within half the Panda's datasheet accelerations (the library's trees: a
-# quarter), its joint velocities up to the datasheet's
-motion: {acceleration_scaling: 0.5}
+# quarter), its joint velocities up to the datasheet's; every IK query within 30 random
+# restarts (a pose with no solution is given up after 30, not 90)
+motion: {acceleration_scaling: 0.5, ik_restarts: 30}
 tree:
   sequence:
     - detect: {}
