@@ -1,8 +1,8 @@
 """The results page: ``acfbt report`` writes ``docs/results.md`` from trial records.
 
 The page states what acfbt achieves now and how to reproduce it, and nothing else: one table
-per perception (successes/trials, rate, Wilson 95 % interval, mean and median wall time, the
-paper's figure, crashed trials apart), the failure classes per row
+per perception (successes/trials, rate, Wilson 95 % interval, mean, median and 95th-percentile
+wall time, the paper's figure, crashed trials apart), the failure classes per row
 (:mod:`~acfbt.run.taxonomy`), the commits and seeds the records came from, the
 machine, a PNG chart of the rates with their intervals, and the perception accuracy from
 ``acfbt perception evaluate --json`` files. Everything on it is computed from its inputs, in a
@@ -223,8 +223,8 @@ def _perceptions(rows: list[Row]) -> list[str]:
 def _table(rows: list[Row]) -> list[str]:
     out = [
         "| task | successes / trials | rate | 95 % Wilson | mean wall s | median wall s "
-        "| mean sim s | paper | crashed | seeds | commit |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| p95 wall s | mean sim s | paper | crashed | seeds | commit |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         st = row.stats
@@ -233,10 +233,11 @@ def _table(rows: list[Row]) -> list[str]:
         interval = f"{100 * lo:.1f}-{100 * hi:.1f} %" if n else "-"
         mean_wall = f"{st.mean_wall_time:.1f}" if st.ran else "-"
         median_wall = f"{st.median_wall_time:.1f}" if st.ran else "-"
+        p95_wall = f"{st.p95_wall_time:.1f}" if st.ran else "-"
         mean_sim = f"{st.mean_sim_time:.1f}" if st.ran else "-"
         out.append(
             f"| {row.name.replace('|', '/')} | {k}/{n} | {_pct(st.rate if n else None)} "
-            f"| {interval} | {mean_wall} | {median_wall} "
+            f"| {interval} | {mean_wall} | {median_wall} | {p95_wall} "
             f"| {mean_sim} | {_pct(row.paper_rate, 2)} "
             f"| {st.crashes} | {describe([r.seed for r in row.records])} "
             f"| {', '.join(commits)} |"

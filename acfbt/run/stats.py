@@ -49,6 +49,8 @@ class RowStats:
     planned: int = 0
     crashes: int = 0
     median_wall_time: float = 0.0
+    p95_wall_time: float = 0.0
+    """The 95th percentile of the wall times (linear between ranks, as numpy's): the tail."""
     ran: int = 0
     """Trials that ran to an end (no ERROR): the times are over these."""
 
@@ -65,8 +67,15 @@ class RowStats:
             "mean_sim_time": self.mean_sim_time,
             "mean_wall_time": self.mean_wall_time,
             "median_wall_time": self.median_wall_time,
+            "p95_wall_time": self.p95_wall_time,
             "crashes": self.crashes,
         }
+
+
+def _p95(values: list[float]) -> float:
+    if len(values) < 2:
+        return float(values[0]) if values else 0.0
+    return statistics.quantiles(values, n=20, method="inclusive")[-1]
 
 
 def row_stats(row: Row, records: Iterable[TrialRecord]) -> RowStats:
@@ -94,6 +103,7 @@ def row_stats(row: Row, records: Iterable[TrialRecord]) -> RowStats:
         planned=row.trials,
         crashes=len(every) - n,
         median_wall_time=statistics.median(walls) if walls else 0.0,
+        p95_wall_time=_p95(walls),
         ran=len(ran),
     )
 

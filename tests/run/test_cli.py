@@ -39,7 +39,7 @@ def test_json_shape_and_results_file(app, runner, fixtures, tmp_path, calls):
     row = data["rows"][0]
     assert set(row) == {
         "name", "tree", "trials", "successes", "rate", "ci95", "failures", "paper_rate",
-        "mean_sim_time", "mean_wall_time", "median_wall_time", "crashes",
+        "mean_sim_time", "mean_wall_time", "median_wall_time", "p95_wall_time", "crashes",
     }  # fmt: skip
     # seeds 5, 6, 7: the fake evaluator fails seed 6 (a multiple of 3)
     assert (row["trials"], row["successes"]) == (3, 2)

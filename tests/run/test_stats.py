@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from acfbt.run.results import TrialRecord
@@ -58,6 +59,16 @@ def test_summarize_counts_only_planned_seeds():
     assert s.mean_sim_time == pytest.approx(2.0)  # errors excluded from the means
     assert s.ci95 == pytest.approx(wilson(1, 4))
     assert s.to_json()["paper_rate"] == 0.5
+
+
+def test_the_tail_is_the_95th_percentile_of_the_wall_times():
+    row = Row(name="r", tree=Path("/t.yaml"), trials=21, perception="oracle")
+    recs = [_rec(i, True, wall=float(i)) for i in range(20)] + [_rec(20, True, wall=100.0)]
+    (s,) = summarize([row], recs, seed=0)
+    assert s.median_wall_time == 10.0
+    # ranks 19 and 20 of 0..20: 19 s and 100 s, linear between them as numpy's percentile
+    assert s.p95_wall_time == pytest.approx(float(np.percentile([*range(20), 100.0], 95)))
+    assert s.p95_wall_time == pytest.approx(19.0)
 
 
 def test_summarize_finds_a_library_trees_records_from_another_checkout():
