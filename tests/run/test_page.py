@@ -128,7 +128,7 @@ def test_a_crash_never_hides_an_outcome_and_user_trees_keep_their_names(app, rec
     assert "| Grasp Mug | 3/4 |" in page  # the later crash did not replace the success
     assert (
         "| my grasp | 1/1 | 100.0 % |" in page
-        and "| my grasp | 1/1 | 100.0 % | 20.7-100.0 % | 1.0 | 1.0 | 5.0 | - |" in page
+        and "| my grasp | 1/1 | 100.0 % | 20.7-100.0 % | 1.0 | 1.0 | 1.0 | 5.0 | - |" in page
     )
 
 
