@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 
@@ -63,7 +64,7 @@ def tasks_command(as_json: bool = typer.Option(False, "--json", help="print a JS
                 "objects": task.objects_in_words(),
                 "goal": task.goal.words(),
                 "max_sim_time": task.max_sim_time,
-                "physics": {"pcm": task.physics.pcm},
+                "physics": dataclasses.asdict(task.physics),
             }
         )
     for name, why in REGISTRY.broken.items():

@@ -29,11 +29,19 @@ class LiquidSpec:
     radius: float = PARTICLE_RADIUS
 
 
-def build_particles(scene, spec: LiquidSpec, name: str, contact_offset: float | None = None):
+def build_particles(
+    scene,
+    spec: LiquidSpec,
+    name: str,
+    contact_offset: float | None = None,
+    max_depenetration_velocity: float | None = None,
+):
     """Build ``spec.count`` sphere actors; returns the list of ManiSkill actors.
     ``contact_offset``: their PhysX contact offset in metres (None: the scene's, ManiSkill's
     0.02). PhysX pairs two shapes once they are closer than the sum of their offsets, so a
-    smaller one makes fewer particle contacts to solve: cheaper physics, later contacts."""
+    smaller one makes fewer particle contacts to solve: cheaper physics, later contacts.
+    ``max_depenetration_velocity``: the fastest (m/s) PhysX pushes a particle out of a shape
+    it overlaps (None: PhysX's, unbounded)."""
     material = sapien.physx.PhysxMaterial(PARTICLE_FRICTION, PARTICLE_FRICTION, 0.0)
     render = sapien.render.RenderMaterial(base_color=[*spec.color, 1.0])
     actors = []
@@ -46,15 +54,23 @@ def build_particles(scene, spec: LiquidSpec, name: str, contact_offset: float | 
     if contact_offset is not None:
         for shape in particle_shapes(actors):
             shape.set_contact_offset(contact_offset)
+    if max_depenetration_velocity is not None:
+        for body in particle_bodies(actors):
+            body.set_max_depenetration_velocity(max_depenetration_velocity)
     return actors
+
+
+def particle_bodies(actors) -> Iterator:
+    """The PhysX rigid bodies of particle actors."""
+    for actor in actors:
+        for entity in actor._objs:
+            yield entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
 
 
 def particle_shapes(actors) -> Iterator:
     """The PhysX collision shapes of particle actors (one sphere each)."""
-    for actor in actors:
-        for entity in actor._objs:
-            body = entity.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent)
-            yield from body.get_collision_shapes()
+    for body in particle_bodies(actors):
+        yield from body.get_collision_shapes()
 
 
 def fill_positions(

@@ -94,6 +94,12 @@ class Physics:
     slender convex parts stir a bowl full of particles: the manifolds flung particles and
     bowl at metres per second (scenario "a scanned spoon stirring a bowl of two pours")."""
 
+    particle_max_depenetration_velocity: float | None = None
+    """The fastest (m/s) PhysX may push a liquid particle out of a shape it overlaps; None
+    keeps PhysX's (unbounded). Bounded for a scanned mug whose thin convex parts a particle
+    sinks into while the mug is carried and tilted: pushed out at once, the particle is
+    flung across the table (scenario "a mug's liquid flung out of its scanned walls")."""
+
 
 @dataclass(frozen=True)
 class GoalNode:

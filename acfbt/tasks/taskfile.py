@@ -25,7 +25,8 @@ goal naming an object the scene does not declare, a bad clutter level. The forma
         - poured: {from: pourer, into: cup, ratio: 0.7}
         - upright: {object: pourer}
     max_sim_time: 120
-    physics: {pcm: false}                 # optional: PhysX settings (pcm: persistent contact manifolds)
+    physics: {pcm: false}                 # optional: PhysX settings (pcm: persistent contact manifolds,
+                                          # particle_max_depenetration_velocity: m/s)
 """
 
 from __future__ import annotations
@@ -55,7 +56,7 @@ from acfbt.tasks.task import (
 )
 
 TOP_KEYS = ("id", "description", "scene", "goal", "max_sim_time", "physics")
-PHYSICS_KEYS = ("pcm",)
+PHYSICS_KEYS = ("pcm", "particle_max_depenetration_velocity")
 SCENE_KEYS = ("objects", "distractors", "clutter", "split", "region")
 OBJECT_KEYS = (
     "family", "mesh", "ycb", "acfs", "as", "scale", "split", "fill", "yaw", "region",
@@ -184,7 +185,8 @@ class _Parser:
         )
 
     def physics(self, node: YNode) -> Physics | None:
-        """``physics: {pcm: false}``: the simulator settings a task changes."""
+        """``physics: {pcm: false, particle_max_depenetration_velocity: 0.3}``: the
+        simulator settings a task changes."""
         if not node.is_map:
             self.err(node, "'physics' must be a mapping such as {pcm: false}")
             return None
@@ -193,7 +195,18 @@ class _Parser:
         if pcm is not None and not isinstance(pcm.value, bool):
             self.err(pcm, f"'pcm' must be true or false, got {pcm.value!r}")
             return None
-        return Physics(pcm=True if pcm is None else pcm.value)
+        cap = node.value.get("particle_max_depenetration_velocity")
+        if cap is not None and not (_number(cap) and cap.value > 0):
+            self.err(
+                cap,
+                "'particle_max_depenetration_velocity' must be a speed in m/s > 0, "
+                f"got {cap.value!r}",
+            )
+            return None
+        return Physics(
+            pcm=True if pcm is None else pcm.value,
+            particle_max_depenetration_velocity=None if cap is None else float(cap.value),
+        )
 
     # --- scene --------------------------------------------------------------------------
     def scene(self, node: YNode) -> Scene | None:

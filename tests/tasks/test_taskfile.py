@@ -167,13 +167,35 @@ def test_a_task_turns_the_contact_manifolds_off_and_its_mistakes_are_located(tmp
     assert load_task_file(path).physics.pcm is False
     for physics, message in [
         ("{pcm: no_thanks}", "5:16: 'pcm' must be true or false, got 'no_thanks'"),
-        ("{pmc: false}", "5:11: unknown physics key 'pmc'; did you mean 'pcm'? (keys: pcm)"),
+        (
+            "{pmc: false}",
+            "5:11: unknown physics key 'pmc'; did you mean 'pcm'? "
+            "(keys: pcm, particle_max_depenetration_velocity)",
+        ),
         ("false", "5:10: 'physics' must be a mapping such as {pcm: false}"),
     ]:
         path.write_text(head + f"physics: {physics}\n")
         with pytest.raises(TreeValidationError) as err:
             load_task_file(path)
         assert [f"{e.line}:{e.col}: {e.message}" for e in err.value.errors] == [message]
+
+
+def test_a_task_bounds_how_fast_particles_are_pushed_out_and_its_mistakes_are_located(tmp_path):
+    head = "scene:\n  objects: [{family: mug, as: mug}]\ngoal:\n  upright: {object: mug}\n"
+    path = tmp_path / "T-v1.yaml"
+    path.write_text(head)
+    assert load_task_file(path).physics.particle_max_depenetration_velocity is None  # PhysX's
+    path.write_text(head + "physics: {pcm: false, particle_max_depenetration_velocity: 0.3}\n")
+    physics = load_task_file(path).physics
+    assert physics.pcm is False and physics.particle_max_depenetration_velocity == 0.3
+    for value in ("0", "-1", "fast", "true"):
+        path.write_text(head + f"physics: {{particle_max_depenetration_velocity: {value}}}\n")
+        with pytest.raises(TreeValidationError) as err:
+            load_task_file(path)
+        shown = {"fast": "'fast'", "true": "True"}.get(value, value)
+        assert [f"{e.line}:{e.col}: {e.message}" for e in err.value.errors] == [
+            f"5:48: 'particle_max_depenetration_velocity' must be a speed in m/s > 0, got {shown}"
+        ]
 
 
 def test_the_ycb_drink_serve_alone_turns_the_contact_manifolds_off():

@@ -240,6 +240,9 @@ class ACFTableEnv(BaseEnv):
     # --- ManiSkill configuration hooks ---------------------------------------------------
     pcm: bool = True
     """PhysX's persistent contact manifolds (a task's ``physics: {pcm: false}`` turns them off)."""
+    particle_max_depenetration_velocity: float | None = None
+    """The particles' PhysX max depenetration velocity in m/s (a task's ``physics:``); None
+    keeps PhysX's."""
 
     @property
     def _default_sim_config(self):
@@ -349,7 +352,11 @@ class ACFTableEnv(BaseEnv):
         self.particles = {}
         for spec in self.plan.liquids:
             self.particles[spec.container] = build_particles(
-                self.scene, spec, f"liquid_{spec.container}", self.particle_contact_offset
+                self.scene,
+                spec,
+                f"liquid_{spec.container}",
+                self.particle_contact_offset,
+                self.particle_max_depenetration_velocity,
             )
         self._map_segmentation()
 

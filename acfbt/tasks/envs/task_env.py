@@ -98,6 +98,7 @@ class TaskEnv(ACFTableEnv):
     def __init__(self, *args, task: TaskDef, **kwargs) -> None:
         self.task = task
         self.pcm = task.physics.pcm
+        self.particle_max_depenetration_velocity = task.physics.particle_max_depenetration_velocity
         scene = task.scene
         self.roles = tuple(role_of(o, scene.region) for o in scene.objects)
         self.distractor_categories = scene.distractors.pool(tuple(FAMILIES))

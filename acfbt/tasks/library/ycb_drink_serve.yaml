@@ -18,5 +18,7 @@ goal:
 max_sim_time: 120
 # the bowl holds both pours when the spoon stirs it: PhysX's persistent contact manifolds
 # between the scanned spoon's slender convex parts and that pile flung particles and bowl
-# (scenario "a scanned spoon stirring a bowl of two pours")
-physics: {pcm: false}
+# (scenario "a scanned spoon stirring a bowl of two pours"); a particle the lift or the tilt
+# presses into the scanned mug's thin walls is pushed out no faster than 0.3 m/s, instead
+# of being flung across the table (scenario "a mug's liquid flung out of its scanned walls")
+physics: {pcm: false, particle_max_depenetration_velocity: 0.3}
