@@ -99,6 +99,7 @@ def test_place_strategies_are_checked_at_validation(tmp_path, params, error):
         ("lift", "{planners: [screw]}", "'line', 'joint_line', 'upright_rrt' or 'rrt'"),
         ("release", "{directions: [down]}", "'approach' or 'up'"),
         ("grasp", '{object: "{x}", berths: [0.5]}', "less than or equal to 0.1"),
+        ("grasp", '{object: "{x}", order: widest}', "'cost' or 'narrowest'"),
         ("retreat", "{planners: [screw]}", "'line' or 'rrt'"),
     ],
 )

@@ -28,6 +28,7 @@ from acfbt.skills.grasping import (
     candidate_set,
     fitting_hand,
     rank_candidates,
+    seen_extents,
 )
 from acfbt.skills.motion.planner import STRAIGHT, STRAIGHT_OR_FREE
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
@@ -84,6 +85,13 @@ class GraspParams(SkillParams):
         default="any",
         description="end: take a utensil toward its handle's end first (candidates offset "
         "against the stir axis), so the hand stays high above a container the head goes into",
+    )
+    order: Literal["cost", "narrowest"] = Field(
+        default="cost",
+        description="the order reachable candidates are tried in: by joint distance and "
+        "approach side (cost), or a container's narrowest across the fingers as the depth "
+        "points show it first (narrowest): an oval body held across its narrow side is "
+        "held across opposite faces; across its diagonal it turns in the hand and slips",
     )
 
 
@@ -146,11 +154,16 @@ class Grasp(ScriptedSkill):
         a failure naming the widths when none fits."""
         import numpy as np
 
+        self._widths: dict[int, float] = {}
         across = [c for c in candidates if c.part is PartClass.CONTAINER]
         if not across or not self.robot.camera_points:
             return candidates
         points = np.concatenate(self.robot.camera_points)
         fits, wide = fitting_hand(across, points, self.params.opening)
+        if self.params.order == "narrowest":
+            for cand in fits:
+                width = seen_extents(cand, points)[0]
+                self._widths[id(cand)] = np.inf if width is None else width
         if not fits:
             seen = min(width for _, width in wide)
             raise SkillFailure(
@@ -178,13 +191,27 @@ class Grasp(ScriptedSkill):
         return ranked
 
     def _rank(self, candidates):
-        return rank_candidates(
+        """Reachable candidates first; among them by cost, or (``order: narrowest``) by the
+        seen width across the fingers, narrowest first (an oval bottle's narrow side; scenario
+        "an oval bottle taken across its diagonal"). The narrowest are searched for IK
+        first, so the ``attempts`` found are the narrowest reachable ones."""
+        narrowest = self.params.order == "narrowest" and bool(self._widths)
+        if narrowest:
+            candidates = sorted(candidates, key=self._width)
+        ranked = rank_candidates(
             candidates,
             self.robot,
             self.robot.q(),
             limit=self.params.attempts,
             rest_seed=PANDA_REST_QPOS,
         )
+        if narrowest:  # stable: the unreachable keep their order after the reachable
+            ranked.sort(key=lambda r: (0, self._width(r.candidate)) if r.feasible else (1, 0))
+        return ranked
+
+    def _width(self, candidate) -> float:
+        """The seen width across the fingers of a container's candidate (inf: not seen)."""
+        return self._widths.get(id(candidate), float("inf"))
 
     def _candidate_phases(self) -> list[Phase]:
         robot = self.robot

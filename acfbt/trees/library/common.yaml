@@ -12,6 +12,7 @@ subtrees:
       part: {type: any, default: null}
       hold: {type: str, default: any}
       held_box: {type: str, default: prior}
+      order: {type: str, default: cost}
     tree:
       retry:
         times: 3
@@ -23,6 +24,7 @@ subtrees:
                 part: "{part}"
                 hold: "{hold}"
                 held_box: "{held_box}"
+                order: "{order}"
                 candidates: [primary, turned_30, turned_45]
                 berths: [0.025, 0.0]
 

@@ -8,7 +8,10 @@
 #   bowl's floor");
 # - where the hand cannot take the mug first, the bottle is poured first (scenario "a mug
 #   the hand cannot take first"), after letting go of what the first branch may have left
-#   in the world model's hand (scenario "a pourer the hand lost twice").
+#   in the world model's hand (scenario "a pourer the hand lost twice");
+# - a pourer's reachable grasps are tried narrowest seen body first (`order: narrowest`):
+#   the mustard bottle is oval, and across its diagonal it turned in the hand and slipped
+#   out as it was lifted (scenario "an oval bottle taken across its diagonal").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -50,8 +53,10 @@ subtrees:
     tree:
       sequence:
         - select: {category: "{category}", as: pourer}
+        # an oval bottle across its narrow side (scenario "an oval bottle taken across its
+        # diagonal")
         - call: robust_grasp
-          with: {object: "{pourer}"}
+          with: {object: "{pourer}", order: narrowest}
         - fallback:
             # carrying and pouring only while the hand holds the pourer (scenario "a pourer
             # slips from the hand mid-carry")
@@ -63,7 +68,7 @@ subtrees:
                 - call: robust_release
                 - select: {category: "{category}", as: pourer}
                 - call: robust_grasp
-                  with: {object: "{pourer}"}
+                  with: {object: "{pourer}", order: narrowest}
                 - call: carry_and_pour
                   with: {pourer: "{pourer}", receiver: "{receiver}"}
         - call: robust_place

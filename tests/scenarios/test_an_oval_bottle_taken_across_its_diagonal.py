@@ -1,0 +1,80 @@
+"""Scenario "an oval bottle taken across its diagonal".
+
+The scanned mustard bottle is oval (9.6 x 5.8 cm). Ranked by joint distance and approach
+side, the grasp the hand takes first here is 45 degrees off its narrow side: the pads touch
+a curved body at faces that are not opposite, and as the arm swings the bottle toward the
+bowl it turns in the hand and falls out, most of its liquid still in it. With the rule
+(``order: narrowest`` on the YCB drink serve's pourer grasps) the narrowest reachable grasp
+as the depth points show the body comes first: across the narrow side, it holds, and the
+bottle is poured.
+"""
+
+from __future__ import annotations
+
+import json
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from acfbt.trees.executor import run_tree
+from acfbt.trees.loader import load_tree
+
+SEED = 0  # a development seed
+
+TREE = """\
+name: oval_bottle_pour
+perception: oracle
+include: [acfbt:common.yaml]
+task:
+  id: OvalBottlePour-{order}-v1
+  scene:
+    objects:
+      - {{ycb: 006_mustard_bottle, as: bottle, fill: 40, yaw: [154.4, 154.5], region: [[-0.108, -0.225], [-0.106, -0.223]]}}
+      - {{ycb: 024_bowl, as: receiver, region: [[-0.098, 0.212], [-0.096, 0.214]]}}
+    distractors: 0
+  goal:
+    poured: {{from: bottle, into: receiver}}
+  max_sim_time: 40
+  physics: {{pcm: false, particle_max_depenetration_velocity: 0.3}}
+tree:
+  sequence:
+    - detect: {{}}
+    - select: {{category: bowl, as: receiver}}
+    - select: {{category: bottle, as: pourer}}
+    - call: robust_grasp
+      with: {{object: "{{pourer}}", order: {order}}}
+    - call: robust_lift
+    - call: robust_pour
+      with: {{receiver: "{{receiver}}"}}
+"""
+
+
+def _pour(pool, tmp_path: Path, order: str):
+    path = tmp_path / order / "pour.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(TREE.format(order=order))
+    spec = load_tree(path)
+    episode = pool.get(spec.task, spec.perception, SEED)
+    trace = path.with_suffix(".trace.jsonl")
+    result = run_tree(spec, episode, 40.0, seed=SEED, trace=trace)
+    events = [json.loads(line) for line in trace.read_text().splitlines()]
+    grasped = [
+        n["feedback"]
+        for e in events
+        for n in e.get("nodes", [])
+        if n.get("feedback", "").startswith("grasped ")
+    ]
+    return result, grasped
+
+
+@pytest.mark.slow
+def test_the_oval_bottle_is_held_across_its_narrow_side(pool, tmp_path):
+    result, grasped = _pour(pool, tmp_path, "cost")  # the situation: taken diagonally
+    assert not result.task_success and "around 315" in grasped[0], (grasped, result.reason)
+
+    result, grasped = _pour(pool, tmp_path, "narrowest")
+    assert result.task_success and "around 0 " in grasped[0], (
+        grasped,
+        textwrap.shorten(result.reason, 300),
+    )
