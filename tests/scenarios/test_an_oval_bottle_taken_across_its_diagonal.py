@@ -6,7 +6,8 @@ a curved body at faces that are not opposite, and as the arm swings the bottle t
 bowl it turns in the hand and falls out, most of its liquid still in it. With the rule
 (``order: narrowest`` on the YCB drink serve's pourer grasps) the narrowest reachable grasp
 as the depth points show the body comes first: across the narrow side, it holds, and the
-bottle is poured.
+bottle is poured. (The pour fails saying the pourer slipped, rather than reporting a pour
+it did not make.)
 """
 
 from __future__ import annotations
@@ -59,22 +60,27 @@ def _pour(pool, tmp_path: Path, order: str):
     trace = path.with_suffix(".trace.jsonl")
     result = run_tree(spec, episode, 40.0, seed=SEED, trace=trace)
     events = [json.loads(line) for line in trace.read_text().splitlines()]
-    grasped = [
+    nodes = [n for e in events for n in e.get("nodes", [])]
+    grasped = [n["feedback"] for n in nodes if n.get("feedback", "").startswith("grasped ")]
+    slipped = [
         n["feedback"]
-        for e in events
-        for n in e.get("nodes", [])
-        if n.get("feedback", "").startswith("grasped ")
+        for n in nodes
+        if n["path"].rsplit("/", 1)[-1].startswith("pour")
+        and n["status"] == "FAILURE"
+        and "slipped" in n["feedback"]
     ]
-    return result, grasped
+    return result, grasped, slipped
 
 
 @pytest.mark.slow
 def test_the_oval_bottle_is_held_across_its_narrow_side(pool, tmp_path):
-    result, grasped = _pour(pool, tmp_path, "cost")  # the situation: taken diagonally
+    result, grasped, slipped = _pour(pool, tmp_path, "cost")  # the situation: diagonally
     assert not result.task_success and "around 315" in grasped[0], (grasped, result.reason)
+    # the pour says so rather than reporting a pour it did not make
+    assert slipped and result.status == "FAILURE", (slipped, result.status)
 
-    result, grasped = _pour(pool, tmp_path, "narrowest")
-    assert result.task_success and "around 0 " in grasped[0], (
+    result, grasped, slipped = _pour(pool, tmp_path, "narrowest")
+    assert result.task_success and not slipped and "around 0 " in grasped[0], (
         grasped,
         textwrap.shorten(result.reason, 300),
     )
