@@ -117,3 +117,18 @@ def test_robust_pours_defaults_are_the_pours_own():
     params = yaml.safe_load((LIBRARY_DIR / "common.yaml").read_text())["subtrees"]["robust_pour"]
     defaults = {k: v["default"] for k, v in params["params"].items() if isinstance(v, dict)}
     assert defaults == {k: PourParams.model_fields[k].default for k in defaults}
+
+
+def test_only_the_ycb_drink_serve_takes_its_pourers_narrowest_first():
+    """Every library tree's grasps keep the order by cost (``order: cost``) but the YCB
+    drink serve's pourer grasps (scenario "an oval bottle taken across its diagonal")."""
+    narrowest = {}
+    for path in sorted(LIBRARY_DIR.glob("*.yaml")):
+        if path.name == "common.yaml":
+            continue
+        grasps = _leaves(load_tree(path).root, "grasp")
+        assert grasps, path.name
+        narrowest[path.name] = sorted(
+            {str(g.params.order) for g in grasps if g.params.order != "cost"}
+        )
+    assert {k: v for k, v in narrowest.items() if v} == {"ycb_drink_serve.yaml": ["narrowest"]}

@@ -20,6 +20,7 @@ RULES: tuple[tuple[str, str], ...] = (
     (r"closed on nothing", "grasp: closed on nothing"),
     (r"no reachable grasp", "grasp: no reachable candidate"),
     (r"no grasp held", "grasp: no candidate held"),
+    (r"pourer slipped", "pour: pourer slipped"),
     (r"slipped", "lift: object slipped"),
     (r"no path to lift", "lift: no path"),
     (r"no reachable stirring pose", "stir: no reachable pose"),

@@ -205,6 +205,19 @@ def test_the_ycb_drink_serve_alone_turns_the_contact_manifolds_off():
     assert off == {"ACF-YCB-DrinkServe-v1"}
 
 
+def test_the_ycb_drink_serve_alone_bounds_how_fast_particles_are_pushed_out():
+    """Scenario "a mug's liquid flung out of its scanned walls": the library's rule."""
+    from acfbt.tasks.registry import get_task, task_ids
+
+    physics = {i: get_task(i).physics for i in task_ids()}
+    bounded = {
+        i: p.particle_max_depenetration_velocity
+        for i, p in physics.items()
+        if p.particle_max_depenetration_velocity is not None
+    }
+    assert bounded == {"ACF-YCB-DrinkServe-v1": 0.3}
+
+
 def test_acfbt_validate_checks_task_files_too(tmp_path):
     from acfbt.tasks.registry import LIBRARY
 

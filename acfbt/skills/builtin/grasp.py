@@ -13,6 +13,7 @@ utensil's pinch turned about its approach: the object squares up as the fingers 
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
 from pydantic import Field
@@ -44,6 +45,8 @@ from acfbt.skills.scripted import (
 
 FREE_MOVE_CLEARANCE = 0.025
 """Buffer (m) around obstacle points tried first for the free move to a pre-grasp pose."""
+WIDTH_STEP = 0.005
+"""Seen widths (m) this close are one to ``order: narrowest``, which then goes by cost."""
 
 
 class GraspParams(SkillParams):
@@ -206,12 +209,20 @@ class Grasp(ScriptedSkill):
             rest_seed=PANDA_REST_QPOS,
         )
         if narrowest:  # stable: the unreachable keep their order after the reachable
-            ranked.sort(key=lambda r: (0, self._width(r.candidate)) if r.feasible else (1, 0))
+            ranked.sort(
+                key=lambda r: (0, self._width_class(r.candidate), r.cost) if r.feasible else (1,)
+            )
         return ranked
 
     def _width(self, candidate) -> float:
         """The seen width across the fingers of a container's candidate (inf: not seen)."""
         return self._widths.get(id(candidate), float("inf"))
+
+    def _width_class(self, candidate) -> float:
+        """The seen width in steps of ``WIDTH_STEP``: within one, the cost decides (the two
+        faces of a narrow side are the same width but for the depth points' noise)."""
+        width = self._width(candidate)
+        return width if math.isinf(width) else float(math.floor(width / WIDTH_STEP))
 
     def _candidate_phases(self) -> list[Phase]:
         robot = self.robot

@@ -10,8 +10,9 @@
 #   the hand cannot take first"), after letting go of what the first branch may have left
 #   in the world model's hand (scenario "a pourer the hand lost twice");
 # - a pourer's reachable grasps are tried narrowest seen body first (`order: narrowest`):
-#   the mustard bottle is oval, and across its diagonal it turned in the hand and slipped
-#   out as it was lifted (scenario "an oval bottle taken across its diagonal").
+#   the mustard bottle is oval, and across its diagonal it turned in the hand and fell out
+#   as the arm swung it toward the bowl (scenario "an oval bottle taken across its
+#   diagonal").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
