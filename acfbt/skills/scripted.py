@@ -201,6 +201,20 @@ def planned(
     return start
 
 
+def still_holding(robot, message: str):
+    """A phase check: where the object the world model holds has slipped from the hand (the
+    gripper closed on nothing), let go of it in the world model too and fail with
+    ``message``."""
+
+    def check():
+        if robot.held is not None and not robot.holds_something():
+            robot.release_hold()
+            return message
+        return None
+
+    return check
+
+
 def gripping(robot, gripper: float, seconds: float = 0.5):
     """A phase start function: hold the arm and move the gripper for ``seconds``."""
 

@@ -16,7 +16,15 @@ from acfbt.skills.motion.planner import STRAIGHT, MovePlanner, move_planners
 from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.placement import clear_spots
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import HoldStream, Phase, ScriptedSkill, SkillFailure, gripping, planned
+from acfbt.skills.scripted import (
+    HoldStream,
+    Phase,
+    ScriptedSkill,
+    SkillFailure,
+    gripping,
+    planned,
+    still_holding,
+)
 from acfbt.skills.world_model import anchor
 
 
@@ -153,17 +161,11 @@ class Lift(ScriptedSkill):
             )
             return plan_lift(robot, pose, q_goal, tuple(p.planners))
 
-        def still_holding():
-            if robot.held is not None and not robot.holds_something():
-                robot.release_hold()
-                return "object slipped during lift"
-            return None
-
         return [
             Phase(
                 f"lift {self.params.height:.2f} m",
                 lift,
-                check=still_holding,
+                check=still_holding(robot, "object slipped during lift"),
             )
         ]
 

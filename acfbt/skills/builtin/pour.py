@@ -28,6 +28,7 @@ from acfbt.skills.scripted import (
     Phase,
     ScriptedSkill,
     SkillFailure,
+    still_holding,
     summarise_reasons,
 )
 
@@ -447,25 +448,21 @@ class Pour(ScriptedSkill):
             quiet = max(1, int(round(p.flow_stop_s / robot.control_timestep)))
             return UntilFlowStops(robot.hold_q, robot.gripper, steps, quiet, robot.liquid_in_hand)
 
-        def still_holding(label: str):
-            """A pourer that slipped from the hand is no pour: the skill fails saying where
-            (scenario "an oval bottle taken across its diagonal")."""
-
-            def check():
-                if robot.held is not None and not robot.holds_something():
-                    robot.release_hold()
-                    return f"the pourer slipped from the hand during '{label}'"
-                return None
-
-            return check
-
+        # a pourer that slipped from the hand is no pour: the skill fails saying where
         phases = [
             ("transport upright to the pre-pour pose", lambda: timed(carry, p.transport_speed)),
             (f"tilt {p.tilt_deg:.0f} deg to pour", lambda: timed(tilt, p.tilt_speed)),
             (f"hold the pour {p.hold_s:.1f} s", hold),
             ("return upright", lambda: timed(np.vstack([robot.q(), tilt[::-1]]), p.return_speed)),
         ]
-        return [Phase(label, start, check=still_holding(label)) for label, start in phases]
+        return [
+            Phase(
+                label,
+                start,
+                check=still_holding(robot, f"the pourer slipped from the hand during '{label}'"),
+            )
+            for label, start in phases
+        ]
 
     def done_message(self) -> str:
         return f"poured into {self._receiver} from H = {self._height:.2f} m"
