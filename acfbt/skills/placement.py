@@ -4,7 +4,8 @@ The robot reaches an object from its own side: the arm sweeps the corridor betwe
 base and the object. A container put back where it was grasped can stand in another
 object's corridor (drink serve: a mug in front of the bottle poured next), so ``clear_spots``
 lists the nearest table spots that keeps every other object's corridor free and a
-gap to every object.
+gap to every object. A mug is taken by its handle, from beside it: :func:`ways_in` adds the
+spot the hand stands at to take the handle, so a bottle put down is not left in that way.
 """
 
 from __future__ import annotations
@@ -13,6 +14,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from acfbt.core.acf import ObjectACFs
+from acfbt.core.vocabulary import PartClass
+from acfbt.skills.grasping.candidates import PRE_GRASP_DISTANCE
+from acfbt.skills.world_model import anchor
+
 CORRIDOR_HALF_WIDTH = 0.10
 """Half width (m) of the strip between the base and an object that the arm sweeps to
 reach it (a Panda hand is about 0.2 m across the fingers' opening direction)."""
@@ -20,6 +26,18 @@ MIN_GAP = 0.13
 """Least distance (m) between the placed object's centre and another object's."""
 REACH = (0.35, 0.72)
 """Horizontal distances (m) from the base at which a tabletop place is comfortably reachable."""
+
+
+def ways_in(obj: ObjectACFs, pre_distance: float = PRE_GRASP_DISTANCE) -> list[np.ndarray]:
+    """The points the arm goes to in order to take ``obj`` (world): its anchor, and for a
+    handle the hand's pre-grasp spot beside it, ``pre_distance`` back along the handle axis
+    (the grasp comes from the handle's outer side; scenario "a bottle put down in a mug
+    handle's way")."""
+    points = [anchor(obj)]
+    if obj.has(PartClass.HANDLE):
+        handle = obj.part(PartClass.HANDLE)
+        points.append(handle.keypoint - pre_distance * handle.axis)
+    return points
 
 
 def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:

@@ -14,7 +14,7 @@ from acfbt.skills.motion.cartesian import rotate_pose_about_point, rotation_abou
 from acfbt.skills.motion.kinematics import Kinematics
 from acfbt.skills.motion.planner import STRAIGHT, MovePlanner, move_planners
 from acfbt.skills.motion.stream import GRIPPER_OPEN
-from acfbt.skills.placement import clear_spots
+from acfbt.skills.placement import clear_spots, ways_in
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (
     HoldStream,
@@ -444,9 +444,10 @@ class Place(ScriptedSkill):
             spots = [np.asarray(self.params.at, dtype=np.float64)]
         else:
             others = [
-                anchor(o)
+                point
                 for o in self.context.world.objects()
                 if o.object_id != robot.held.object_id
+                for point in ways_in(o)
             ]
             kinds = {
                 "grasp_spot": lambda: [origin[:2]],

@@ -49,14 +49,22 @@ WIDTH_STEP = 0.005
 """Seen widths (m) this close are one to ``order: narrowest``, which then goes by cost."""
 
 
+PreDistance = Annotated[float, Field(gt=0.0, le=0.2)]
+"""A pre-grasp back-off (m) along the approach axis."""
+
+
 class GraspParams(SkillParams):
     object: Ref = Field(description="blackboard reference to the object (from `select`)")
     part: PartClass | None = Field(
         default=None, description="part to grasp; default the category's grasp part"
     )
     attempts: int = Field(default=4, ge=1, le=30, description="candidates to try before failing")
-    pre_distance: float = Field(
-        default=0.08, gt=0.0, le=0.2, description="pre-grasp back-off along the approach axis (m)"
+    pre_distance: PreDistance | Annotated[list[PreDistance], Field(min_length=1)] = Field(
+        default=0.08,
+        description="pre-grasp back-off along the approach axis (m); a list: tried in this "
+        "order, every candidate set with the first, then all again with the next once none "
+        "is left that is reachable or holds (at the table's far edge an 8 cm pre-grasp is "
+        "out of the arm's reach where a 4 cm one is not)",
     )
     candidates: list[CandidateSet] = strategies(
         list(CANDIDATE_SETS),
@@ -97,6 +105,11 @@ class GraspParams(SkillParams):
         "held across opposite faces; across its diagonal it turns in the hand and slips",
     )
 
+    def pre_distances(self) -> list[float]:
+        """The pre-grasp back-offs to try, in order."""
+        d = self.pre_distance
+        return list(d) if isinstance(d, list) else [d]
+
 
 @register_skill("grasp")
 class Grasp(ScriptedSkill):
@@ -113,7 +126,8 @@ class Grasp(ScriptedSkill):
         obj = world.get(ref)
         self._object = obj
         sets = [
-            candidate_set(obj, self.params.part, name, pre_distance=self.params.pre_distance)
+            candidate_set(obj, self.params.part, name, pre_distance=distance)
+            for distance in dict.fromkeys(self.params.pre_distances())
             for name in dict.fromkeys(self.params.candidates)
         ]
         if not any(sets):
@@ -121,12 +135,13 @@ class Grasp(ScriptedSkill):
                 f"no candidates in the sets {', '.join(self.params.candidates)} for "
                 f"{obj.object_id}'s {self.params.part or 'grasp'} part"
             )
-        candidates, fallback = sets[0], [s for s in sets[1:] if s]
+        sets = [s for s in sets if s]
         if robot.table_top_z is not None:
-            candidates = above_table(candidates, robot.table_top_z)
-            fallback = [above_table(f, robot.table_top_z) for f in fallback]
+            sets = [above_table(s, robot.table_top_z) for s in sets]
         robot.refresh_cloud()
-        candidates = self._fitting(candidates, obj)
+        self._widths: dict[int, float] = {}
+        sets = [self._fitting(s, obj) for s in sets]
+        candidates, fallback = sets[0], sets[1:]
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
         preferred = candidates
@@ -157,7 +172,6 @@ class Grasp(ScriptedSkill):
         a failure naming the widths when none fits."""
         import numpy as np
 
-        self._widths: dict[int, float] = {}
         across = [c for c in candidates if c.part is PartClass.CONTAINER]
         if not across or not self.robot.camera_points:
             return candidates
@@ -230,6 +244,8 @@ class Grasp(ScriptedSkill):
         cand = ranked.candidate
         self._current = cand.label
         self._tried.append(cand.label)
+        # a failed close backs off as far as this candidate's pre-grasp
+        self._back_off = math.dist(cand.pre_grasp[:3, 3], cand.pose[:3, 3])
 
         def to_pre_grasp():
             robot.set_obstacles()  # the free move must avoid the target too
@@ -279,10 +295,11 @@ class Grasp(ScriptedSkill):
         robot = self.robot
         phases = []
         if robot.gripper < 0:  # a failed close: open and back off before the next candidate
+            back = self._back_off
 
             def back_off():
                 tcp = robot.tcp_pose()
-                tcp[:3, 3] -= self.params.pre_distance * tcp[:3, 2]
+                tcp[:3, 3] -= back * tcp[:3, 2]
                 return tcp
 
             phases += [

@@ -6,13 +6,15 @@ subtrees:
   robust_grasp:
     # take the object by its part (default: its category's grasp part): look again and try once more where a grasp does not hold (the
     # object may have moved); the candidate sets in order: the part's own ranked
-    # candidates, then a utensil's pinch turned 30 and 45 deg about its approach
+    # candidates, then a utensil's pinch turned 30 and 45 deg about its approach (all of
+    # them again with each further pre-grasp back-off, where `pre_distance` lists several)
     params:
       object: object
       part: {type: any, default: null}
       hold: {type: str, default: any}
       held_box: {type: str, default: prior}
       order: {type: str, default: cost}
+      pre_distance: {type: any, default: 0.08}
     tree:
       retry:
         times: 3
@@ -25,6 +27,7 @@ subtrees:
                 hold: "{hold}"
                 held_box: "{held_box}"
                 order: "{order}"
+                pre_distance: "{pre_distance}"
                 candidates: [primary, turned_30, turned_45]
                 berths: [0.025, 0.0]
 

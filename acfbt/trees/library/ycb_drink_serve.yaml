@@ -12,7 +12,10 @@
 # - a pourer's reachable grasps are tried narrowest seen body first (`order: narrowest`):
 #   the mustard bottle is oval, and across its diagonal it turned in the hand and fell out
 #   as the arm swung it toward the bowl (scenario "an oval bottle taken across its
-#   diagonal").
+#   diagonal");
+# - where no 8 cm pre-grasp of a pourer is within reach, its grasps are tried again from
+#   4 cm (`pre_distance: [0.08, 0.04]`): at the table's far corner the arm cannot hold the
+#   hand level 8 cm short of the bottle (scenario "a bottle at the table's far corner").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -55,9 +58,10 @@ subtrees:
       sequence:
         - select: {category: "{category}", as: pourer}
         # an oval bottle across its narrow side (scenario "an oval bottle taken across its
-        # diagonal")
+        # diagonal"); at the table's far edge, a 4 cm pre-grasp where no 8 cm one is within
+        # reach (scenario "a bottle at the table's far corner")
         - call: robust_grasp
-          with: {object: "{pourer}", order: narrowest}
+          with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04]}
         - fallback:
             # carrying and pouring only while the hand holds the pourer (scenario "a pourer
             # slips from the hand mid-carry")
@@ -69,7 +73,7 @@ subtrees:
                 - call: robust_release
                 - select: {category: "{category}", as: pourer}
                 - call: robust_grasp
-                  with: {object: "{pourer}", order: narrowest}
+                  with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04]}
                 - call: carry_and_pour
                   with: {pourer: "{pourer}", receiver: "{receiver}"}
         - call: robust_place
