@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from acfbt.skills.placement import blocks, clear_spots
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
+from acfbt.skills.placement import blocks, clear_spots, ways_in
 
 BASE = (-0.615, 0.0)
 
@@ -38,3 +40,33 @@ def test_an_object_behind_another_does_not_block_it():
 def test_no_spot_when_everything_near_is_taken():
     grid = [(x, y) for x in np.arange(-0.4, 0.3, 0.1) for y in np.arange(-0.4, 0.45, 0.1)]
     assert clear_spots((0.0, 0.0), grid, BASE) == []
+
+
+def _mug(centre, handle_direction) -> ObjectACFs:
+    """A mug standing at ``centre`` (x, y) with its handle 6 cm out toward ``handle_direction``."""
+    out = np.array([*handle_direction, 0.0]) / np.linalg.norm(handle_direction)
+    body = np.array([*centre, 0.04])
+    parts = {
+        PartClass.CONTAINER: ACF(PartClass.CONTAINER, body, np.array([0.0, 0.0, 1.0])),
+        PartClass.HANDLE: ACF(PartClass.HANDLE, body + 0.06 * out, -out),
+    }
+    return ObjectACFs("mug_0", Category.MUG, parts)
+
+
+def test_the_hand_s_spot_beside_a_mug_handle_is_a_way_in():
+    mug = _mug((0.08, 0.0), (0.0, -1.0))  # the handle turned sideways
+    centre, beside = ways_in(mug, pre_distance=0.08)
+    np.testing.assert_allclose(beside, [0.08, -0.14, 0.04])
+    np.testing.assert_allclose(centre[:2], [0.08, -0.03])  # the mean of the keypoints
+    body = ACF(PartClass.CONTAINER, np.array([-0.05, -0.16, 0.08]), np.array([0.0, 0.0, 1.0]))
+    bottle = ObjectACFs("bottle_0", Category.BOTTLE, {PartClass.CONTAINER: body})
+    assert len(ways_in(bottle)) == 1
+
+
+def test_a_bottle_beside_a_mug_handle_is_put_out_of_the_hand_s_way():
+    mug = _mug((0.08, 0.0), (0.0, -1.0))
+    bottle = (-0.03, -0.15)  # 16 cm from the mug's centre, 11 cm from where the hand stands
+    centres_only = clear_spots(bottle, [ways_in(mug)[0]], BASE)
+    np.testing.assert_allclose(centres_only[0], bottle)  # without the handle's way: stays
+    spot = clear_spots(bottle, ways_in(mug), BASE)[0]
+    assert np.linalg.norm(spot - ways_in(mug)[1][:2]) >= 0.13

@@ -9,6 +9,7 @@ import pytest
 from py_trees.common import Status
 
 from acfbt.core.located import TreeValidationError
+from acfbt.skills.builtin.grasp import GraspParams
 from acfbt.skills.motion.stream import GRIPPER_CLOSED, GRIPPER_OPEN
 from acfbt.skills.registry import get_skill
 from acfbt.skills.testing import DictPorts, FakeEpisode, FakeRobot, tick_until_done
@@ -100,6 +101,8 @@ def test_place_strategies_are_checked_at_validation(tmp_path, params, error):
         ("release", "{directions: [down]}", "'approach' or 'up'"),
         ("grasp", '{object: "{x}", berths: [0.5]}', "less than or equal to 0.1"),
         ("grasp", '{object: "{x}", order: widest}', "'cost' or 'narrowest'"),
+        ("grasp", '{object: "{x}", pre_distance: [0.08, 0.5]}', "less than or equal to 0.2"),
+        ("grasp", '{object: "{x}", pre_distance: []}', "at least 1 item"),
         ("retreat", "{planners: [screw]}", "'line' or 'rrt'"),
     ],
 )
@@ -157,3 +160,11 @@ def test_the_hold_is_the_same_however_many_steps_a_tick_streams(levels):
         holds[chunk] = (_hold(levels, chunk_steps=chunk, read_at=read_at), read_at)
     assert holds[1] == holds[2] == holds[5]
     assert holds[1][1] == list(range(0, 2 * len(holds[1][1]), 2))
+
+
+def test_grasp_pre_distance_is_one_back_off_or_several_in_order():
+    params = GraspParams
+
+    assert params(object="{x}").pre_distances() == [0.08]
+    assert params(object="{x}", pre_distance=0.05).pre_distances() == [0.05]
+    assert params(object="{x}", pre_distance=[0.08, 0.04]).pre_distances() == [0.08, 0.04]
