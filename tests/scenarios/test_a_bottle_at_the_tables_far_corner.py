@@ -11,14 +11,12 @@ bottle is taken and lifted.
 
 from __future__ import annotations
 
-import json
 import textwrap
 from pathlib import Path
 
 import pytest
 
-from acfbt.trees.executor import run_tree
-from acfbt.trees.loader import load_tree
+from .runs import ended, run_traced
 
 SEED = 0  # a development seed
 
@@ -49,24 +47,9 @@ tree:
 
 def _run(pool, tmp_path: Path, rule: str, pre_distance: str):
     """The run, and the feedback of its grasps."""
-    path = tmp_path / rule / "tree.yaml"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(TREE.format(rule=rule, pre_distance=pre_distance))
-    spec = load_tree(path)
-    trace = path.with_suffix(".trace.jsonl")
-    result = run_tree(
-        spec, pool.get(spec.task, spec.perception, SEED), 30.0, seed=SEED, trace=trace
-    )
-    nodes = [
-        n for line in trace.read_text().splitlines() for n in json.loads(line).get("nodes", [])
-    ]
-    grasps = [
-        n["feedback"]
-        for n in nodes
-        if n["status"] in ("SUCCESS", "FAILURE")
-        and n["path"].rsplit("/", 1)[-1].startswith("grasp")
-    ]
-    return result, grasps
+    text = TREE.format(rule=rule, pre_distance=pre_distance)
+    result, nodes = run_traced(pool, tmp_path / rule / "tree.yaml", text, SEED, 30.0)
+    return result, ended(nodes, "grasp")
 
 
 @pytest.mark.slow

@@ -12,7 +12,6 @@ kept clear too) the bottle goes elsewhere and the mug is taken by its handle.
 
 from __future__ import annotations
 
-import json
 import textwrap
 from pathlib import Path
 
@@ -20,8 +19,8 @@ import pytest
 
 import acfbt.skills.builtin.arm as arm
 from acfbt.skills.world_model import anchor
-from acfbt.trees.executor import run_tree
-from acfbt.trees.loader import load_tree
+
+from .runs import ended, run_traced
 
 SEED = 0  # a development seed
 
@@ -58,22 +57,10 @@ tree:
 
 
 def _run(pool, tmp_path: Path, rule: str):
-    """The run, and the feedback of its place and of its mug grasps."""
-    path = tmp_path / rule / "tree.yaml"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(TREE.replace("{rule}", rule))
-    spec = load_tree(path)
-    trace = path.with_suffix(".trace.jsonl")
-    result = run_tree(
-        spec, pool.get(spec.task, spec.perception, SEED), 40.0, seed=SEED, trace=trace
-    )
-    nodes = [
-        n for line in trace.read_text().splitlines() for n in json.loads(line).get("nodes", [])
-    ]
-    ended = [n for n in nodes if n["status"] in ("SUCCESS", "FAILURE")]
-    placed = [n["feedback"] for n in ended if n["path"].rsplit("/", 1)[-1].startswith("place")]
-    grasps = [n["feedback"] for n in ended if n["path"].rsplit("/", 1)[-1].startswith("grasp")]
-    return result, placed, grasps
+    """The run, and the feedback of its place and of its grasps."""
+    text = TREE.replace("{rule}", rule)
+    result, nodes = run_traced(pool, tmp_path / rule / "tree.yaml", text, SEED, 40.0)
+    return result, ended(nodes, "place"), ended(nodes, "grasp")
 
 
 @pytest.mark.slow

@@ -12,14 +12,12 @@ it did not make.)
 
 from __future__ import annotations
 
-import json
 import textwrap
 from pathlib import Path
 
 import pytest
 
-from acfbt.trees.executor import run_tree
-from acfbt.trees.loader import load_tree
+from .runs import ended, run_traced
 
 SEED = 0  # a development seed
 
@@ -52,16 +50,10 @@ tree:
 
 
 def _pour(pool, tmp_path: Path, order: str):
-    path = tmp_path / order / "pour.yaml"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(TREE.format(order=order))
-    spec = load_tree(path)
-    episode = pool.get(spec.task, spec.perception, SEED)
-    trace = path.with_suffix(".trace.jsonl")
-    result = run_tree(spec, episode, 40.0, seed=SEED, trace=trace)
-    events = [json.loads(line) for line in trace.read_text().splitlines()]
-    nodes = [n for e in events for n in e.get("nodes", [])]
-    grasped = [n["feedback"] for n in nodes if n.get("feedback", "").startswith("grasped ")]
+    """The run, the feedback of its grasps that held, and of its pours that slipped."""
+    text = TREE.format(order=order)
+    result, nodes = run_traced(pool, tmp_path / order / "pour.yaml", text, SEED, 40.0)
+    grasped = [f for f in ended(nodes, "grasp") if f.startswith("grasped ")]
     slipped = [
         n["feedback"]
         for n in nodes
