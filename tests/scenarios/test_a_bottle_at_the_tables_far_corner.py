@@ -4,9 +4,9 @@ The YCB drink serve places its pourers anywhere on the table, out to its far cor
 hand fits the oval mustard bottle only across its narrow side, and at the far corner the
 arm cannot hold the hand level 8 cm short of the bottle on any of those headings, nor on
 the one from the robot's side, which has the wrist in the mug standing beside it (poured
-and put back): no grasp is reachable. With the rule (``pre_distance: [0.08, 0.04]`` on the YCB drink serve's pourer
-grasps) the candidates are tried again from 4 cm, one of those is within reach, and the
-bottle is taken and lifted.
+and put back): no grasp is reachable. With the rule (``pre_distance: [0.08, 0.04]`` on the
+YCB drink serve's pourer grasps) the candidates are tried again from 4 cm, one of those is
+within reach, and the bottle is taken and lifted.
 """
 
 from __future__ import annotations

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import Field
 
 from acfbt.core.robot import PANDA_REST_QPOS
@@ -140,7 +141,8 @@ class Grasp(ScriptedSkill):
             sets = [above_table(s, robot.table_top_z) for s in sets]
         robot.refresh_cloud()
         self._widths: dict[int, float] = {}
-        sets = [self._fitting(s, obj) for s in sets]
+        points = np.concatenate(robot.camera_points) if robot.camera_points else None
+        sets = [self._fitting(s, obj, points) for s in sets]
         candidates, fallback = sets[0], sets[1:]
         self._without_target = robot.object_exclusion(obj)
         robot.set_obstacles(exclude=self._without_target)  # the grasp pose touches the target
@@ -166,16 +168,13 @@ class Grasp(ScriptedSkill):
             raise SkillFailure(f"no reachable grasp among {self._total} candidates ({reasons})")
         return self._candidate_phases()
 
-    def _fitting(self, candidates, obj):
-        """The candidates that fit the hand around a container's body as the depth points
-        show it (``fitting_hand``: too wide ones are not tried, deep ones are backed off);
-        a failure naming the widths when none fits."""
-        import numpy as np
-
+    def _fitting(self, candidates, obj, points):
+        """The candidates that fit the hand around a container's body as the depth
+        ``points`` (world; None: none seen) show it (``fitting_hand``: too wide ones are not
+        tried, deep ones are backed off); a failure naming the widths when none fits."""
         across = [c for c in candidates if c.part is PartClass.CONTAINER]
-        if not across or not self.robot.camera_points:
+        if not across or points is None:
             return candidates
-        points = np.concatenate(self.robot.camera_points)
         fits, wide = fitting_hand(across, points, self.params.opening)
         if self.params.order == "narrowest":
             for cand in fits:
