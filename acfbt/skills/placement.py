@@ -26,6 +26,11 @@ MIN_GAP = 0.13
 """Least distance (m) between the placed object's centre and another object's."""
 REACH = (0.35, 0.72)
 """Horizontal distances (m) from the base at which a tabletop place is comfortably reachable."""
+CLEAR_RADII = (0.0, 0.06, 0.09, 0.12, 0.15, 0.18, 0.22, 0.26, 0.30, 0.34)
+"""Rings (m) around the origin searched for a clear spot, nearest first. They reach past the
+fan of corridors to three objects around a mug in the middle of the table (scenario "a mug
+put back in the bottle's way": no spot within 22 cm was clear, and the mug went back into
+the bottle's corridor)."""
 
 
 def ways_in(obj: ObjectACFs, pre_distance: float = PRE_GRASP_DISTANCE) -> list[np.ndarray]:
@@ -58,16 +63,17 @@ def clear_spots(
     others: Sequence[Sequence[float]],
     base: Sequence[float],
     *,
-    radii: Sequence[float] = (0.0, 0.06, 0.09, 0.12, 0.15, 0.18, 0.22),
+    radii: Sequence[float] | None = None,
     directions: int = 16,
     min_gap: float = MIN_GAP,
     half_width: float = CORRIDOR_HALF_WIDTH,
     reach: tuple[float, float] = REACH,
 ) -> list[np.ndarray]:
-    """Spots (x, y) on rings of ``radii`` around ``origin`` (``directions`` per ring),
-    nearest the origin first (on a ring, nearest the base first), that are within
-    ``reach`` of ``base``, at least ``min_gap`` from each of ``others`` and in none of
-    their corridors."""
+    """Spots (x, y) on rings of ``radii`` (default ``CLEAR_RADII``) around ``origin``
+    (``directions`` per ring), nearest the origin first (on a ring, nearest the base first),
+    that are within ``reach`` of ``base``, at least ``min_gap`` from each of ``others`` and in
+    none of their corridors."""
+    radii = CLEAR_RADII if radii is None else radii
     origin = np.asarray(origin, dtype=np.float64)[:2]
     base = np.asarray(base, dtype=np.float64)[:2]
     others = [np.asarray(o, dtype=np.float64)[:2] for o in others]

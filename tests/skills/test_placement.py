@@ -70,3 +70,16 @@ def test_a_bottle_beside_a_mug_handle_is_put_out_of_the_hand_s_way():
     np.testing.assert_allclose(centres_only[0], bottle)  # without the handle's way: stays
     spot = clear_spots(bottle, ways_in(mug), BASE)[0]
     assert np.linalg.norm(spot - ways_in(mug)[1][:2]) >= 0.13
+
+
+def test_a_mug_ringed_by_three_corridors_finds_a_spot_past_them():
+    # scenario "a mug put back in the bottle's way": the mug in the middle of the table, in
+    # the bottle's corridor, with the bowl's and the spoon's corridors fanning out beside it
+    mug, bottle, bowl, spoon = (-0.091, -0.012), (0.097, 0.041), (-0.028, 0.221), (0.032, -0.173)
+    others = [bottle, bowl, spoon]
+    assert blocks(mug, bottle, BASE)
+    assert clear_spots(mug, others, BASE, radii=(0.0, 0.06, 0.09, 0.12, 0.15, 0.18, 0.22)) == []
+    spot = clear_spots(mug, others, BASE)[0]
+    assert not any(blocks(spot, o, BASE) for o in others)
+    assert min(np.linalg.norm(spot - np.asarray(o)) for o in others) >= 0.13
+    assert 0.22 < np.linalg.norm(spot - np.asarray(mug)) <= 0.34

@@ -479,11 +479,19 @@ class Place(ScriptedSkill):
                         if all(robot.ik_from_here(pose) for pose in (down, above)):
                             return spot, turn, down, above
                 spot, turn = fallback, self.params.turns_deg[0]
+                chosen["none"] = True
                 return (spot, turn, *cleared_at(spot, turn))
 
             spot, turn, down, above = first_reachable()
             chosen["down"] = down
             self._where = self._describe(spot, origin) + (f", turned {turn:g} deg" if turn else "")
+            if chosen.get("none") and self.params.at is None:
+                kinds = "/".join(self.params.spot_kinds())
+                self._where += (
+                    f" (none of the {len(spots)} {kinds} spots within reach)"
+                    if spots
+                    else f" (no {kinds} spot on the table)"
+                )
             return above
 
         def carry():

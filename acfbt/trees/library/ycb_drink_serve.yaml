@@ -16,6 +16,10 @@
 # - where no 8 cm pre-grasp of a pourer is within reach, its grasps are tried again from
 #   4 cm (`pre_distance: [0.08, 0.04]`): at the table's far corner the arm cannot hold the
 #   hand level 8 cm short of the bottle (scenario "a bottle at the table's far corner").
+# - a pourer's held box is grown over what the cameras saw of it too (`held_box: seen`): the
+#   size prior's square box left the oval bottle's ends out, the planner carried it low past
+#   the bowl it had just filled, and it knocked the bowl over (scenario "a bottle carried
+#   low past the bowl").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -59,9 +63,10 @@ subtrees:
         - select: {category: "{category}", as: pourer}
         # an oval bottle across its narrow side (scenario "an oval bottle taken across its
         # diagonal"); at the table's far edge, a 4 cm pre-grasp where no 8 cm one is within
-        # reach (scenario "a bottle at the table's far corner")
+        # reach (scenario "a bottle at the table's far corner"); its held box grown over
+        # what was seen of it (scenario "a bottle carried low past the bowl")
         - call: robust_grasp
-          with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04]}
+          with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04], held_box: seen}
         - fallback:
             # carrying and pouring only while the hand holds the pourer (scenario "a pourer
             # slips from the hand mid-carry")
@@ -73,7 +78,7 @@ subtrees:
                 - call: robust_release
                 - select: {category: "{category}", as: pourer}
                 - call: robust_grasp
-                  with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04]}
+                  with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04], held_box: seen}
                 - call: carry_and_pour
                   with: {pourer: "{pourer}", receiver: "{receiver}"}
         - call: robust_place
