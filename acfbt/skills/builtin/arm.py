@@ -524,12 +524,20 @@ class Place(ScriptedSkill):
                 return HoldStream(robot.q(), robot.gripper, 1)
             return robot.stream(result)
 
-        phases = [Phase("lift clear", lift_clear)] if self.params.lift > 0 else []
+        def holding(label: str):
+            # an object that slipped on the way was not put down (scenario "an object slips
+            # from the hand on its way down")
+            return still_holding(robot, f"the held object slipped from the hand during '{label}'")
+
+        phases = (
+            [Phase("lift clear", lift_clear, holding("lift clear"))] if self.params.lift > 0 else []
+        )
         return phases + [
-            Phase("carry above the place", carry),
+            Phase("carry above the place", carry, holding("carry above the place")),
             Phase(
                 "lower to the table",
                 planned(robot, lambda: chosen["down"], "place", planners=planners),
+                holding("lower to the table"),
             ),
         ]
 

@@ -16,7 +16,13 @@ from acfbt.skills.api import Ref, SkillParams, strategies
 from acfbt.skills.motion.cartesian import ik_chain, rotation_about
 from acfbt.skills.motion.held import reach_beyond
 from acfbt.skills.registry import register_skill
-from acfbt.skills.scripted import Phase, ScriptedSkill, SkillFailure, summarise_reasons
+from acfbt.skills.scripted import (
+    Phase,
+    ScriptedSkill,
+    SkillFailure,
+    still_holding,
+    summarise_reasons,
+)
 from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
 
 UP = np.array([0.0, 0.0, 1.0])
@@ -123,11 +129,17 @@ class Stir(ScriptedSkill):
             robot.set_obstacles(exclude=exclude)  # the head goes into the container
             return timed(descend, 0.3)
 
+        def phase(label: str, start) -> Phase:
+            # a spoon that slipped from the hand stirs nothing (scenario "a spoon slips from
+            # the hand as it is turned head-down")
+            slipped = f"the spoon slipped from the hand during '{label}'"
+            return Phase(label, start, still_holding(robot, slipped))
+
         return [
-            Phase("bring the spoon head-down above the container", to_above),
-            Phase("descend to the container keypoint", descend_checked),
-            Phase(f"stir {p.strokes} strokes", lambda: timed(strokes_path, p.speed)),
-            Phase("lift the spoon out", lambda: timed(np.vstack([robot.q(), [q_above]]), 0.3)),
+            phase("bring the spoon head-down above the container", to_above),
+            phase("descend to the container keypoint", descend_checked),
+            phase(f"stir {p.strokes} strokes", lambda: timed(strokes_path, p.speed)),
+            phase("lift the spoon out", lambda: timed(np.vstack([robot.q(), [q_above]]), 0.3)),
         ]
 
     def _over_the_floor(self, bottom: np.ndarray, axis: np.ndarray) -> np.ndarray:

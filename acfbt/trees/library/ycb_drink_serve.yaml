@@ -53,8 +53,8 @@ tree:
       with: {object: "{spoon}", part: stir, hold: end, held_box: seen}
     - call: robust_lift
     - stir: {in: "{receiver}", strokes: 3, tip_clearance: 0.01, berths: [0.025, 0.0]}
-    - call: robust_place
-    - call: robust_release
+    - call: put_down
+      with: {spots: [grasp_spot, beside]}
 subtrees:
   pour_into:
     params: {category: str, receiver: object}
@@ -81,9 +81,8 @@ subtrees:
                   with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04], held_box: seen}
                 - call: carry_and_pour
                   with: {pourer: "{pourer}", receiver: "{receiver}"}
-        - call: robust_place
+        - call: put_down
           with: {spots: [clear]}
-        - call: robust_release
         - home: {}
   carry_and_pour:
     params: {pourer: object, receiver: object}
@@ -95,3 +94,15 @@ subtrees:
             - call: robust_lift
             - call: robust_pour
               with: {receiver: "{receiver}"}
+  put_down:
+    # put the held object down and let go; where it slipped from the hand on the way, there
+    # is nothing left to put down (scenario "an object slips from the hand on its way down":
+    # `place` fails once the hand is empty, and the pours go on)
+    params: {spots: any}
+    tree:
+      sequence:
+        - fallback:
+            - call: robust_place
+              with: {spots: "{spots}"}
+            - inverter: {holding: {}}
+        - call: robust_release
