@@ -373,40 +373,41 @@ def test_clearing_debris_keeps_what_is_tall_or_beside_the_footprint(pool):
     np.testing.assert_allclose(left, [tall_under, low_beside])
 
 
+def slip_during(skill, episode, phase: str) -> None:
+    """Tick ``skill`` until its ``phase`` runs, then open the hand as a slip would (the
+    gripper and the command of the skill's motion stream)."""
+    from acfbt.skills.motion.stream import GRIPPER_OPEN
+
+    for _ in range(2000):
+        status = tick(skill, episode)
+        if status != Status.RUNNING or skill.feedback_message.startswith(phase):
+            break
+    assert status == Status.RUNNING, skill.feedback_message
+    episode.context.robot.gripper = GRIPPER_OPEN
+    stream = getattr(skill, "_stream", None)
+    if stream is not None:
+        stream.set_gripper(GRIPPER_OPEN)
+
+
 def test_place_fails_when_the_object_slips_from_the_hand_on_the_way(pool):
     # scenario "an object slips from the hand on its way down": the hand opens mid-carry (as
     # a slip would); place must not report the object put down
-    from acfbt.skills.motion.stream import GRIPPER_OPEN
-
     episode = pool.get(TaskSpec(MUG), ORACLE, 1)
-    robot = episode.context.robot
     ports = perceive(episode, "mug")
-    assert (
-        run(make("grasp", episode, ports, object="{obj}", part="handle"), episode) == Status.SUCCESS
-    )
+    grasp = make("grasp", episode, ports, object="{obj}", part="handle")
+    assert run(grasp, episode) == Status.SUCCESS, grasp.feedback_message
     assert run(make("lift", episode, ports, height=0.15), episode) == Status.SUCCESS
     place = make("place", episode, ports)
-    for _ in range(2000):
-        status = tick(place, episode)
-        if status != Status.RUNNING or place.feedback_message == "carry above the place":
-            break
-    assert status == Status.RUNNING, place.feedback_message
-    robot.gripper = GRIPPER_OPEN
-    stream = getattr(place, "_stream", None)
-    if stream is not None:
-        stream.set_gripper(GRIPPER_OPEN)
+    slip_during(place, episode, "carry above the place")
     assert run(place, episode) == Status.FAILURE
     assert "slipped from the hand during 'carry above the place'" in place.feedback_message
-    assert robot.held is None  # the world model lets go of it too
+    assert episode.context.robot.held is None  # the world model lets go of it too
 
 
 def test_stir_fails_when_the_spoon_slips_from_the_hand_on_the_way(pool):
     # scenario "a spoon slips from the hand as it is turned head-down": the hand opens while
     # the spoon is brought above the container; stir must not report a stir
-    from acfbt.skills.motion.stream import GRIPPER_OPEN
-
     episode = pool.get(TaskSpec("ACF-Stir-v1"), ORACLE, 0)
-    robot = episode.context.robot
     ports = perceive(episode, "spoon")
     select = make("select", episode, ports, category="bowl", **{"as": "bowl"})
     assert run(select, episode) == Status.SUCCESS, select.feedback_message
@@ -414,17 +415,7 @@ def test_stir_fails_when_the_spoon_slips_from_the_hand_on_the_way(pool):
     assert run(grasp, episode) == Status.SUCCESS, grasp.feedback_message
     assert run(make("lift", episode, ports, height=0.15), episode) == Status.SUCCESS
     stir = make("stir", episode, ports, **{"in": "{bowl}"})
-    for _ in range(2000):
-        status = tick(stir, episode)
-        if status != Status.RUNNING or stir.feedback_message.startswith("bring the spoon"):
-            break
-    assert status == Status.RUNNING, stir.feedback_message
-    robot.gripper = GRIPPER_OPEN
-    stream = getattr(stir, "_stream", None)
-    if stream is not None:
-        stream.set_gripper(GRIPPER_OPEN)
+    slip_during(stir, episode, "bring the spoon head-down")
     assert run(stir, episode) == Status.FAILURE
-    assert (
-        "the spoon slipped from the hand during 'bring the spoon head-down" in stir.feedback_message
-    )
-    assert robot.held is None
+    assert "the spoon slipped from the hand during 'bring the spoon" in stir.feedback_message
+    assert episode.context.robot.held is None
