@@ -21,6 +21,8 @@ RULES: tuple[tuple[str, str], ...] = (
     (r"no reachable grasp", "grasp: no reachable candidate"),
     (r"no grasp held", "grasp: no candidate held"),
     (r"pourer slipped", "pour: pourer slipped"),
+    (r"spoon slipped", "stir: spoon slipped"),
+    (r"held object slipped", "place: object slipped"),
     (r"slipped", "lift: object slipped"),
     (r"no path to lift", "lift: no path"),
     (r"no reachable stirring pose", "stir: no reachable pose"),

@@ -16,6 +16,8 @@ from acfbt.seeds import REPORT_SEED, describe, seed_range
         ("grasp_mug/retry/sequence/grasp: no reachable grasp among 30 candidates (17x pre-grasp in collision)", "grasp: no reachable candidate"),
         ("grasp_mug/lift: object slipped during lift", "lift: object slipped"),
         ("pour/robust_pour/fallback/pour[0]: the pourer slipped from the hand during 'tilt 130 deg to pour'", "pour: pourer slipped"),
+        ("ycb_drink_serve/stir: the spoon slipped from the hand during 'bring the spoon head-down above the container'", "stir: spoon slipped"),
+        ("x/put_down/sequence/fallback/robust_place/place: the held object slipped from the hand during 'carry above the place'", "place: object slipped"),
         ("evaluator: the bowl received 27 of 40 particles poured from the mug (ratio 0.68 <= 0.7)", "pour: ratio below target"),
         ("drink_serve/home: planner found no path home: Goal in collision: panda_link4-point_cloud", "home: no path (home)"),
         ("crash: worker died (killed by signal 11 (SIGSEGV))", "crash (worker died)"),
