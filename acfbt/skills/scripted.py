@@ -215,6 +215,15 @@ def still_holding(robot, message: str):
     return check
 
 
+def holding_phase(robot, what: str, label: str, start: Callable[[], object]) -> Phase:
+    """A phase ``label`` with ``start`` that fails with "``what`` slipped from the hand
+    during '``label``'" where the held object is gone from the hand once it is done
+    (``still_holding``): a skill whose object slipped did not do its job."""
+    return Phase(
+        label, start, still_holding(robot, f"{what} slipped from the hand during '{label}'")
+    )
+
+
 def gripping(robot, gripper: float, seconds: float = 0.5):
     """A phase start function: hold the arm and move the gripper for ``seconds``."""
 

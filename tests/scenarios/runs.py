@@ -18,8 +18,17 @@ def run_traced(pool, path: Path, text: str, seed: int, sim_time: float) -> tuple
     trace = path.with_suffix(".trace.jsonl")
     episode = pool.get(spec.task, spec.perception, seed)
     result = run_tree(spec, episode, sim_time, seed=seed, trace=trace)
-    events = [json.loads(line) for line in trace.read_text().splitlines()]
-    return result, [n for e in events for n in e.get("nodes", [])]
+    return result, trace_nodes(trace.read_text())
+
+
+def trace_nodes(text: str) -> list[dict]:
+    """The node records of a trace's JSON lines, in order."""
+    return [n for line in text.splitlines() for n in json.loads(line).get("nodes", [])]
+
+
+def last_records(nodes: list) -> dict[str, dict]:
+    """Each node path's last record that is not a halt (``INVALID``), by path."""
+    return {n["path"]: n for n in nodes if n["status"] != "INVALID"}
 
 
 def ended(nodes: list, skill: str) -> list[str]:

@@ -12,7 +12,6 @@ go, finds the pourer again and picks it up) the tree recovers and pours.
 from __future__ import annotations
 
 import io
-import json
 import textwrap
 from pathlib import Path
 
@@ -24,6 +23,7 @@ from acfbt.trees.loader import load_tree
 from acfbt.trees.spec import PerceptionSpec, TaskSpec
 
 from .drink_serve import LIBRARY, slip
+from .runs import last_records, trace_nodes
 
 SEED = 3  # a development seed
 CARRY = "carry_and_pour"
@@ -93,11 +93,7 @@ def _slip_while_lifting(pool, path: Path):
 
     trace = io.StringIO()
     result = run_tree(spec, episode, 150.0, seed=SEED, on_tick=on_tick, built=built, trace=trace)
-    ended = {}
-    for line in trace.getvalue().splitlines():
-        for node in json.loads(line).get("nodes", []):
-            if node["status"] != "INVALID":
-                ended[node["path"]] = node["status"]
+    ended = {path: n["status"] for path, n in last_records(trace_nodes(trace.getvalue())).items()}
     return result, slipped, ended
 
 

@@ -12,7 +12,6 @@ take the bottle.
 from __future__ import annotations
 
 import io
-import json
 from pathlib import Path
 
 import pytest
@@ -22,6 +21,7 @@ from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
 from .drink_serve import LIBRARY, slip
+from .runs import last_records, trace_nodes
 
 SEED = 0  # a development seed
 
@@ -65,7 +65,7 @@ def _tree(tmp_path: Path, rule_on: bool) -> Path:
 
 def _slip_while_placing(pool, path: Path):
     """Run the tree; open the gripper once ``place`` carries the mug. The result, whether it
-    slipped, and the last status and feedback of each node path."""
+    slipped, and the last record of each node path (``runs.last_records``)."""
     spec = load_tree(path)
     episode = pool.get(spec.task, spec.perception, SEED)
     robot = episode.context.robot
@@ -83,24 +83,20 @@ def _slip_while_placing(pool, path: Path):
 
     trace = io.StringIO()
     result = run_tree(spec, episode, 60.0, seed=SEED, on_tick=on_tick, built=built, trace=trace)
-    ended = {}
-    for line in trace.getvalue().splitlines():
-        for node in json.loads(line).get("nodes", []):
-            if node["status"] in ("SUCCESS", "FAILURE"):
-                ended[node["path"]] = (node["status"], node["feedback"])
-    return result, slipped, ended
+    return result, slipped, last_records(trace_nodes(trace.getvalue()))
 
 
 @pytest.mark.slow
 def test_a_pourer_that_slips_on_its_way_down_is_let_go_and_the_tree_goes_on(pool, tmp_path):
     result, slipped, ended = _slip_while_placing(pool, _tree(tmp_path, rule_on=False))
     assert slipped, "the gripper was never opened"
-    place = [v for p, v in ended.items() if p.rsplit("/", 1)[-1].startswith("place")]
-    assert place and place[-1][0] == "FAILURE" and "slipped from the hand" in place[-1][1], place
+    place = [n for p, n in ended.items() if p.rsplit("/", 1)[-1].startswith("place")]
+    assert place and place[-1]["status"] == "FAILURE", place
+    assert "slipped from the hand" in place[-1]["feedback"], place
     assert result.status == "FAILURE"
     assert not [p for p in ended if p.startswith("slip/robust_grasp[1]")]  # no bottle grasp
 
     result, slipped, ended = _slip_while_placing(pool, _tree(tmp_path, rule_on=True))
     assert slipped, "the gripper was never opened"
     assert result.status == "SUCCESS", result.reason  # let go, and the bottle was taken
-    assert ended["slip/robust_grasp[1]/retry/sequence/grasp"][0] == "SUCCESS", ended
+    assert ended["slip/robust_grasp[1]/retry/sequence/grasp"]["status"] == "SUCCESS", ended

@@ -22,6 +22,7 @@ from acfbt.skills.scripted import (
     ScriptedSkill,
     SkillFailure,
     gripping,
+    holding_phase,
     planned,
     still_holding,
 )
@@ -473,19 +474,19 @@ class Place(ScriptedSkill):
                 return down, above
 
             def first_reachable():
+                """The first reachable spot, its turn and poses, and whether one was found."""
                 for spot in spots:
                     for turn in self.params.turns_deg:
                         down, above = cleared_at(spot, turn)
                         if all(robot.ik_from_here(pose) for pose in (down, above)):
-                            return spot, turn, down, above
+                            return spot, turn, down, above, True
                 spot, turn = fallback, self.params.turns_deg[0]
-                chosen["none"] = True
-                return (spot, turn, *cleared_at(spot, turn))
+                return (spot, turn, *cleared_at(spot, turn), False)
 
-            spot, turn, down, above = first_reachable()
+            spot, turn, down, above, found = first_reachable()
             chosen["down"] = down
             self._where = self._describe(spot, origin) + (f", turned {turn:g} deg" if turn else "")
-            if chosen.get("none") and self.params.at is None:
+            if not found and self.params.at is None:
                 kinds = "/".join(self.params.spot_kinds())
                 self._where += (
                     f" (none of the {len(spots)} {kinds} spots within reach)"
@@ -524,22 +525,17 @@ class Place(ScriptedSkill):
                 return HoldStream(robot.q(), robot.gripper, 1)
             return robot.stream(result)
 
-        def holding(label: str):
-            # an object that slipped on the way was not put down (scenario "an object slips
-            # from the hand on its way down")
-            return still_holding(robot, f"the held object slipped from the hand during '{label}'")
-
-        phases = (
-            [Phase("lift clear", lift_clear, holding("lift clear"))] if self.params.lift > 0 else []
-        )
-        return phases + [
-            Phase("carry above the place", carry, holding("carry above the place")),
-            Phase(
+        # an object that slipped on the way was not put down (scenario "an object slips from
+        # the hand on its way down")
+        phases = [("lift clear", lift_clear)] if self.params.lift > 0 else []
+        phases += [
+            ("carry above the place", carry),
+            (
                 "lower to the table",
                 planned(robot, lambda: chosen["down"], "place", planners=planners),
-                holding("lower to the table"),
             ),
         ]
+        return [holding_phase(robot, "the held object", label, start) for label, start in phases]
 
     def _describe(self, spot: np.ndarray, origin: np.ndarray) -> str:
         if self.params.at is not None:

@@ -25,10 +25,9 @@ from acfbt.skills.motion.upright import upright_joint_line
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (
     HoldStream,
-    Phase,
     ScriptedSkill,
     SkillFailure,
-    still_holding,
+    holding_phase,
     summarise_reasons,
 )
 
@@ -455,14 +454,7 @@ class Pour(ScriptedSkill):
             (f"hold the pour {p.hold_s:.1f} s", hold),
             ("return upright", lambda: timed(np.vstack([robot.q(), tilt[::-1]]), p.return_speed)),
         ]
-        return [
-            Phase(
-                label,
-                start,
-                check=still_holding(robot, f"the pourer slipped from the hand during '{label}'"),
-            )
-            for label, start in phases
-        ]
+        return [holding_phase(robot, "the pourer", label, start) for label, start in phases]
 
     def done_message(self) -> str:
         return f"poured into {self._receiver} from H = {self._height:.2f} m"

@@ -17,10 +17,9 @@ from acfbt.skills.motion.cartesian import ik_chain, rotation_about
 from acfbt.skills.motion.held import reach_beyond
 from acfbt.skills.registry import register_skill
 from acfbt.skills.scripted import (
-    Phase,
     ScriptedSkill,
     SkillFailure,
-    still_holding,
+    holding_phase,
     summarise_reasons,
 )
 from acfbt.skills.utensil import container_part, frame_from_axes, held_spoon
@@ -129,18 +128,15 @@ class Stir(ScriptedSkill):
             robot.set_obstacles(exclude=exclude)  # the head goes into the container
             return timed(descend, 0.3)
 
-        def phase(label: str, start) -> Phase:
-            # a spoon that slipped from the hand stirs nothing (scenario "a spoon slips from
-            # the hand as it is turned head-down")
-            slipped = f"the spoon slipped from the hand during '{label}'"
-            return Phase(label, start, still_holding(robot, slipped))
-
-        return [
-            phase("bring the spoon head-down above the container", to_above),
-            phase("descend to the container keypoint", descend_checked),
-            phase(f"stir {p.strokes} strokes", lambda: timed(strokes_path, p.speed)),
-            phase("lift the spoon out", lambda: timed(np.vstack([robot.q(), [q_above]]), 0.3)),
+        # a spoon that slipped from the hand stirs nothing (scenario "a spoon slips from the
+        # hand as it is turned head-down")
+        phases = [
+            ("bring the spoon head-down above the container", to_above),
+            ("descend to the container keypoint", descend_checked),
+            (f"stir {p.strokes} strokes", lambda: timed(strokes_path, p.speed)),
+            ("lift the spoon out", lambda: timed(np.vstack([robot.q(), [q_above]]), 0.3)),
         ]
+        return [holding_phase(robot, "the spoon", label, start) for label, start in phases]
 
     def _over_the_floor(self, bottom: np.ndarray, axis: np.ndarray) -> np.ndarray:
         """``bottom`` raised along the container ``axis`` until the head-down utensil's end

@@ -18,8 +18,8 @@
 #   hand level 8 cm short of the bottle (scenario "a bottle at the table's far corner").
 # - a pourer's held box is grown over what the cameras saw of it too (`held_box: seen`): the
 #   size prior's square box left the oval bottle's ends out, the planner carried it low past
-#   the bowl it had just filled, and it knocked the bowl over (scenario "a bottle carried
-#   low past the bowl").
+#   the bowl it had just filled, and it struck the bowl and tipped the pours out (scenario
+#   "a bottle carried low past the bowl").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
