@@ -5,7 +5,12 @@
 #   stir keeps its end 1 cm over the table (`tip_clearance`: the scan's scoop keypoint sits
 #   3 cm from its end) and turns it head-down with a 2.5 cm berth around the seen points
 #   first (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the
-#   bowl's floor");
+#   bowl's floor"); the spoon is taken by any of its pinches (`hold` left at `any`), not
+#   near its tail first (`hold: end`, as `drink_serve.yaml` takes the procedural spoon):
+#   pinched 6 cm from its middle, the scan's tapered, rounded handle touches each pad at
+#   one corner, and the spoon turned in the pads and twisted out of them as the wrist
+#   turned it head-down (scenario "a spoon pinched near its tail twists out as it is
+#   turned head-down");
 # - where the hand cannot take the mug first, the bottle is poured first (scenario "a mug
 #   the hand cannot take first"), after letting go of what the first branch may have left
 #   in the world model's hand (scenario "a pourer the hand lost twice");
@@ -50,7 +55,7 @@ tree:
                   with: {category: mug, receiver: "{receiver}"}
     - select: {category: spoon, as: spoon}
     - call: robust_grasp
-      with: {object: "{spoon}", part: stir, hold: end, held_box: seen}
+      with: {object: "{spoon}", part: stir, held_box: seen}
     - call: robust_lift
     - stir: {in: "{receiver}", strokes: 3, tip_clearance: 0.01, berths: [0.025, 0.0]}
     - call: put_down
