@@ -7,10 +7,10 @@
 #   first (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the
 #   bowl's floor"); the spoon is taken by any of its pinches (`hold` left at `any`), not
 #   near its tail first (`hold: end`, as `drink_serve.yaml` takes the procedural spoon):
-#   pinched 6 cm from its middle, the scan's tapered, rounded handle touches each pad at
-#   one corner, and the spoon turned in the pads and twisted out of them as the wrist
-#   turned it head-down (scenario "a spoon pinched near its tail twists out as it is
-#   turned head-down");
+#   pinched 3 cm tailward of the handle's middle, the scan's tapered, rounded handle
+#   touches each pad at one corner, and the spoon turned in the pads and twisted out of
+#   them as the wrist turned it head-down (scenario "a spoon pinched near its tail twists
+#   out as it is turned head-down");
 # - where the hand cannot take the mug first, the bottle is poured first (scenario "a mug
 #   the hand cannot take first"), after letting go of what the first branch may have left
 #   in the world model's hand (scenario "a pourer the hand lost twice");

@@ -4,10 +4,7 @@
 # keeps its end 1 cm over the table (`tip_clearance`: the scan's scoop keypoint sits 3 cm
 # from its end) and turns it head-down with a 2.5 cm berth around the seen points first
 # (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the bowl's
-# floor"); the spoon is taken by any of its pinches, not near its tail first (`hold: end`,
-# as `stir.yaml` takes the procedural spoon): there the scan's tapered handle touches each
-# pad at one corner and twists out as the wrist turns it (scenario "a spoon pinched near
-# its tail twists out as it is turned head-down").
+# floor").
 name: ycb_stir
 task: ACF-YCB-Stir-v1
 perception: oracle
@@ -18,7 +15,7 @@ tree:
     - select: {category: bowl, as: receiver}
     - select: {category: spoon, as: spoon}
     - call: robust_grasp
-      with: {object: "{spoon}", part: stir, held_box: seen}
+      with: {object: "{spoon}", part: stir, hold: end, held_box: seen}
     - call: robust_lift
     - stir: {in: "{receiver}", strokes: 3, tip_clearance: 0.01, berths: [0.025, 0.0]}
     - call: robust_place
