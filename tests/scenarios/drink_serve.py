@@ -1,11 +1,9 @@
-"""Pieces the drink-serve scenarios share: the YCB tree's pours alone, and a slip of the hand."""
+"""What the drink-serve scenarios share: the YCB tree's pours alone."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-
-from acfbt.skills.motion.stream import GRIPPER_OPEN
 
 LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
 
@@ -21,12 +19,3 @@ def ycb_pours(folder: Path, edit: Callable[[str], str] = lambda tree: tree) -> P
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(head + tree + library[library.index("subtrees:") :])
     return path
-
-
-def slip(robot, running) -> None:
-    """The hand lets go as a slip would: the gripper opens, and so does the command of the
-    ``running`` skill's motion stream."""
-    robot.gripper = GRIPPER_OPEN
-    stream = getattr(running, "_stream", None)
-    if stream is not None and hasattr(stream, "set_gripper"):
-        stream.set_gripper(GRIPPER_OPEN)

@@ -22,7 +22,8 @@ from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 from acfbt.trees.spec import PerceptionSpec, TaskSpec
 
-from .drink_serve import LIBRARY, slip
+from ..skills.drive import slip
+from .drink_serve import LIBRARY
 from .runs import last_records, trace_nodes
 
 SEED = 3  # a development seed

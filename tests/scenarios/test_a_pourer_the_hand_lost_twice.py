@@ -25,7 +25,8 @@ from acfbt.trees.builder import build_tree
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
-from .drink_serve import slip, ycb_pours
+from ..skills.drive import slip
+from .drink_serve import ycb_pours
 
 SEED = 0  # a development seed where both pours go through without a slip
 RULE = "            - release: {back_off: 0}\n"

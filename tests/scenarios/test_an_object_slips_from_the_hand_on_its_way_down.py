@@ -20,7 +20,8 @@ from acfbt.trees.builder import build_tree
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
-from .drink_serve import LIBRARY, slip
+from ..skills.drive import slip
+from .drink_serve import LIBRARY
 from .runs import last_records, trace_nodes
 
 SEED = 0  # a development seed

@@ -1,7 +1,7 @@
 """Driving skills directly on real simulated episodes, the way the executor ticks them.
 
 Shared by the skill tests and the scenario tests: a dict-backed ``Ports`` and ``make`` /
-``tick`` / ``run`` / ``perceive`` (the ``pool`` fixture, one ``EpisodePool`` per module, is
+``tick`` / ``run`` / ``perceive``, and ``slip``, the hand letting go as a slip would (the ``pool`` fixture, one ``EpisodePool`` per module, is
 in ``tests/conftest.py``).
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from acfbt.skills import background
+from acfbt.skills.motion.stream import GRIPPER_OPEN
 from acfbt.skills.registry import get_skill
 from acfbt.skills.testing import DictPorts
 from acfbt.trees.spec import PerceptionSpec
@@ -60,3 +61,12 @@ def perceive(episode, category: str) -> DictPorts:
     select = make("select", episode, ports, category=category, **{"as": "obj"})
     assert run(select, episode) == Status.SUCCESS, select.feedback_message
     return ports
+
+
+def slip(robot, running) -> None:
+    """The hand lets go as a slip would: the gripper opens, and so does the command of the
+    ``running`` skill's motion stream."""
+    robot.gripper = GRIPPER_OPEN
+    stream = getattr(running, "_stream", None)
+    if stream is not None and hasattr(stream, "set_gripper"):
+        stream.set_gripper(GRIPPER_OPEN)

@@ -17,7 +17,7 @@ from acfbt.skills.motion.planner import STRAIGHT_OR_FREE
 from acfbt.skills.registry import get_skill
 from acfbt.trees.spec import TaskSpec
 
-from .drive import BOTTLE, MUG, ORACLE, DictPorts, make, perceive, run, tick
+from .drive import BOTTLE, MUG, ORACLE, DictPorts, make, perceive, run, slip, tick
 
 
 def qvel(episode) -> np.ndarray:
@@ -376,17 +376,12 @@ def test_clearing_debris_keeps_what_is_tall_or_beside_the_footprint(pool):
 def slip_during(skill, episode, phase: str) -> None:
     """Tick ``skill`` until its ``phase`` runs, then open the hand as a slip would (the
     gripper and the command of the skill's motion stream)."""
-    from acfbt.skills.motion.stream import GRIPPER_OPEN
-
     for _ in range(2000):
         status = tick(skill, episode)
         if status != Status.RUNNING or skill.feedback_message.startswith(phase):
             break
     assert status == Status.RUNNING, skill.feedback_message
-    episode.context.robot.gripper = GRIPPER_OPEN
-    stream = getattr(skill, "_stream", None)
-    if stream is not None:
-        stream.set_gripper(GRIPPER_OPEN)
+    slip(episode.context.robot, skill)
 
 
 def test_place_fails_when_the_object_slips_from_the_hand_on_the_way(pool):
