@@ -36,6 +36,14 @@ outside its prior box": the scan's bowl hangs 4.6 mm out of the box its category
 prior gives where the cameras see it, and a path found free dragged it over a bowl's
 rim)."""
 
+SEEN_LINK = 0.01
+"""Metres: a point in the margin around the held object's box is taken as the object's own
+only if a chain of seen points, each this close to the next, joins it to the points inside
+the box (scenario "spilled particles beside a lying spoon": a particle 2.7 cm off the
+scanned spoon's head, inside the margin, stretched the box 1.4 cm past the spoon's end, and
+the stir then held the head that much too high above the bowl). Depth points on one
+surface lie 2-5 mm apart where the cameras see the table's objects."""
+
 
 @dataclass
 class HeldObject:
@@ -136,7 +144,7 @@ def grow_to_seen(
     seen = np.concatenate([np.asarray(p, dtype=np.float64).reshape(-1, 3) for p in points])
     seen = seen[seen[:, 2] > table_z + TABLE_FILTER_Z]
     local = (seen - box_world[:3, 3]) @ box_world[:3, :3]
-    local = local[np.all(np.abs(local) <= half + margin, axis=1)]
+    local = _joined(local[np.all(np.abs(local) <= half + margin, axis=1)], half)
     if not len(local):
         return 0
     low, high = np.minimum(-half, local.min(axis=0)), np.maximum(half, local.max(axis=0))
@@ -146,6 +154,22 @@ def grow_to_seen(
     held.size = high - low
     held.box = (pose, held.size / 2)
     return len(local)
+
+
+def _joined(local: np.ndarray, half: np.ndarray, link: float = SEEN_LINK) -> np.ndarray:
+    """The points (box frame) inside the box ``half``, and those around it that a chain of
+    points at most ``link`` apart joins to them (``SEEN_LINK``)."""
+    from scipy.spatial import cKDTree
+
+    inside = np.all(np.abs(local) <= half, axis=1)
+    kept, rest = local[inside], local[~inside]
+    while len(kept) and len(rest):
+        dist, _ = cKDTree(kept).query(rest, distance_upper_bound=link)
+        near = dist <= link
+        if not near.any():
+            break
+        kept, rest = np.concatenate([kept, rest[near]]), rest[~near]
+    return kept
 
 
 def without_debris_under(
