@@ -130,32 +130,6 @@ class PourParams(SkillParams):
         le=40,
         description="how many direct candidates (the first in order) the upright_rrt planner tries",
     )
-    tilt_about: Literal["any", "pads"] = Field(
-        default="any",
-        description="any: the hand's turns on the way (0, +-45, +-90 deg about the vertical) "
-        "in that order; pads: those that tilt the pourer about an axis across the fingers' "
-        "closing direction first, so the pads' width holds its weight's turn rather than "
-        "friction twisting on them (a bottle pinched above its centre of mass)",
-    )
-
-
-HAND_TURNS = (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2)
-"""The hand's turns (rad, about the vertical) on the way to a pouring pose, in the order
-tried with ``tilt_about: any``."""
-
-
-def hand_turns(tcp: np.ndarray, beside: np.ndarray, tilt_about: str = "any") -> list[float]:
-    """The hand's turns about the vertical on the way to the pouring pose ``beside`` (unit,
-    horizontal) the receiver, in the order tried. ``pads``: those that leave the fingers'
-    closing direction (the TCP's y) most nearly across the tilt's axis first (scenario "a
-    bottle pinched above its centre of mass turns in the pads as it tilts"); ties keep
-    ``HAND_TURNS``' order."""
-    yaws = list(HAND_TURNS)
-    if tilt_about == "pads":
-        axis = np.cross(-np.asarray(beside, dtype=np.float64), UP)  # as ``_tilt_poses``
-        axis /= np.linalg.norm(axis)
-        yaws.sort(key=lambda y: round(abs(rotation_about(UP, y) @ tcp[:3, 1] @ axis), 2))
-    return yaws
 
 
 def upright_transport(
@@ -381,7 +355,7 @@ class Pour(ScriptedSkill):
             lines = [
                 (target_kp, beside, upright_transport(tcp, src.keypoint, target_kp, yaw))
                 for target_kp, beside in targets
-                for yaw in hand_turns(tcp, beside, p.tilt_about)
+                for yaw in (0.0, np.pi / 4, -np.pi / 4, np.pi / 2, -np.pi / 2)
             ]
             over = []
             for target_kp, beside in targets:

@@ -54,7 +54,6 @@ subtrees:
       hold_s: {type: float, default: 3.0}
       flow_stop_s: {type: float, default: 0.5}
       transport_speed: {type: float, default: 1.0}
-      tilt_about: {type: str, default: any}
     tree:
       fallback:
         - pour:
@@ -65,7 +64,6 @@ subtrees:
             hold_s: "{hold_s}"
             flow_stop_s: "{flow_stop_s}"
             transport_speed: "{transport_speed}"
-            tilt_about: "{tilt_about}"
             heights: [0.15]
             berths: [0.025, 0.0]
             routes: [direct, over]
@@ -78,7 +76,6 @@ subtrees:
             hold_s: "{hold_s}"
             flow_stop_s: "{flow_stop_s}"
             transport_speed: "{transport_speed}"
-            tilt_about: "{tilt_about}"
             heights: [0.15]
             berths: [0.0]
             routes: [direct]
@@ -92,7 +89,6 @@ subtrees:
             hold_s: "{hold_s}"
             flow_stop_s: "{flow_stop_s}"
             transport_speed: "{transport_speed}"
-            tilt_about: "{tilt_about}"
             heights: [0.19, 0.22]
             berths: [0.025, 0.0]
             routes: [direct, over]

@@ -24,12 +24,7 @@
 # - a pourer's held box is grown over what the cameras saw of it too (`held_box: seen`): the
 #   size prior's square box left the oval bottle's ends out, the planner carried it low past
 #   the bowl it had just filled, and it struck the bowl and tipped the pours out (scenario
-#   "a bottle carried low past the bowl");
-# - the bottle is tilted about an axis across the fingers' closing direction where a turn
-#   of the hand on the way allows it (`tilt_about: pads`): pinched across its narrow side
-#   3 cm above its keypoint, the mustard bottle turned in the pads about their closing
-#   direction as it tilted, and fell out (scenario "a bottle pinched above its centre of
-#   mass turns in the pads as it tilts").
+#   "a bottle carried low past the bowl").
 name: ycb_drink_serve
 task: ACF-YCB-DrinkServe-v1
 perception: oracle
@@ -46,14 +41,14 @@ tree:
               with: {category: mug, receiver: "{receiver}"}
             - set: {key: mug_poured, value: true}
             - call: pour_into
-              with: {category: bottle, receiver: "{receiver}", tilt_about: pads}
+              with: {category: bottle, receiver: "{receiver}"}
         - sequence:
             - inverter: {holding: {}}
             # a pourer that slipped from the hand in the first branch is still the world
             # model's held object: let it go first (scenario "a pourer the hand lost twice")
             - release: {back_off: 0}
             - call: pour_into
-              with: {category: bottle, receiver: "{receiver}", tilt_about: pads}
+              with: {category: bottle, receiver: "{receiver}"}
             - fallback:
                 - check: {key: mug_poured, exists: true}
                 - call: pour_into
@@ -67,7 +62,7 @@ tree:
       with: {spots: [grasp_spot, beside]}
 subtrees:
   pour_into:
-    params: {category: str, receiver: object, tilt_about: {type: str, default: any}}
+    params: {category: str, receiver: object}
     tree:
       sequence:
         - select: {category: "{category}", as: pourer}
@@ -81,7 +76,7 @@ subtrees:
             # carrying and pouring only while the hand holds the pourer (scenario "a pourer
             # slips from the hand mid-carry")
             - call: carry_and_pour
-              with: {pourer: "{pourer}", receiver: "{receiver}", tilt_about: "{tilt_about}"}
+              with: {pourer: "{pourer}", receiver: "{receiver}"}
             # it slipped (the hand is empty): let go, find it again, pick it up, pour
             - sequence:
                 - inverter: {holding: {}}
@@ -90,12 +85,12 @@ subtrees:
                 - call: robust_grasp
                   with: {object: "{pourer}", order: narrowest, pre_distance: [0.08, 0.04], held_box: seen}
                 - call: carry_and_pour
-                  with: {pourer: "{pourer}", receiver: "{receiver}", tilt_about: "{tilt_about}"}
+                  with: {pourer: "{pourer}", receiver: "{receiver}"}
         - call: put_down
           with: {spots: [clear]}
         - home: {}
   carry_and_pour:
-    params: {pourer: object, receiver: object, tilt_about: str}
+    params: {pourer: object, receiver: object}
     tree:
       guard:
         condition: {holding: {object: "{pourer}"}}
@@ -103,7 +98,7 @@ subtrees:
           sequence:
             - call: robust_lift
             - call: robust_pour
-              with: {receiver: "{receiver}", tilt_about: "{tilt_about}"}
+              with: {receiver: "{receiver}"}
   put_down:
     # put the held object down and let go; where it slipped from the hand on the way, there
     # is nothing left to put down (scenario "an object slips from the hand on its way down":
