@@ -41,8 +41,10 @@ SEEN_LINK = 0.01
 only if a chain of seen points, each this close to the next, joins it to the points inside
 the box (scenario "spilled particles beside a lying spoon": a particle 2.7 cm off the
 scanned spoon's head, inside the margin, stretched the box 1.4 cm past the spoon's end, and
-the stir then held the head that much too high above the bowl). Depth points on one
-surface lie 2-5 mm apart where the cameras see the table's objects."""
+the stir then held the head that much too high above the bowl). Not less: the oval
+mustard bottle's far end, seen at a grazing angle, joins its body only across gaps of up
+to 7-10 mm (with 5 mm its grown box lost 9 mm of that end). A particle within that of the
+spoon's end is still taken for the spoon's."""
 
 
 @dataclass
