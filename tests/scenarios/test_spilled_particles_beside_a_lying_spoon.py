@@ -7,7 +7,9 @@ spoon's, such a particle stretches the held box past the spoon's real end; the s
 the end of that box ``tip_clearance`` above the table, so the spoon's head stops that much
 too high above the bowl's keypoint and the bowl is not stirred. With the rule
 (``held.SEEN_LINK``) only points joined to those inside the box by a chain of close points
-count as the spoon's: the box ends where the spoon does.
+count as the spoon's: the box ends where the spoon does. (That the spoon's own points
+outside its prior box still grow it, with the rule in place, is scenario "scanned spoon
+outside its prior box".)
 """
 
 from __future__ import annotations
@@ -65,15 +67,3 @@ def test_a_particle_beside_the_head_is_not_taken_for_the_spoon():
     assert fitted == len(spoon)  # the spoon's own points, none of the particle's
     assert np.all(beyond_box(held, particle) > 0)
     assert abs(reach_beyond(held, "scoop") - real_end) < 0.004  # the box ends where it does
-
-
-def test_a_handle_joined_to_the_body_still_grows_the_box():
-    """Points outside the prior box that continue the object's surface are kept: the
-    scanned spoon's own overhang (scenario "scanned spoon outside its prior box")."""
-    vertices, acfs = scanned_spoon()
-    spoon = vertices[vertices[:, 2] > TABLE_Z + TABLE_FILTER_Z]
-    prior = pinched(acfs)
-    assert beyond_box(prior, spoon).max() > 0.004
-    held = pinched(acfs)
-    grow_to_seen(held, acfs, [spoon], TABLE_Z)
-    assert beyond_box(held, spoon).max() < 1e-9

@@ -1,8 +1,8 @@
 """Driving skills directly on real simulated episodes, the way the executor ticks them.
 
-Shared by the skill tests and the scenario tests: a dict-backed ``Ports`` and ``make`` /
-``tick`` / ``run`` / ``perceive``, and ``slip``, the hand letting go as a slip would (the ``pool`` fixture, one ``EpisodePool`` per module, is
-in ``tests/conftest.py``).
+Shared by the skill tests and the scenario tests: a dict-backed ``Ports``, ``make`` /
+``tick`` / ``run`` / ``perceive``, and ``slip``, the hand letting go as a slip would (the
+``pool`` fixture, one ``EpisodePool`` per module, is in ``tests/conftest.py``).
 """
 
 from __future__ import annotations
