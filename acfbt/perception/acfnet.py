@@ -6,14 +6,21 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 
 from acfbt.core.acf import ObjectACFs, camera_to_world
 from acfbt.core.observation import CameraFrame
 from acfbt.errors import UserError
 from acfbt.perception.dense import seed_grid
-from acfbt.perception.estimators import check_category_rule, register_estimator
+from acfbt.perception.estimators import (
+    HANDLE_RULES,
+    check_category_rule,
+    check_choice,
+    register_estimator,
+)
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
+from acfbt.perception.handles import refine_handles, refine_view, seen_points
 from acfbt.perception.inference import (
     ROBOT_MIN_CONFIDENCE,
     DecodeConfig,
@@ -76,7 +83,12 @@ class FramePredictor:
         grid = seed_grid(frame, self.model.config.input_size)
         x = torch.from_numpy(network_input(frame, grid, self.model.config))[None].to(self.device)
         pred = to_prediction(self.model(x))
-        return decode_frame(pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world)
+        parts, objects = decode_frame(
+            pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world
+        )
+        if self.decode.handles == "depth":
+            parts, objects = refine_view(parts, objects, frame)
+        return parts, objects
 
 
 @register_estimator("acfnet")
@@ -91,6 +103,7 @@ class ACFNetEstimator:
         num_threads: int = 1,
         min_keypoint_z: float | None = -0.02,
         categories: str = "height",
+        handles: str = "network",
     ) -> None:
         # one thread, whatever the cores or the evaluation's workers: torch's results differ
         # in the last bits with the thread count, and so would the episode (one drink serve
@@ -99,7 +112,10 @@ class ACFNetEstimator:
         threads = max(1, num_threads)
         torch.set_num_threads(threads)
         check_category_rule(categories, "categories", source="acfnet: ")
-        decode = DecodeConfig(min_confidence=dict(ROBOT_MIN_CONFIDENCE), categories=categories)
+        check_choice(handles, HANDLE_RULES, "handles", source="acfnet: ")
+        decode = DecodeConfig(
+            min_confidence=dict(ROBOT_MIN_CONFIDENCE), categories=categories, handles=handles
+        )
         model = load_model(checkpoint, device)
         self.predictor = FramePredictor(model, device, decode, num_threads=threads)
         self.merge_radius_m = merge_radius_m
@@ -120,15 +136,24 @@ class ACFNetEstimator:
                 if min(a.keypoint[2] for a in o.parts.values()) >= self.min_keypoint_z
             ]
         fused = suppress_interpenetrating(fused)
+        if self.predictor.decode.handles == "depth":  # again, on both views' points
+            points = np.concatenate([seen_points(f) for f in observation.values()])
+            fused = refine_handles(fused, points)
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused
 
 
 @register_estimator("acfnet-general")
 def general_estimator(
-    checkpoint: str | Path | None = None, categories: str = "shape", **options
+    checkpoint: str | Path | None = None,
+    categories: str = "shape",
+    handles: str = "depth",
+    **options,
 ) -> ACFNetEstimator:
     """``acfnet-general``: the network trained for objects it has not seen (appearance drawn
     apart from category, the rich shapes; never a YCB view), containers told by their
-    shape. ``acfnet`` stays the paper objects' estimator, as its results were measured."""
-    return ACFNetEstimator(checkpoint or GENERAL_CHECKPOINT, categories=categories, **options)
+    shape, mugs' handles fitted to the depth points. ``acfnet`` stays the paper objects'
+    estimator, as its results were measured."""
+    return ACFNetEstimator(
+        checkpoint or GENERAL_CHECKPOINT, categories=categories, handles=handles, **options
+    )

@@ -104,11 +104,18 @@ def evaluate_command(
         help="how containers get their category: height (keypoint height, the paper "
         "families' proportions) or shape (height over seen width, and a linked handle)",
     ),
+    handles: str = typer.Option(
+        "network",
+        "--handles",
+        help="where mugs' handles come from: network (its handle part) or depth (the "
+        "depth points standing out of the mug's body, where some do)",
+    ),
 ) -> None:
     """Per-part mAP at 10°|2cm, 15°|2cm, 10°|5cm, 15°|5cm, mug detection AP, latency."""
-    from acfbt.perception.estimators import check_category_rule
+    from acfbt.perception.estimators import HANDLE_RULES, check_category_rule, check_choice
 
     check_category_rule(categories, "--categories")
+    check_choice(handles, HANDLE_RULES, "--handles")
     import torch
 
     from acfbt.perception.acfnet import FramePredictor, load_model
@@ -116,7 +123,9 @@ def evaluate_command(
     from acfbt.perception.inference import DecodeConfig
 
     torch.set_num_threads(2)
-    predictor = FramePredictor(load_model(checkpoint), decode=DecodeConfig(categories=categories))
+    predictor = FramePredictor(
+        load_model(checkpoint), decode=DecodeConfig(categories=categories, handles=handles)
+    )
     report, acc = evaluate_dataset(data, predictor.predict, split=split, limit=limit)
     if plot is not None:
         plot_accuracy(acc, plot)

@@ -63,18 +63,26 @@ CATEGORY_RULES = ("height", "shape")
 """How ACFNet decodes a container's category (``DecodeConfig.categories``)."""
 
 
+HANDLE_RULES = ("network", "depth")
+"""Where ACFNet's mug handles come from (``DecodeConfig.handles``): the network's handle
+part, or the depth points standing out of the mug's body (``perception.handles``)."""
+
+
+def check_choice(value: str, choices: tuple[str, ...], what: str, source: str = "") -> None:
+    """``UserError`` unless ``value`` is one of ``choices``; ``what`` names the option or
+    flag it was given as, ``source`` (``"acfnet: "``) what took it."""
+    if value not in choices:
+        raise UserError(f"{source}unknown {what} {value!r}; expected one of: {', '.join(choices)}")
+
+
 def check_category_rule(value: str, what: str, source: str = "") -> None:
-    """``UserError`` unless ``value`` is one of ``CATEGORY_RULES``; ``what`` names the
-    option or flag it was given as, ``source`` (``"acfnet: "``) what took it."""
-    if value not in CATEGORY_RULES:
-        raise UserError(
-            f"{source}unknown {what} {value!r}; expected one of: {', '.join(CATEGORY_RULES)}"
-        )
+    """``UserError`` unless ``value`` is one of ``CATEGORY_RULES`` (see ``check_choice``)."""
+    check_choice(value, CATEGORY_RULES, what, source)
 
 
 BUILTIN_OPTION_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
-    "acfnet": {"categories": CATEGORY_RULES},
-    "acfnet-general": {"categories": CATEGORY_RULES},
+    "acfnet": {"categories": CATEGORY_RULES, "handles": HANDLE_RULES},
+    "acfnet-general": {"categories": CATEGORY_RULES, "handles": HANDLE_RULES},
 }
 """Options of built-in estimators with a fixed set of values: a tree file's validation
 checks them, before any simulator or network is loaded."""

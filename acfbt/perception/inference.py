@@ -92,6 +92,11 @@ class DecodeConfig:
     ``height``."""
     bottle_min_shape: float = 1.5
     mug_with_handle_min_shape: float = 0.65
+    handles: str = "network"
+    """Where a mug's handle comes from: the network's handle part (``network``), or the
+    depth points standing out of the mug's body where some do (``depth``,
+    ``perception.handles``: the thin part the network misses most on shapes it has not
+    seen; applied by ``FramePredictor`` and the estimator, which have the depth)."""
 
 
 ROBOT_MIN_CONFIDENCE = {

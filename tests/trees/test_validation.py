@@ -555,3 +555,16 @@ def test_an_acfnet_category_rule_is_checked_before_any_simulator(tmp_path):
     ]
     ok = "task: ACF-Pour-v1\nperception: {name: acfnet, categories: shape}\ntree: {detect: {}}\n"
     assert errors(tmp_path, ok) == []
+
+
+def test_an_acfnet_handle_rule_is_checked_before_any_simulator(tmp_path):
+    text = """\
+    task: ACF-Pour-v1
+    perception: {name: acfnet, handles: guess}
+    tree: {detect: {}}
+    """
+    assert errors(tmp_path, text) == [
+        "2:37: acfnet option 'handles' is 'guess'; expected one of: network, depth"
+    ]
+    ok = "task: ACF-Pour-v1\nperception: {name: acfnet-general, handles: network}\ntree: {detect: {}}\n"
+    assert errors(tmp_path, ok) == []

@@ -1,0 +1,201 @@
+"""A mug's handle found in the depth points around its perceived body.
+
+The network's handle is one or two dozen pixels of a thin part and is the part it misses
+most on shapes it was not trained on; its container (the whole body) it finds within a few
+millimetres. A handle is what stands out of that body: around the container's axis the
+seen surface keeps to the body's radius at every bearing but the handle's, where it
+reaches a few centimetres further. ``fit_handle`` finds that bearing and puts the handle's
+ACF on the bar (the paper's convention: the keypoint in the middle of the part, the axis
+from the handle's outer side toward the container), ``refine_handles`` uses it for every
+upright mug of a view, in place of the network's handle or where it saw none.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.observation import CameraFrame
+from acfbt.core.vocabulary import Category, PartClass
+from acfbt.perception.inference import PartDetection
+
+
+@dataclass(frozen=True)
+class HandleFit:
+    """Geometry of the search (metres, degrees)."""
+
+    reach: float = 0.06
+    """How far beyond the body's radius a handle may reach (a neighbour further out is not it)."""
+    stand_out: float = 0.012
+    """How far beyond the body's radius the seen surface must reach at a bearing to be handle."""
+    bin_deg: float = 10.0
+    """Width of the bearing bins around the container's axis."""
+    min_points: int = 12
+    """Fewest seen points outside the body that make a handle."""
+    max_tilt_deg: float = 30.0
+    """Only containers standing this near upright (a lying mug's height is not known)."""
+    bar: float = 0.008
+    """Points this near the handle's outermost reach are its bar (the rest its arms)."""
+    max_radius: float = 0.08
+    """The widest body searched (its radius)."""
+    max_width_deg: float = 70.0
+    """The widest a handle spans in bearing around the axis (a neighbour spans more)."""
+    table_gap: float = 0.003
+    """Points lower than this above the table are the table."""
+    handle_above_table: float = 0.006
+    """A handle starts higher than this above the table; what stands out of the body lower
+    stands on the table: a neighbour."""
+    beyond: float = 0.03
+    """How far past a handle's reach a neighbour's points are looked for."""
+    max_beside: float = 0.15
+    """A bearing run whose band beyond the body holds more than this share of neighbour
+    points (on the table, above the rim) for each handle point is a neighbour."""
+
+
+def _runs(occupied: np.ndarray) -> list[np.ndarray]:
+    """The runs of neighbouring occupied bins (indices), around the circle."""
+    n = len(occupied)
+    if occupied.all():
+        return [np.arange(n)]
+    start = int(np.flatnonzero(~occupied)[0])
+    runs, run = [], []
+    for k in range(start, start + n + 1):
+        if occupied[k % n]:
+            run.append(k % n)
+        elif run:
+            runs.append(np.array(run))
+            run = []
+    return runs
+
+
+def fit_handle(
+    points: np.ndarray, container: ACF, table_z: float = 0.0, fit: HandleFit | None = None
+) -> ACF | None:
+    """The handle of an upright container from its seen ``points`` (N x 3, the same frame
+    as ``container``, world: z up, the table at ``table_z``); None where nothing stands out
+    of the body at any bearing, or the container is not upright."""
+    fit = fit or HandleFit()
+    a = container.axis / np.linalg.norm(container.axis)
+    if a[2] < np.cos(np.radians(fit.max_tilt_deg)):
+        return None
+    c = container.keypoint
+    half = float(c[2] - table_z) / a[2]  # the keypoint is the body's centre
+    if half <= 0.0:
+        return None
+    d = np.asarray(points, dtype=np.float64).reshape(-1, 3) - c
+    t = d @ a
+    radial = d - t[:, None] * a
+    rho = np.linalg.norm(radial, axis=1)
+    u = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    bearing = np.degrees(np.arctan2(radial @ np.cross(a, u), radial @ u)) % 360.0
+    nbins = int(round(360.0 / fit.bin_deg))
+    bins = (bearing // fit.bin_deg).astype(int) % nbins
+    lifted = d[:, 2] + c[2] - table_z > fit.table_gap  # not the table, nor on it
+    body_height = lifted & (t < half)  # above the table, below the rim
+    # the body's radius: the median over bearings of the furthest seen point near the
+    # axis at each (a handle covers a few bins of many)
+    inner = body_height & (rho < fit.max_radius)
+    reach_per_bin = np.full(nbins, np.nan)
+    for b in np.unique(bins[inner]):
+        reach_per_bin[b] = rho[inner & (bins == b)].max()
+    if np.count_nonzero(~np.isnan(reach_per_bin)) < 3:
+        return None
+    body = float(np.nanmedian(reach_per_bin))
+    band = (rho > body + fit.stand_out) & (rho < body + fit.reach)
+    out = band & body_height & (d[:, 2] + c[2] - table_z > fit.handle_above_table)
+    # beside it, what stands on the table or rises above the rim is a neighbour
+    beside = band & ((lifted & ~out & (t < half)) | (t >= half + fit.table_gap))
+    # and what goes on further out than a handle reaches
+    beside |= lifted & (rho >= body + fit.reach) & (rho < body + fit.reach + fit.beyond)
+    counts = np.bincount(bins[out], minlength=nbins)
+    others = np.bincount(bins[beside], minlength=nbins)
+    best, best_n = None, 0
+    for run in _runs(counts > 0):
+        n = int(counts[run].sum())
+        narrow = len(run) * fit.bin_deg <= fit.max_width_deg
+        alone = others[run].sum() <= fit.max_beside * n
+        if narrow and alone and n > best_n:
+            best, best_n = run, n
+    if best is None or best_n < fit.min_points:
+        return None
+    handle = out & np.isin(bins, best)
+    outer = float(rho[handle].max())
+    on_bar = handle & (rho > outer - fit.bar)
+    direction = radial[on_bar].sum(0)
+    direction -= (direction @ a) * a
+    direction /= np.linalg.norm(direction)
+    height = 0.5 * (t[on_bar].min() + t[on_bar].max())
+    radius = float(np.median(rho[on_bar]))
+    keypoint = c + height * a + radius * direction
+    return ACF(
+        PartClass.HANDLE,
+        keypoint,
+        -direction,
+        confidence=container.confidence,
+        frame=container.frame,
+    )
+
+
+def refine_handles(
+    objects: list[ObjectACFs],
+    points_world: np.ndarray,
+    to_world: np.ndarray | None = None,
+    fit: HandleFit | None = None,
+) -> list[ObjectACFs]:
+    """``objects`` (in the frame ``to_world`` maps to the world; None: the world) with
+    each upright mug's handle fitted to the depth ``points_world`` (N x 3) where a handle
+    stands out of its body, with the confidence of the network's handle where it saw one,
+    else of the body; other objects, and mugs where nothing stands out, as they were."""
+    to_world = np.eye(4) if to_world is None else np.asarray(to_world, dtype=np.float64)
+    from_world = np.linalg.inv(to_world)
+    out = []
+    for obj in objects:
+        if obj.category is not Category.MUG or not obj.has(PartClass.CONTAINER):
+            out.append(obj)
+            continue
+        container = obj.part(PartClass.CONTAINER).transformed(to_world, "world")
+        handle = fit_handle(points_world, container, fit=fit)
+        if handle is None:
+            out.append(obj)
+            continue
+        seen = obj.parts.get(PartClass.HANDLE)
+        confidence = container.confidence if seen is None else seen.confidence
+        handle = replace(handle, confidence=confidence).transformed(from_world, obj.frame)
+        out.append(replace(obj, parts={**obj.parts, PartClass.HANDLE: handle}))
+    return out
+
+
+def seen_points(frame: CameraFrame) -> np.ndarray:
+    """A view's depth points (world, N x 3) without the robot's own pixels."""
+    valid = frame.depth > 0
+    if frame.robot_mask is not None:
+        valid &= ~frame.robot_mask
+    return frame.points_world()[valid]
+
+
+def refine_view(
+    parts: list[PartDetection],
+    objects: list[ObjectACFs],
+    frame: CameraFrame,
+    fit: HandleFit | None = None,
+) -> tuple[list[PartDetection], list[ObjectACFs]]:
+    """One view's part detections and objects (its camera frame) with each upright mug's
+    handle fitted to the view's depth points (``refine_handles``); the mug's handle
+    detection follows its ACF, so the per-part metrics score the handle the robot uses."""
+    refined = refine_handles(objects, seen_points(frame), frame.cam2world, fit)
+    parts = list(parts)
+    for before, after in zip(objects, refined, strict=True):
+        new, old = after.parts.get(PartClass.HANDLE), before.parts.get(PartClass.HANDLE)
+        if new is None or new is old:
+            continue
+        if old is not None:
+            parts = [
+                p
+                for p in parts
+                if p.part is not PartClass.HANDLE or not np.allclose(p.keypoint, old.keypoint)
+            ]
+        parts.append(PartDetection(PartClass.HANDLE, new.keypoint, new.axis, new.confidence, 0))
+    return parts, refined
