@@ -4,10 +4,13 @@ The network's handle is one or two dozen pixels of a thin part and is the part i
 most on shapes it was not trained on; its container (the whole body) it finds within a few
 millimetres. A handle is what stands out of that body: around the container's axis the
 seen surface keeps to the body's radius at every bearing but the handle's, where it
-reaches a few centimetres further. ``fit_handle`` finds that bearing and puts the handle's
-ACF on the bar (the paper's convention: the keypoint in the middle of the part, the axis
-from the handle's outer side toward the container), ``refine_handles`` uses it for every
-upright mug of a view, in place of the network's handle or where it saw none.
+reaches a few centimetres further. A neighbour standing close is told apart by what a
+handle does not do: stand on the table, rise above the rim, span a wide arc or go on
+further out. ``fit_handle`` finds that bearing and puts the handle's ACF on the bar (the
+paper's convention: the keypoint in the middle of the part, the axis from the handle's
+outer side toward the container); ``refine_handles`` uses it for every upright mug, in
+place of the network's handle or where it saw none. The thresholds were chosen on the rich
+val split (``--shapes rich``), never on a YCB view.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ class HandleFit:
     reach: float = 0.06
     """How far beyond the body's radius a handle may reach (a neighbour further out is not it)."""
     stand_out: float = 0.012
-    """How far beyond the body's radius the seen surface must reach at a bearing to be handle."""
+    """How far beyond the body's radius the seen surface must reach at a bearing to be a handle."""
     bin_deg: float = 10.0
     """Width of the bearing bins around the container's axis."""
     min_points: int = 12
@@ -50,8 +53,8 @@ class HandleFit:
     beyond: float = 0.03
     """How far past a handle's reach a neighbour's points are looked for."""
     max_beside: float = 0.15
-    """A bearing run whose band beyond the body holds more than this share of neighbour
-    points (on the table, above the rim) for each handle point is a neighbour."""
+    """A run of bearings with more neighbour points (on the table, above the rim, further
+    out) than this share of its handle points is a neighbour."""
 
 
 def _runs(occupied: np.ndarray) -> list[np.ndarray]:

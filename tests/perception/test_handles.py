@@ -108,3 +108,63 @@ def test_an_unknown_handle_rule_is_refused():
 
     with pytest.raises(UserError, match="unknown handles 'guess'"):
         ACFNetEstimator(handles="guess")
+
+
+def _look_at(eye, target) -> np.ndarray:
+    """cam2world of a camera at ``eye`` looking at ``target`` (x right, y down, z ahead)."""
+    z = np.asarray(target, float) - eye
+    z /= np.linalg.norm(z)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    pose = np.eye(4)
+    pose[:3, :3] = np.c_[x, np.cross(z, x), z]
+    pose[:3, 3] = eye
+    return pose
+
+
+def _depth_view(name, points, cam2world, k, shape=(120, 160)):
+    """A camera frame whose depth is the nearest of ``points`` (world) in each pixel."""
+    from acfbt.core.observation import CameraFrame
+
+    cam = (points - cam2world[:3, 3]) @ cam2world[:3, :3]
+    uv = (cam @ k.T)[:, :2] / cam[:, 2:3]
+    u, v = np.rint(uv[:, 0]).astype(int), np.rint(uv[:, 1]).astype(int)
+    h, w = shape
+    inside = (u >= 0) & (u < w) & (v >= 0) & (v < h) & (cam[:, 2] > 0)
+    depth = np.full(shape, np.inf, np.float32)
+    np.minimum.at(depth, (v[inside], u[inside]), cam[inside, 2].astype(np.float32))
+    depth[np.isinf(depth)] = 0.0
+    blank = np.zeros(shape, np.int32)
+    return CameraFrame(name, np.zeros((*shape, 3), np.uint8), depth, blank, blank, k, cam2world)
+
+
+def test_the_estimator_fits_the_handle_on_both_cameras_points(monkeypatch):
+    """``acfnet`` with ``handles: depth``: after fusing the two views the handle is fitted
+    again on both cameras' depth points; where only one camera sees the bar, the fit
+    from the other view's points alone could not find it."""
+    from acfbt.perception.acfnet import ACFNetEstimator
+
+    rng = np.random.default_rng(5)
+    world = _mug(rng, 0.0)
+    k = np.array([[150.0, 0, 80], [0, 150.0, 60], [0, 0, 1]])
+    target = [0.1, -0.05, 0.04]
+    views = {
+        "left": _depth_view("left", world, _look_at([0.6, 0.1, 0.4], target), k),
+        "right": _depth_view("right", world, _look_at([-0.35, -0.2, 0.45], target), k),
+    }
+    wrong = ACF(PartClass.HANDLE, [0.1, -0.05 - 0.066, 0.04], [0, 1, 0], confidence=0.4)
+
+    def predict(frame):
+        mug = ObjectACFs(
+            "det_0", "mug", {PartClass.CONTAINER: _container(), PartClass.HANDLE: wrong}
+        )
+        return [], [mug.transformed(np.linalg.inv(frame.cam2world), frame.name)]
+
+    for handles, where in (("network", wrong.keypoint), ("depth", [0.1 + BAR, -0.05, 0.04])):
+        estimator = ACFNetEstimator(handles=handles)
+        monkeypatch.setattr(estimator.predictor, "predict", predict)
+        (mug,) = estimator.estimate(views)
+        assert np.linalg.norm(mug.part(PartClass.HANDLE).keypoint - where) < 0.008, handles
+    from acfbt.perception.handles import seen_points
+
+    assert fit_handle(seen_points(views["right"]), _container()) is None  # the bar unseen
