@@ -62,6 +62,14 @@ class CameraFrame:
         r, t = self.cam2world[:3, :3], self.cam2world[:3, 3]
         return (p @ r.T + t).astype(np.float32)
 
+    def seen_points(self) -> np.ndarray:
+        """(N, 3) world points of the pixels with depth, without the robot's own (its
+        self-filter's ``robot_mask``)."""
+        valid = self.depth > 0
+        if self.robot_mask is not None:
+            valid &= ~self.robot_mask
+        return self.points_world()[valid]
+
 
 Observation = dict[str, CameraFrame]
 """Both RGB-D cameras' frames by camera name."""

@@ -20,7 +20,7 @@ from acfbt.perception.estimators import (
     register_estimator,
 )
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
-from acfbt.perception.handles import refine_handles, refine_view, seen_points
+from acfbt.perception.handles import refine_handles, refine_view
 from acfbt.perception.inference import (
     ROBOT_MIN_CONFIDENCE,
     DecodeConfig,
@@ -136,8 +136,9 @@ class ACFNetEstimator:
                 if min(a.keypoint[2] for a in o.parts.values()) >= self.min_keypoint_z
             ]
         fused = suppress_interpenetrating(fused)
-        if self.predictor.decode.handles == "depth":  # again, on both views' points
-            points = np.concatenate([seen_points(f) for f in observation.values()])
+        if self.predictor.decode.handles == "depth" and observation:
+            # again, on both views' points
+            points = np.concatenate([f.seen_points() for f in observation.values()])
             fused = refine_handles(fused, points)
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused

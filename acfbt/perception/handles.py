@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.acf import ACF, WORLD, ObjectACFs
 from acfbt.core.observation import CameraFrame
 from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception.inference import PartDetection
@@ -47,6 +47,8 @@ class HandleFit:
     """The widest a handle spans in bearing around the axis (a neighbour spans more)."""
     table_gap: float = 0.003
     """Points lower than this above the table are the table."""
+    rim_gap: float = 0.003
+    """Points higher than this above the rim are no mug's."""
     handle_above_table: float = 0.006
     """A handle starts higher than this above the table; what stands out of the body lower
     stands on the table: a neighbour."""
@@ -54,7 +56,8 @@ class HandleFit:
     """How far past a handle's reach a neighbour's points are looked for."""
     max_beside: float = 0.15
     """A run of bearings with more neighbour points (on the table, above the rim, further
-    out) than this share of its handle points is a neighbour."""
+    out) than this share of its handle points is a neighbour; of the runs left, the one with
+    the most points is the handle."""
 
 
 def _runs(occupied: np.ndarray) -> list[np.ndarray]:
@@ -96,21 +99,21 @@ def fit_handle(
     bearing = np.degrees(np.arctan2(radial @ np.cross(a, u), radial @ u)) % 360.0
     nbins = int(round(360.0 / fit.bin_deg))
     bins = (bearing // fit.bin_deg).astype(int) % nbins
-    lifted = d[:, 2] + c[2] - table_z > fit.table_gap  # not the table, nor on it
+    above_table = d[:, 2] + c[2] - table_z
+    lifted = above_table > fit.table_gap  # not the table
     body_height = lifted & (t < half)  # above the table, below the rim
     # the body's radius: the median over bearings of the furthest seen point near the
     # axis at each (a handle covers a few bins of many)
     inner = body_height & (rho < fit.max_radius)
-    reach_per_bin = np.full(nbins, np.nan)
-    for b in np.unique(bins[inner]):
-        reach_per_bin[b] = rho[inner & (bins == b)].max()
-    if np.count_nonzero(~np.isnan(reach_per_bin)) < 3:
+    reach_per_bin = np.full(nbins, -np.inf)
+    np.maximum.at(reach_per_bin, bins[inner], rho[inner])
+    if np.count_nonzero(np.isfinite(reach_per_bin)) < 3:
         return None
-    body = float(np.nanmedian(reach_per_bin))
+    body = float(np.median(reach_per_bin[np.isfinite(reach_per_bin)]))
     band = (rho > body + fit.stand_out) & (rho < body + fit.reach)
-    out = band & body_height & (d[:, 2] + c[2] - table_z > fit.handle_above_table)
+    out = band & body_height & (above_table > fit.handle_above_table)
     # beside it, what stands on the table or rises above the rim is a neighbour
-    beside = band & ((lifted & ~out & (t < half)) | (t >= half + fit.table_gap))
+    beside = band & ((lifted & ~out & (t < half)) | (t >= half + fit.rim_gap))
     # and what goes on further out than a handle reaches
     beside |= lifted & (rho >= body + fit.reach) & (rho < body + fit.reach + fit.beyond)
     counts = np.bincount(bins[out], minlength=nbins)
@@ -159,7 +162,7 @@ def refine_handles(
         if obj.category is not Category.MUG or not obj.has(PartClass.CONTAINER):
             out.append(obj)
             continue
-        container = obj.part(PartClass.CONTAINER).transformed(to_world, "world")
+        container = obj.part(PartClass.CONTAINER).transformed(to_world, WORLD)
         handle = fit_handle(points_world, container, fit=fit)
         if handle is None:
             out.append(obj)
@@ -171,14 +174,6 @@ def refine_handles(
     return out
 
 
-def seen_points(frame: CameraFrame) -> np.ndarray:
-    """A view's depth points (world, N x 3) without the robot's own pixels."""
-    valid = frame.depth > 0
-    if frame.robot_mask is not None:
-        valid &= ~frame.robot_mask
-    return frame.points_world()[valid]
-
-
 def refine_view(
     parts: list[PartDetection],
     objects: list[ObjectACFs],
@@ -188,7 +183,7 @@ def refine_view(
     """One view's part detections and objects (its camera frame) with each upright mug's
     handle fitted to the view's depth points (``refine_handles``); the mug's handle
     detection follows its ACF, so the per-part metrics score the handle the robot uses."""
-    refined = refine_handles(objects, seen_points(frame), frame.cam2world, fit)
+    refined = refine_handles(objects, frame.seen_points(), frame.cam2world, fit)
     parts = list(parts)
     for before, after in zip(objects, refined, strict=True):
         new, old = after.parts.get(PartClass.HANDLE), before.parts.get(PartClass.HANDLE)

@@ -51,10 +51,7 @@ GRIPPER_CLEAR_RADIUS = 0.06
 
 def camera_points(frame) -> np.ndarray:
     """World points of a depth picture, without the robot's own pixels (self-filter)."""
-    valid = frame.depth > 0
-    if frame.robot_mask is not None:
-        valid &= ~frame.robot_mask
-    return frame.points_world()[valid]
+    return frame.seen_points()
 
 
 @dataclass

@@ -7,20 +7,20 @@ import pytest
 
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.vocabulary import PartClass
-from acfbt.perception.handles import fit_handle, refine_handles
+from acfbt.perception.handles import HandleFit, _runs, fit_handle, refine_handles, refine_view
 
 RADIUS, HEIGHT = 0.04, 0.08
 BAR = 0.066  # the bar's middle from the axis, as the YCB mug's (bar 0.062-0.070)
 
 
-def _cylinder(centre, radius, z0, z1, rng, n=4000):
+def _cylinder(centre, radius: float, z0: float, z1: float, rng, n: int = 4000) -> np.ndarray:
     """Points on the side of an upright cylinder about ``centre`` (x, y), z0 to z1."""
     phi = rng.uniform(0, 2 * np.pi, n)
     z = rng.uniform(z0, z1, n)
     return np.c_[centre[0] + radius * np.cos(phi), centre[1] + radius * np.sin(phi), z]
 
 
-def _mug(rng, bearing_deg=30.0, centre=(0.1, -0.05)):
+def _mug(rng, bearing_deg: float = 30.0, centre=(0.1, -0.05)) -> np.ndarray:
     """A mug's seen surface: its body, and a D-shaped handle at ``bearing_deg`` (a bar
     8 mm thick from 1.5 to 6.5 cm up, joined to the wall by two arms)."""
     body = _cylinder(centre, RADIUS, 0.003, HEIGHT, rng)
@@ -37,7 +37,7 @@ def _mug(rng, bearing_deg=30.0, centre=(0.1, -0.05)):
     return np.concatenate([body, bar, *arms])
 
 
-def _container(centre=(0.1, -0.05)):
+def _container(centre=(0.1, -0.05)) -> ACF:
     return ACF(PartClass.CONTAINER, [centre[0], centre[1], HEIGHT / 2], [0, 0, 1])
 
 
@@ -58,22 +58,85 @@ def test_a_body_with_nothing_standing_out_has_no_handle():
     assert fit_handle(_cylinder((0.1, -0.05), RADIUS, 0.003, HEIGHT, rng), _container()) is None
 
 
-def test_a_neighbour_beside_the_mug_is_not_its_handle():
-    """A bottle standing 1 cm from the body (its handle hidden behind it): what stands out
-    of the body there stands on the table and rises above the rim."""
+def _box(lo, hi, rng, n: int = 3000) -> np.ndarray:
+    """Points on the faces of an axis-aligned box from ``lo`` to ``hi`` (its bottom left out)."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    p = rng.uniform(lo, hi, (n, 3))
+    face = rng.integers(0, 5, n)  # x-, x+, y-, y+, top
+    for k, (axis, side) in enumerate([(0, lo), (0, hi), (1, lo), (1, hi), (2, hi)]):
+        p[face == k, axis] = side[axis]
+    return p
+
+
+NEIGHBOURS = {
+    # a lid 8 mm thick lying against the body: it stands on the table
+    "a lid lying against it": (([0.141, -0.065, 0.0], [0.18, -0.035, 0.008]), {"table_gap": 0.006}),
+    # a board 1 cm thick standing against it, twice as tall: it rises above the rim
+    "a board standing against it": (([0.141, -0.07, 0.0], [0.151, -0.03, 0.16]), {"rim_gap": 1.0}),
+    # a can lower than the rim 1 cm from the body: it goes on further out than a handle
+    "a can beside it": ("can", {"beyond": 0.0}),
+    # a low wall curving round the body: it spans a wider arc than a handle
+    "a wall curving round it": ("arc", {"max_width_deg": 360.0}),
+}
+
+
+@pytest.mark.parametrize("kind", list(NEIGHBOURS))
+def test_a_neighbour_beside_the_mug_is_not_its_handle(kind):
+    """The mug's handle hidden behind it, a neighbour standing close at the front: each of
+    the rules tells one neighbour apart (``HandleFit``), and without it the neighbour would
+    be taken for the handle; with the handle seen on the other side, that is the one."""
     rng = np.random.default_rng(2)
+    shape, without_rule = NEIGHBOURS[kind]
+    if shape == "can":
+        neighbour = _cylinder((0.1 + RADIUS + 0.01 + 0.033, -0.05), 0.033, 0.0, 0.06, rng)
+    elif shape == "arc":
+        phi = rng.uniform(-1.2, 1.2, 4000)
+        r = rng.uniform(RADIUS + 0.02, RADIUS + 0.03, 4000)
+        neighbour = np.c_[
+            0.1 + r * np.cos(phi), -0.05 + r * np.sin(phi), rng.uniform(0.01, 0.05, 4000)
+        ]
+    else:
+        neighbour = _box(*shape, rng)
     body = _cylinder((0.1, -0.05), RADIUS, 0.003, HEIGHT, rng)
-    bottle = _cylinder((0.1 + RADIUS + 0.01 + 0.03, -0.05), 0.03, 0.0, 0.2, rng)
-    assert fit_handle(np.concatenate([body, bottle]), _container()) is None
-    # with the handle seen on the other side, that is the one
-    handle = fit_handle(np.concatenate([_mug(rng, 180.0), bottle]), _container())
+    assert fit_handle(np.concatenate([body, neighbour]), _container()) is None
+    unruled = fit_handle(
+        np.concatenate([body, neighbour]), _container(), fit=HandleFit(**without_rule)
+    )
+    assert unruled is not None and unruled.keypoint[0] > 0.1 + RADIUS
+    handle = fit_handle(np.concatenate([_mug(rng, 180.0), neighbour]), _container())
     assert handle is not None and handle.keypoint[0] < 0.1 - RADIUS
 
 
-def test_a_lying_mug_keeps_what_the_network_saw():
+def test_bearing_runs_wrap_round_the_circle():
+    runs = _runs(np.array([1, 1, 0, 0, 1, 0, 1, 1], bool))
+    assert [r.tolist() for r in runs] == [[4], [6, 7, 0, 1]]
+    assert _runs(np.zeros(4, bool)) == []
+    assert [r.tolist() for r in _runs(np.ones(3, bool))] == [[0, 1, 2]]
+
+
+def test_a_handle_across_the_first_bearing_bin():
+    """A handle straddling the bins' start (bearing 0 of the search, here world +y) is one
+    run, not two halves of it."""
+    rng = np.random.default_rng(6)
+    handle = fit_handle(_mug(rng, 90.0), _container())
+    assert handle is not None
+    assert np.linalg.norm(handle.keypoint - [0.1, -0.05 + BAR, 0.04]) < 0.003
+    assert handle.axis @ [0, -1, 0] > np.cos(np.radians(1.5))
+
+
+def test_a_tilted_mug_keeps_what_the_network_saw():
+    """Only a mug standing near upright is fitted (a lying or tipped mug's height along its
+    axis is not known): at 40 deg the network's handle stays."""
     rng = np.random.default_rng(3)
-    lying = ACF(PartClass.CONTAINER, [0.1, -0.05, 0.04], [1.0, 0.0, 0.0])
-    assert fit_handle(_mug(rng), lying) is None
+    tilt = np.radians(40.0)
+    tipped = ACF(PartClass.CONTAINER, [0.1, -0.05, 0.04], [np.sin(tilt), 0.0, np.cos(tilt)])
+    seen = ACF(PartClass.HANDLE, [0.1, -0.11, 0.04], [0, 1, 0], confidence=0.3)
+    mug = ObjectACFs("det_0", "mug", {PartClass.CONTAINER: tipped, PartClass.HANDLE: seen})
+    assert refine_handles([mug], _mug(rng, 0.0))[0] is mug
+    upright = ObjectACFs(
+        "det_0", "mug", {PartClass.CONTAINER: _container(), PartClass.HANDLE: seen}
+    )
+    assert refine_handles([upright], _mug(rng, 0.0))[0] is not upright
 
 
 def test_a_handle_seen_in_the_wrong_place_is_moved_to_the_bar():
@@ -90,8 +153,7 @@ def test_a_handle_seen_in_the_wrong_place_is_moved_to_the_bar():
     assert np.linalg.norm(handle.keypoint - [0.1 + BAR, -0.05, 0.04]) < 0.006
     assert handle.confidence == pytest.approx(0.4)
     # a mug whose handle the network did not see gets one, in its own (camera) frame
-    cam2world = np.eye(4)
-    cam2world[:3, 3] = [0.0, 0.0, 0.5]
+    cam2world = _look_at([0.6, 0.1, 0.4], [0.1, -0.05, 0.04])
     world2cam = np.linalg.inv(cam2world)
     unseen = ObjectACFs(
         "det_2", "mug", {PartClass.CONTAINER: _container().transformed(world2cam, "cam")}
@@ -165,6 +227,35 @@ def test_the_estimator_fits_the_handle_on_both_cameras_points(monkeypatch):
         monkeypatch.setattr(estimator.predictor, "predict", predict)
         (mug,) = estimator.estimate(views)
         assert np.linalg.norm(mug.part(PartClass.HANDLE).keypoint - where) < 0.008, handles
-    from acfbt.perception.handles import seen_points
+    assert fit_handle(views["right"].seen_points(), _container()) is None  # the bar unseen
 
-    assert fit_handle(seen_points(views["right"]), _container()) is None  # the bar unseen
+
+def test_a_views_handle_detection_follows_the_fitted_handle():
+    """``refine_view`` (what ``perception evaluate`` scores): the mug's own handle
+    detection gives way to the fitted handle; other detections stay."""
+    from acfbt.perception.inference import PartDetection
+
+    rng = np.random.default_rng(7)
+    k = np.array([[150.0, 0, 80], [0, 150.0, 60], [0, 0, 1]])
+    cam2world = _look_at([0.6, 0.1, 0.4], [0.1, -0.05, 0.04])
+    view = _depth_view("left", _mug(rng, 0.0), cam2world, k)
+    to_cam = np.linalg.inv(cam2world)
+    container = _container().transformed(to_cam, "left")
+    wrong = ACF(PartClass.HANDLE, [0.1, -0.116, 0.04], [0, 1, 0], 0.4).transformed(to_cam, "left")
+    other = ACF(PartClass.HANDLE, [0.3, 0.2, 0.04], [0, 1, 0], 0.2).transformed(to_cam, "left")
+    parts = [
+        PartDetection(a.part, a.keypoint, a.axis, a.confidence, 20)
+        for a in (container, wrong, other)
+    ]
+    mug = ObjectACFs("det_0", "mug", {PartClass.CONTAINER: container, PartClass.HANDLE: wrong})
+    parts_after, (fitted,) = refine_view(parts, [mug], view)
+    handle = fitted.part(PartClass.HANDLE)
+    assert (
+        np.linalg.norm(handle.transformed(cam2world, "world").keypoint - [0.1 + BAR, -0.05, 0.04])
+        < 0.008
+    )
+    handles = [p for p in parts_after if p.part is PartClass.HANDLE]
+    assert len(handles) == 2 and len(parts_after) == 3
+    assert any(np.allclose(p.keypoint, handle.keypoint) for p in handles)
+    assert any(np.allclose(p.keypoint, other.keypoint) for p in handles)
+    assert not any(np.allclose(p.keypoint, wrong.keypoint) for p in handles)
