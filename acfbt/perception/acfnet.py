@@ -120,6 +120,7 @@ class ACFNetEstimator:
         self.predictor = FramePredictor(model, device, decode, num_threads=threads)
         self.merge_radius_m = merge_radius_m
         self.min_keypoint_z = min_keypoint_z
+        self.handles = handles
         self.last_latency_ms: float = 0.0
 
     def estimate(self, observation: dict[str, CameraFrame], env: Any = None) -> list[ObjectACFs]:
@@ -136,7 +137,7 @@ class ACFNetEstimator:
                 if min(a.keypoint[2] for a in o.parts.values()) >= self.min_keypoint_z
             ]
         fused = suppress_interpenetrating(fused)
-        if self.predictor.decode.handles == "depth" and observation:
+        if self.handles == "depth" and observation:
             # again, on both views' points
             points = np.concatenate([f.seen_points() for f in observation.values()])
             fused = refine_handles(fused, points)
