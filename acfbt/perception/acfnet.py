@@ -74,7 +74,11 @@ class FramePredictor:
         """torch threads of every prediction, in whichever thread predicts (None: as set)."""
 
     @torch.no_grad()
-    def predict(self, frame: CameraFrame) -> tuple[list[PartDetection], list[ObjectACFs]]:
+    def predict(
+        self, frame: CameraFrame, points: np.ndarray | None = None
+    ) -> tuple[list[PartDetection], list[ObjectACFs]]:
+        """Parts and objects of one view (its camera frame); ``points``: the view's
+        ``seen_points()`` where the caller has them (the depth's handles fit to them)."""
         # torch's thread count is per thread: a thread that ran torch before it was set
         # (a skill's worker thread that read an oracle episode's tensors) keeps its own
         # count, so it is set here, in the thread that infers
@@ -87,7 +91,7 @@ class FramePredictor:
             pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world
         )
         if self.decode.handles == "depth":
-            parts, objects = refine_view(parts, objects, frame)
+            parts, objects = refine_view(parts, objects, frame, points=points)
         return parts, objects
 
 
@@ -126,8 +130,14 @@ class ACFNetEstimator:
     def estimate(self, observation: dict[str, CameraFrame], env: Any = None) -> list[ObjectACFs]:
         t0 = time.perf_counter()
         world: list[ObjectACFs] = []
-        for frame in observation.values():
-            _, objects = self.predictor.predict(frame)
+        # each view's depth points, back-projected once for its own fit and the fused one
+        seen = (
+            {name: f.seen_points() for name, f in observation.items()}
+            if self.handles == "depth"
+            else {}
+        )
+        for name, frame in observation.items():
+            _, objects = self.predictor.predict(frame, points=seen.get(name))
             world += camera_to_world(objects, frame.cam2world)
         fused = fuse_objects(world, self.merge_radius_m)
         if self.min_keypoint_z is not None:  # nothing stands below the table top (z = 0)
@@ -137,10 +147,8 @@ class ACFNetEstimator:
                 if min(a.keypoint[2] for a in o.parts.values()) >= self.min_keypoint_z
             ]
         fused = suppress_interpenetrating(fused)
-        if self.handles == "depth" and observation:
-            # again, on both views' points
-            points = np.concatenate([f.seen_points() for f in observation.values()])
-            fused = refine_handles(fused, points)
+        if seen:  # again, on both views' points
+            fused = refine_handles(fused, np.concatenate(list(seen.values())))
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused
 

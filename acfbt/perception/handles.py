@@ -179,11 +179,14 @@ def refine_view(
     objects: list[ObjectACFs],
     frame: CameraFrame,
     fit: HandleFit | None = None,
+    points: np.ndarray | None = None,
 ) -> tuple[list[PartDetection], list[ObjectACFs]]:
     """One view's part detections and objects (its camera frame) with each upright mug's
-    handle fitted to the view's depth points (``refine_handles``); the mug's handle
-    detection follows its ACF, so the per-part metrics score the handle the robot uses."""
-    refined = refine_handles(objects, frame.seen_points(), frame.cam2world, fit)
+    handle fitted to the view's depth points (``points``, its ``seen_points()`` where the
+    caller has them already; ``refine_handles``); the mug's handle detection follows its
+    ACF, so the per-part metrics score the handle the robot uses."""
+    points = frame.seen_points() if points is None else points
+    refined = refine_handles(objects, points, frame.cam2world, fit)
     parts = list(parts)
     for before, after in zip(objects, refined, strict=True):
         new, old = after.parts.get(PartClass.HANDLE), before.parts.get(PartClass.HANDLE)

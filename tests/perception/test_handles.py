@@ -216,7 +216,7 @@ def test_the_estimator_fits_the_handle_on_both_cameras_points(monkeypatch):
     }
     wrong = ACF(PartClass.HANDLE, [0.1, -0.05 - 0.066, 0.04], [0, 1, 0], confidence=0.4)
 
-    def predict(frame):
+    def predict(frame, points=None):
         mug = ObjectACFs(
             "det_0", "mug", {PartClass.CONTAINER: _container(), PartClass.HANDLE: wrong}
         )

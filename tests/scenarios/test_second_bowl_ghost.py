@@ -30,7 +30,7 @@ class TwoViews:
 
     views = {"left": [bowl(REAL, 0.94, "left")], "right": [bowl(GHOST, 0.44, "right")]}
 
-    def predict(self, frame):
+    def predict(self, frame, points=None):
         return [], self.views[frame.name]
 
 
