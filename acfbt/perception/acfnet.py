@@ -15,12 +15,12 @@ from acfbt.errors import UserError
 from acfbt.perception.dense import seed_grid
 from acfbt.perception.estimators import (
     HANDLE_RULES,
+    UTENSIL_RULES,
     check_category_rule,
     check_choice,
     register_estimator,
 )
 from acfbt.perception.fusion import fuse_objects, suppress_interpenetrating
-from acfbt.perception.handles import refine_handles, refine_view
 from acfbt.perception.inference import (
     ROBOT_MIN_CONFIDENCE,
     DecodeConfig,
@@ -28,6 +28,7 @@ from acfbt.perception.inference import (
     decode_frame,
 )
 from acfbt.perception.network import ACFNet, NetworkConfig, network_input, to_prediction
+from acfbt.perception.refine import refine_objects, refine_view
 
 DEFAULT_CHECKPOINT = Path(__file__).parent / "checkpoints" / "acfnet.pt"
 GENERAL_CHECKPOINT = DEFAULT_CHECKPOINT.with_name("acfnet_general.pt")
@@ -78,7 +79,7 @@ class FramePredictor:
         self, frame: CameraFrame, points: np.ndarray | None = None
     ) -> tuple[list[PartDetection], list[ObjectACFs]]:
         """Parts and objects of one view (its camera frame); ``points``: the view's
-        ``seen_points()`` where the caller has them (the depth's handles fit to them)."""
+        ``seen_points()`` where the caller has them (the depth fits use them)."""
         # torch's thread count is per thread: a thread that ran torch before it was set
         # (a skill's worker thread that read an oracle episode's tensors) keeps its own
         # count, so it is set here, in the thread that infers
@@ -90,8 +91,10 @@ class FramePredictor:
         parts, objects = decode_frame(
             pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world
         )
-        if self.decode.handles == "depth":
-            parts, objects = refine_view(parts, objects, frame, points=points)
+        if "depth" in (self.decode.handles, self.decode.utensils):
+            parts, objects = refine_view(
+                parts, objects, frame, points, self.decode.handles, self.decode.utensils
+            )
         return parts, objects
 
 
@@ -108,6 +111,7 @@ class ACFNetEstimator:
         min_keypoint_z: float | None = -0.02,
         categories: str = "height",
         handles: str = "network",
+        utensils: str = "network",
     ) -> None:
         # one thread, whatever the cores or the evaluation's workers: torch's results differ
         # in the last bits with the thread count, and so would the episode (one drink serve
@@ -117,14 +121,18 @@ class ACFNetEstimator:
         torch.set_num_threads(threads)
         check_category_rule(categories, "categories", source="acfnet: ")
         check_choice(handles, HANDLE_RULES, "handles", source="acfnet: ")
+        check_choice(utensils, UTENSIL_RULES, "utensils", source="acfnet: ")
         decode = DecodeConfig(
-            min_confidence=dict(ROBOT_MIN_CONFIDENCE), categories=categories, handles=handles
+            min_confidence=dict(ROBOT_MIN_CONFIDENCE),
+            categories=categories,
+            handles=handles,
+            utensils=utensils,
         )
         model = load_model(checkpoint, device)
         self.predictor = FramePredictor(model, device, decode, num_threads=threads)
         self.merge_radius_m = merge_radius_m
         self.min_keypoint_z = min_keypoint_z
-        self.handles = handles
+        self.handles, self.utensils = handles, utensils
         self.last_latency_ms: float = 0.0
 
     def estimate(self, observation: dict[str, CameraFrame], env: Any = None) -> list[ObjectACFs]:
@@ -133,7 +141,7 @@ class ACFNetEstimator:
         # each view's depth points, back-projected once for its own fit and the fused one
         seen = (
             {name: f.seen_points() for name, f in observation.items()}
-            if self.handles == "depth"
+            if "depth" in (self.handles, self.utensils)
             else {}
         )
         for name, frame in observation.items():
@@ -148,7 +156,8 @@ class ACFNetEstimator:
             ]
         fused = suppress_interpenetrating(fused)
         if seen:  # again, on both views' points
-            fused = refine_handles(fused, np.concatenate(list(seen.values())))
+            points = np.concatenate(list(seen.values()))
+            fused = refine_objects(fused, points, None, self.handles, self.utensils)
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused
 
@@ -158,12 +167,17 @@ def general_estimator(
     checkpoint: str | Path | None = None,
     categories: str = "shape",
     handles: str = "depth",
+    utensils: str = "depth",
     **options,
 ) -> ACFNetEstimator:
     """``acfnet-general``: the network trained for objects it has not seen (appearance drawn
     apart from category, the rich shapes; never a YCB view), containers told by their
-    shape, mugs' handles fitted to the depth points. ``acfnet`` stays the paper objects'
-    estimator, as its results were measured."""
+    shape, mugs' handles and lying utensils' stirs and scoops fitted to the depth points.
+    ``acfnet`` stays the paper objects' estimator, as its results were measured."""
     return ACFNetEstimator(
-        checkpoint or GENERAL_CHECKPOINT, categories=categories, handles=handles, **options
+        checkpoint or GENERAL_CHECKPOINT,
+        categories=categories,
+        handles=handles,
+        utensils=utensils,
+        **options,
     )

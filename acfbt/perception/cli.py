@@ -110,12 +110,24 @@ def evaluate_command(
         help="where mugs' handles come from: network (its handle part) or depth (the "
         "depth points standing out of the mug's body, where some do)",
     ),
+    utensils: str = typer.Option(
+        "network",
+        "--utensils",
+        help="where stirs and scoops come from: network (its parts) or depth (the blob of "
+        "depth points a lying utensil makes, where they make one)",
+    ),
 ) -> None:
     """Per-part mAP at 10°|2cm, 15°|2cm, 10°|5cm, 15°|5cm, mug detection AP, latency."""
-    from acfbt.perception.estimators import HANDLE_RULES, check_category_rule, check_choice
+    from acfbt.perception.estimators import (
+        HANDLE_RULES,
+        UTENSIL_RULES,
+        check_category_rule,
+        check_choice,
+    )
 
     check_category_rule(categories, "--categories")
     check_choice(handles, HANDLE_RULES, "--handles")
+    check_choice(utensils, UTENSIL_RULES, "--utensils")
     import torch
 
     from acfbt.perception.acfnet import FramePredictor, load_model
@@ -124,7 +136,8 @@ def evaluate_command(
 
     torch.set_num_threads(2)
     predictor = FramePredictor(
-        load_model(checkpoint), decode=DecodeConfig(categories=categories, handles=handles)
+        load_model(checkpoint),
+        decode=DecodeConfig(categories=categories, handles=handles, utensils=utensils),
     )
     report, acc = evaluate_dataset(data, predictor.predict, split=split, limit=limit)
     if plot is not None:

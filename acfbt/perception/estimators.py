@@ -67,6 +67,10 @@ HANDLE_RULES = ("network", "depth")
 """Where ACFNet's mug handles come from (``DecodeConfig.handles``): the network's handle
 part, or the depth points standing out of the mug's body (``perception.handles``)."""
 
+UTENSIL_RULES = ("network", "depth")
+"""Where ACFNet's stirs and scoops come from (``DecodeConfig.utensils``): the network's
+parts, or the blob of depth points a lying utensil makes (``perception.utensils``)."""
+
 
 def check_choice(value: str, choices: tuple[str, ...], what: str, source: str = "") -> None:
     """``UserError`` unless ``value`` is one of ``choices``; ``what`` names the option or
@@ -81,8 +85,16 @@ def check_category_rule(value: str, what: str, source: str = "") -> None:
 
 
 BUILTIN_OPTION_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
-    "acfnet": {"categories": CATEGORY_RULES, "handles": HANDLE_RULES},
-    "acfnet-general": {"categories": CATEGORY_RULES, "handles": HANDLE_RULES},
+    "acfnet": {
+        "categories": CATEGORY_RULES,
+        "handles": HANDLE_RULES,
+        "utensils": UTENSIL_RULES,
+    },
+    "acfnet-general": {
+        "categories": CATEGORY_RULES,
+        "handles": HANDLE_RULES,
+        "utensils": UTENSIL_RULES,
+    },
 }
 """Options of built-in estimators with a fixed set of values: a tree file's validation
 checks them, before any simulator or network is loaded."""

@@ -20,9 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from acfbt.core.acf import ACF, WORLD, ObjectACFs
-from acfbt.core.observation import CameraFrame
 from acfbt.core.vocabulary import Category, PartClass
-from acfbt.perception.inference import PartDetection
 
 
 @dataclass(frozen=True)
@@ -172,31 +170,3 @@ def refine_handles(
         handle = replace(handle, confidence=confidence).transformed(from_world, obj.frame)
         out.append(replace(obj, parts={**obj.parts, PartClass.HANDLE: handle}))
     return out
-
-
-def refine_view(
-    parts: list[PartDetection],
-    objects: list[ObjectACFs],
-    frame: CameraFrame,
-    fit: HandleFit | None = None,
-    points: np.ndarray | None = None,
-) -> tuple[list[PartDetection], list[ObjectACFs]]:
-    """One view's part detections and objects (its camera frame) with each upright mug's
-    handle fitted to the view's depth points (``points``, its ``seen_points()`` where the
-    caller has them already; ``refine_handles``); the mug's handle detection follows its
-    ACF, so the per-part metrics score the handle the robot uses."""
-    points = frame.seen_points() if points is None else points
-    refined = refine_handles(objects, points, frame.cam2world, fit)
-    parts = list(parts)
-    for before, after in zip(objects, refined, strict=True):
-        new, old = after.parts.get(PartClass.HANDLE), before.parts.get(PartClass.HANDLE)
-        if new is None or new is old:
-            continue
-        if old is not None:
-            parts = [
-                p
-                for p in parts
-                if p.part is not PartClass.HANDLE or not np.allclose(p.keypoint, old.keypoint)
-            ]
-        parts.append(PartDetection(PartClass.HANDLE, new.keypoint, new.axis, new.confidence, 0))
-    return parts, refined

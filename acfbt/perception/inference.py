@@ -97,6 +97,10 @@ class DecodeConfig:
     depth points standing out of the mug's body where some do (``depth``,
     ``perception.handles``: the thin part the network misses most on shapes it has not
     seen; applied by ``FramePredictor`` and the estimator, which have the depth)."""
+    utensils: str = "network"
+    """Where a lying utensil's stir and scoop come from: the network's parts
+    (``network``), or the blob of depth points it makes where they make one (``depth``,
+    ``perception.utensils``)."""
 
 
 ROBOT_MIN_CONFIDENCE = {

@@ -568,3 +568,16 @@ def test_an_acfnet_handle_rule_is_checked_before_any_simulator(tmp_path):
     ]
     ok = "task: ACF-Pour-v1\nperception: {name: acfnet-general, handles: network}\ntree: {detect: {}}\n"
     assert errors(tmp_path, ok) == []
+
+
+def test_an_acfnet_utensil_rule_is_checked_before_any_simulator(tmp_path):
+    text = """\
+    task: ACF-Stir-v1
+    perception: {name: acfnet-general, utensils: blob}
+    tree: {detect: {}}
+    """
+    assert errors(tmp_path, text) == [
+        "2:46: acfnet-general option 'utensils' is 'blob'; expected one of: network, depth"
+    ]
+    ok = "task: ACF-Stir-v1\nperception: {name: acfnet, utensils: depth}\ntree: {detect: {}}\n"
+    assert errors(tmp_path, ok) == []
