@@ -59,3 +59,20 @@ def test_a_command_imports_no_other_commands_module():
     )
     code, loaded = json.loads(out.stdout.strip().splitlines()[-1])
     assert code in (0, None) and loaded == ["acfbt.trees.cli"], out.stderr
+
+
+def test_timed_commands_run_with_bytecode_caches_written(monkeypatch):
+    """The speed benches time children that write and reuse Python's bytecode caches:
+    with ``PYTHONDONTWRITEBYTECODE`` passed on, each would compile every module changed
+    since the caches were written, which an installed acfbt never does."""
+    import subprocess
+    import sys
+
+    from acfbt.bench.validate import warm_cache_env
+
+    monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", "1")
+    monkeypatch.setenv("ACFBT_PROBE_KEEP", "kept")
+    env = warm_cache_env()
+    code = "import os, sys; print(sys.dont_write_bytecode, os.environ['ACFBT_PROBE_KEEP'])"
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert done.stdout.split() == ["False", "kept"]

@@ -26,6 +26,7 @@ import numpy as np
 
 from acfbt.bench.phases import phase_of
 from acfbt.bench.tasks import LIBRARY
+from acfbt.bench.validate import warm_cache_env
 
 SEEDS = (0, 1, 2, 3, 4)
 """Development seeds the benchmark runs on."""
@@ -50,15 +51,17 @@ def floor_wall_s(episode, sim_time: float) -> float:
 
 def startup_s(tree: str = TREE, perception: str = PERCEPTION, seed: int = SEEDS[0]) -> float:
     """``acfbt run``'s start-up (its ``startup_s``: command start to first tick) in a fresh
-    process, the second of two runs so that on-disk caches are warm; the episode itself is
-    cut short by ``--max-sim-time``."""
+    process, the second of two runs so that on-disk caches (Python's bytecode among them,
+    ``warm_cache_env``) are warm; the episode itself is cut short by ``--max-sim-time``."""
     command = [
         sys.executable, "-m", "acfbt", "run", str(LIBRARY / f"{tree}.yaml"),
         "--seed", str(seed), "--perception", perception, "--max-sim-time", "0.2", "--json",
     ]  # fmt: skip
     figure = float("nan")
     for _ in range(2):
-        done = subprocess.run(command, capture_output=True, text=True, check=False)
+        done = subprocess.run(
+            command, capture_output=True, text=True, check=False, env=warm_cache_env()
+        )
         try:
             figure = float(json.loads(done.stdout.strip().splitlines()[-1])["startup_s"])
         except (IndexError, KeyError, ValueError) as exc:

@@ -41,16 +41,28 @@ print(json.dumps({"wall_s": wall, "rss_mb": rss, "exit": code, "heavy": heavy}),
 """.replace("HEAVY_MODULES", repr(HEAVY_MODULES))
 
 
+def warm_cache_env() -> dict[str, str]:
+    """This process's environment for a timed child process, with Python's bytecode caches
+    written (``PYTHONDONTWRITEBYTECODE`` dropped): with it set, every module changed since
+    the caches were last written is compiled again in every process (a tenth of a second
+    of ``acfbt validate``), which an installed acfbt never does; the figures are of warm
+    caches, each timed command run once unmeasured first."""
+    import os
+
+    return {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run_command_probe(*args: str) -> dict[str, Any]:
-    """Run ``acfbt ARGS`` in a fresh Python process; its wall time from interpreter start
-    to exit (imports included), peak RSS (MB), exit code and the heavy modules it loaded."""
+    """Run ``acfbt ARGS`` in a fresh Python process (bytecode caches written,
+    ``warm_cache_env``); its wall time from interpreter start to exit (imports included),
+    peak RSS (MB), exit code and the heavy modules it loaded."""
     import json
     import subprocess
     import sys
 
     res = subprocess.run(
         [sys.executable, "-c", _COMMAND_PROBE, *args], capture_output=True, text=True,
-        timeout=600,
+        timeout=600, env=warm_cache_env(),
     )  # fmt: skip
     return json.loads(res.stderr.strip().splitlines()[-1])
 
@@ -67,6 +79,7 @@ def bench_validate_library(paths: list[str | Path] | None = None) -> dict[str, A
     of ``REPEATS`` processes, beside the median numpy-only process); then each file's
     validation time in this process."""
     paths = sorted(LIBRARY.glob("*.yaml")) if paths is None else paths
+    run_command_probe("validate", *map(str, paths))  # unmeasured: the caches warm
     command = run_command_probe("validate", *map(str, paths))
     ones = [run_command_probe("validate", str(LIBRARY / ONE_TREE)) for _ in range(REPEATS)]
     references = [run_command_probe("--numpy-only") for _ in range(REPEATS)]
