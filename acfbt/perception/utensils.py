@@ -23,9 +23,6 @@ from scipy.spatial import cKDTree
 from acfbt.core.acf import ACF, WORLD, ObjectACFs
 from acfbt.core.vocabulary import PartClass
 
-UTENSIL_PARTS = (PartClass.STIR, PartClass.SCOOP)
-"""The parts ``refine_utensils`` fits (an object with a stir part is a utensil)."""
-
 
 @dataclass(frozen=True)
 class UtensilFit:
@@ -40,7 +37,8 @@ class UtensilFit:
     seed_radius: float = 0.015
     """The blob grows from the points this near the network's stir or scoop keypoint."""
     min_points: int = 20
-    """Fewest lifted points near the utensil that make a fit."""
+    """Fewest lifted points within ``max_length`` of the network's stir that make a fit
+    (the blob grown from them may still be smaller)."""
     min_length: float = 0.08
     """The shortest utensil (a shorter blob is a piece of one, or something else)."""
     max_length: float = 0.4

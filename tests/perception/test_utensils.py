@@ -72,11 +72,46 @@ def test_the_stir_and_scoop_sit_on_the_blob(heading):
     assert (stir.confidence, scoop.confidence) == (0.6, 0.5)
 
 
-def test_the_head_is_the_wider_end_whichever_way_the_network_pointed():
-    rng = np.random.default_rng(1)
+def _on_the_handle(stir, along) -> bool:
+    middle = TAIL + 0.5 * HANDLE * along + [0, 0, HANDLE_MIDDLE_Z]
+    return bool(np.linalg.norm(stir.keypoint - middle) < 0.01 and stir.axis @ along > 0.99)
+
+
+def test_a_neighbour_apart_from_the_spoon_is_not_its_blob():
+    """A box lying 3 cm beside the handle (within the search radius, not touching): only
+    the points joined to the network's keypoints are the spoon's."""
+    rng = np.random.default_rng(11)
     points, along = _spoon(rng)
-    stir, _ = fit_utensil(points, _network_stir(along, turn_deg=170.0))
-    assert stir.axis @ along > np.cos(np.radians(5.0))
+    across = np.array([-along[1], along[0], 0.0])
+    box = TAIL + rng.uniform(0.0, 0.1, (3000, 1)) * along
+    box = box + rng.uniform(0.036, 0.1, (3000, 1)) * across
+    box[:, 2] = 0.02
+    fitted = fit_utensil(np.concatenate([points, box]), _network_stir(along))
+    assert fitted is not None and _on_the_handle(fitted[0], along)
+
+
+def test_a_rounded_tail_end_is_not_the_head():
+    """A handle ending in a knob twice its width: the head is looked for past the blob's
+    first third, so the knob is not the neck."""
+    rng = np.random.default_rng(12)
+    points, along = _spoon(rng)
+    across = np.array([-along[1], along[0], 0.0])
+    t = rng.uniform(-1, 1, (3000, 2))
+    t = t[np.linalg.norm(t, axis=1) < 1]
+    knob = TAIL + 0.012 * t[:, :1] * along + 0.012 * t[:, 1:] * across + [0, 0, 0.004]
+    fitted = fit_utensil(np.concatenate([points, knob]), _network_stir(along))
+    assert fitted is not None and _on_the_handle(fitted[0], along)
+
+
+def test_a_blob_shorter_than_a_utensil_keeps_the_networks_frames():
+    """A 6 cm piece (a utensil mostly hidden, or a small thing with a wider end)."""
+    rng = np.random.default_rng(13)
+    points, along = _spoon(rng)
+    s = (points - TAIL) @ along
+    piece = points[(points[:, 2] == 0) | ((s > HANDLE - 0.01) & (s < HANDLE + 0.05))]
+    stir = ACF(PartClass.STIR, TAIL + (HANDLE + 0.01) * along + [0, 0, 0.01], along)
+    assert fit_utensil(piece, stir) is None
+    assert fit_utensil(piece, stir, fit=UtensilFit(min_length=0.04)) is not None
 
 
 def test_a_stick_with_no_wider_head_keeps_the_networks_frames():

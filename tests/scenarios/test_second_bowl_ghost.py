@@ -38,7 +38,8 @@ def seen_by_acfnet() -> list[ObjectACFs]:
     """The shipped estimator's fusion of the two views (its network replaced by them)."""
     estimator = acfnet.ACFNetEstimator.__new__(acfnet.ACFNetEstimator)
     estimator.predictor = TwoViews()
-    estimator.merge_radius_m, estimator.min_keypoint_z, estimator.handles = 0.03, -0.02, "network"
+    estimator.merge_radius_m, estimator.min_keypoint_z = 0.03, -0.02
+    estimator.handles, estimator.utensils = "network", "network"
     frames = {n: SimpleNamespace(name=n, cam2world=np.eye(4)) for n in TwoViews.views}
     return estimator.estimate(frames)
 
