@@ -1,4 +1,4 @@
-# acfbt: `make demo` runs the drink-serving tree with the shipped ACFNet perception and writes a video; `make test` runs the tests.
+# acfbt: `make demo` serves the drink with the scanned YCB objects and the shipped acfnet-general perception and writes a video; `make test` runs the tests.
 # Every target installs what it needs first (`make setup`, idempotent).
 SHELL := /bin/bash
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
@@ -33,10 +33,10 @@ test-all: setup
 # exit 0 whether or not the task succeeded (the outcome is printed); invalid input fails
 demo: setup
 	@mkdir -p $(OUT)
-	@$(VENV)/bin/acfbt run acfbt/trees/library/drink_serve.yaml --perception acfnet --seed 0 \
-		--video $(OUT)/drink_serve.mp4 \
-		--trace $(OUT)/drink_serve.trace.jsonl --report $(OUT)/drink_serve.html --json > $(OUT)/drink_serve.json; rc=$$?; \
-	cat $(OUT)/drink_serve.json; echo "video: $(OUT)/drink_serve.mp4  trace: $(OUT)/drink_serve.trace.jsonl  report: $(OUT)/drink_serve.html"; \
+	@$(VENV)/bin/acfbt run acfbt/trees/library/ycb_drink_serve.yaml --perception acfnet-general --seed 0 \
+		--video $(OUT)/ycb_drink_serve.mp4 \
+		--trace $(OUT)/ycb_drink_serve.trace.jsonl --report $(OUT)/ycb_drink_serve.html --json > $(OUT)/ycb_drink_serve.json; rc=$$?; \
+	cat $(OUT)/ycb_drink_serve.json; echo "video: $(OUT)/ycb_drink_serve.mp4  trace: $(OUT)/ycb_drink_serve.trace.jsonl  report: $(OUT)/ycb_drink_serve.html"; \
 	test $$rc -le 1
 
 bench: setup
