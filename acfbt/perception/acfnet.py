@@ -91,7 +91,7 @@ class FramePredictor:
         parts, objects = decode_frame(
             pred, grid, frame.intrinsics, frame.name, self.decode, frame.cam2world
         )
-        if "depth" in (self.decode.handles, self.decode.utensils):
+        if self.decode.fits_depth:
             parts, objects = refine_view(
                 parts, objects, frame, points, self.decode.handles, self.decode.utensils
             )
@@ -132,17 +132,15 @@ class ACFNetEstimator:
         self.predictor = FramePredictor(model, device, decode, num_threads=threads)
         self.merge_radius_m = merge_radius_m
         self.min_keypoint_z = min_keypoint_z
-        self.handles, self.utensils = handles, utensils
         self.last_latency_ms: float = 0.0
 
     def estimate(self, observation: dict[str, CameraFrame], env: Any = None) -> list[ObjectACFs]:
         t0 = time.perf_counter()
         world: list[ObjectACFs] = []
+        decode = self.predictor.decode
         # each view's depth points, back-projected once for its own fit and the fused one
         seen = (
-            {name: f.seen_points() for name, f in observation.items()}
-            if "depth" in (self.handles, self.utensils)
-            else {}
+            {name: f.seen_points() for name, f in observation.items()} if decode.fits_depth else {}
         )
         for name, frame in observation.items():
             _, objects = self.predictor.predict(frame, points=seen.get(name))
@@ -157,7 +155,7 @@ class ACFNetEstimator:
         fused = suppress_interpenetrating(fused)
         if seen:  # again, on both views' points
             points = np.concatenate(list(seen.values()))
-            fused = refine_objects(fused, points, None, self.handles, self.utensils)
+            fused = refine_objects(fused, points, None, decode.handles, decode.utensils)
         self.last_latency_ms = (time.perf_counter() - t0) * 1000 / max(len(observation), 1)
         return fused
 

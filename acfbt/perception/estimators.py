@@ -84,17 +84,16 @@ def check_category_rule(value: str, what: str, source: str = "") -> None:
     check_choice(value, CATEGORY_RULES, what, source)
 
 
+ACFNET_OPTION_CHOICES: dict[str, tuple[str, ...]] = {
+    "categories": CATEGORY_RULES,
+    "handles": HANDLE_RULES,
+    "utensils": UTENSIL_RULES,
+}
+"""The options of both ACFNet estimators that take one of a fixed set of values."""
+
 BUILTIN_OPTION_CHOICES: dict[str, dict[str, tuple[str, ...]]] = {
-    "acfnet": {
-        "categories": CATEGORY_RULES,
-        "handles": HANDLE_RULES,
-        "utensils": UTENSIL_RULES,
-    },
-    "acfnet-general": {
-        "categories": CATEGORY_RULES,
-        "handles": HANDLE_RULES,
-        "utensils": UTENSIL_RULES,
-    },
+    "acfnet": ACFNET_OPTION_CHOICES,
+    "acfnet-general": ACFNET_OPTION_CHOICES,
 }
 """Options of built-in estimators with a fixed set of values: a tree file's validation
 checks them, before any simulator or network is loaded."""

@@ -102,6 +102,11 @@ class DecodeConfig:
     (``network``), or the blob of depth points it makes where they make one (``depth``,
     ``perception.utensils``)."""
 
+    @property
+    def fits_depth(self) -> bool:
+        """Whether a part is fitted to the depth points (the view's points are needed)."""
+        return "depth" in (self.handles, self.utensils)
+
 
 ROBOT_MIN_CONFIDENCE = {
     PartClass.CONTAINER: 0.3,

@@ -17,6 +17,7 @@ from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import ROBOT_BASE
 from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception import acfnet
+from acfbt.perception.inference import DecodeConfig
 from acfbt.skills.world_model import WorldModel, anchor
 
 from .objects import bowl
@@ -30,6 +31,8 @@ class TwoViews:
 
     views = {"left": [bowl(REAL, 0.94, "left")], "right": [bowl(GHOST, 0.44, "right")]}
 
+    decode = DecodeConfig()  # the network's handles and utensils: no depth fit
+
     def predict(self, frame, points=None):
         return [], self.views[frame.name]
 
@@ -39,7 +42,6 @@ def seen_by_acfnet() -> list[ObjectACFs]:
     estimator = acfnet.ACFNetEstimator.__new__(acfnet.ACFNetEstimator)
     estimator.predictor = TwoViews()
     estimator.merge_radius_m, estimator.min_keypoint_z = 0.03, -0.02
-    estimator.handles, estimator.utensils = "network", "network"
     frames = {n: SimpleNamespace(name=n, cam2world=np.eye(4)) for n in TwoViews.views}
     return estimator.estimate(frames)
 
