@@ -16,6 +16,7 @@ from acfbt.tasks.objects.asset_check import check_asset
 from acfbt.tasks.taskfile import load_task_file
 
 BOWL = "024_bowl"
+SPOON = "031_spoon"
 
 
 def test_an_asset_names_the_installed_package_file_by_its_hash():
@@ -74,6 +75,33 @@ def test_stale_committed_parts_are_refused_with_the_build_hint(assets, edit):
     result = check_asset(BOWL, sim=False)
     assert not result["ok"]
     assert "acfbt assets build" in result["checks"][0]["text"]
+
+
+def test_a_repaired_scan_keeps_its_parts_where_its_bytes_differ_in_the_last_bit(
+    tmp_path, monkeypatch
+):
+    # scenario "a repaired scan on another CPU": numpy's AVX-512 loops round the repaired
+    # mesh's normals differently from its AVX2 ones, so its bytes are not the same on every
+    # machine; the committed parts name what it was made from (package file and repairs)
+    monkeypatch.setenv("ACFBT_CACHE", str(tmp_path / "cache"))
+    path = ycb.mesh_path(ycb.read_asset(SPOON))
+    data = bytearray(path.read_bytes())
+    data[84] ^= 1  # the first face's normal, its last bit
+    path.write_bytes(bytes(data))
+    assert ycb.mesh_path(ycb.read_asset(SPOON)) == path and path.read_bytes() == bytes(data)
+    result = check_asset(SPOON, sim=False)
+    assert result["checks"][0]["ok"], result["checks"][0]
+
+
+def test_committed_parts_of_other_repairs_are_refused(assets, edit, tmp_path, monkeypatch):
+    monkeypatch.setenv("ACFBT_CACHE", str(tmp_path / "cache"))
+    edit(
+        assets / SPOON / "asset.yaml",
+        "  - largest_component: {}",
+        "  - largest_component: {}\n" * 2,
+    )
+    result = check_asset(SPOON, sim=False)
+    assert not result["ok"] and "other repairs" in result["checks"][0]["text"]
 
 
 def test_a_cavity_that_reaches_into_the_wall_fails_the_cavity_check(assets, edit):

@@ -1,7 +1,7 @@
 """``acfbt assets check``: is a YCB asset fit for a scene? Four measurements.
 
-- **collision**: the committed convex parts are there, made from the mesh's bytes and the
-  sidecar's collision settings, with a volume;
+- **collision**: the committed convex parts are there, made from the mesh (a repaired
+  scan's package file and repairs) and the sidecar's collision settings, with a volume;
 - **cavity**: of points sampled uniformly in the sidecar's cavity, under 1 % fall inside a
   convex part (the decomposition has not closed the container); a container declared
   ``closed`` holds no liquid and passes with that said;

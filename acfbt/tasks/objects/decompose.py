@@ -8,7 +8,8 @@ an ``if __name__ == "__main__":`` guard. The child also isolates a coacd crash a
 log off our output.
 
 The result is cached under ``cache_root()/meshes/<key>/`` where ``key`` is the SHA-256 of
-the mesh file's bytes and the parameters: a copy of the mesh (``source.<ext>``), the hulls
+the mesh file's bytes (a repaired scan's: of what it was made from, ``mesh_identity``) and
+the parameters: a copy of the mesh (``source.<ext>``), the hulls
 (``hull_000.obj`` ...) in the mesh's own units and frame, and ``decomposition.json`` with
 the parameters, the source hash, each hull's volume and the coacd wall time. A second call
 with the same bytes and parameters reads the cache and runs nothing.
@@ -194,18 +195,21 @@ def decompose(
     with a volume comes out (an object without collision falls through the table), or the
     committed hulls are missing or stale.
     """
+    from acfbt.tasks.objects.repairs import mesh_identity
+
     params = params or CollisionParams()
     path = Path(mesh)
     try:
-        sha = file_sha256(path)
+        sha = mesh_identity(path)
     except OSError as exc:
         raise UserError(f"{path}: cannot read mesh file: {exc.strerror or exc}") from None
     if committed is not None:
         entry = _read_entry(Path(committed), sha, params)
         if entry is None:
             raise UserError(
-                f"{committed}: the committed convex parts are missing or were made from other "
-                "mesh bytes or collision settings; make them again with `acfbt assets build`"
+                f"{committed}: the committed convex parts are missing or were made from another "
+                "mesh, other repairs or other collision settings; make them again with "
+                "`acfbt assets build`"
             )
         return entry
     folder = cache_root() / "meshes" / cache_key(sha, params)

@@ -1,7 +1,10 @@
 """Mesh repairs of scanned objects, recorded as code: an asset lists the repairs its scan
 needs (``repairs:`` in ``asset.yaml``, by name with parameters, applied in order), and the
 repaired mesh is written once to ``cache_root()/ycb/``, keyed by the source's hash and the
-repairs.
+repairs. Its bytes are not the same on every machine (numpy's AVX-512 and AVX2 loops round
+the normals and offsets differently in the last bit), so what identifies it is what it was
+made from: ``repaired_identity``, recorded beside it (``<mesh>.repairs.json``), and the
+committed convex parts of an asset name that, not the repaired file's bytes.
 
 - ``largest_component``: keep the largest connected piece (scans carry specks of a few
   faces that are no part of the object);
@@ -242,9 +245,36 @@ def hollow(mesh, cut_z: float, wall: float, smooth: int = 2):
     return out
 
 
+PROVENANCE_SUFFIX = ".repairs.json"
+"""Beside a repaired mesh: the source's hash, the repairs and ``repaired_identity``."""
+
+
+def repaired_identity(source_sha256: str, repairs: list[dict]) -> str:
+    """What a repaired mesh is made from, as a SHA-256: its source's hash and its repairs."""
+    text = json.dumps({"source": source_sha256, "repairs": repairs}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def provenance_path(mesh: Path) -> Path:
+    """Where ``repaired_mesh`` records what ``mesh`` was made from."""
+    return mesh.with_name(mesh.name + PROVENANCE_SUFFIX)
+
+
+def mesh_identity(mesh: str | Path) -> str:
+    """The SHA-256 that names ``mesh`` for its convex parts: ``repaired_identity`` for a
+    mesh ``repaired_mesh`` wrote, else the file's bytes' (see the module docstring)."""
+    from acfbt.tasks.objects.decompose import file_sha256
+
+    try:
+        record = json.loads(provenance_path(Path(mesh)).read_text())
+        return str(record["identity"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return file_sha256(mesh)
+
+
 def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path:
     """The mesh ``source`` after ``repairs`` (each ``{name: {params}}``), written once to
-    ``cache_root()/ycb/<key>.stl``."""
+    ``cache_root()/ycb/<key>.stl`` with what it was made from beside it."""
     import trimesh
 
     from acfbt.tasks.objects.decompose import cache_root
@@ -254,11 +284,10 @@ def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path
             raise UserError(
                 f"{source.name}: unknown repair {step!r}; repairs: {', '.join(sorted(REPAIRS))}"
             )
-    key = hashlib.sha256(
-        json.dumps({"source": source_sha256, "repairs": repairs}, sort_keys=True).encode()
-    ).hexdigest()[:24]
-    out = cache_root() / "ycb" / f"{source.stem}-{key}.stl"
-    if out.is_file():
+    identity = repaired_identity(source_sha256, repairs)
+    out = cache_root() / "ycb" / f"{source.stem}-{identity[:24]}.stl"
+    provenance = provenance_path(out)
+    if out.is_file() and provenance.is_file():
         return out
     mesh = trimesh.load(source, force="mesh")  # merges the STL's per-face vertices
     for step in repairs:
@@ -268,4 +297,8 @@ def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path
     tmp = out.with_suffix(".tmp.stl")
     mesh.export(tmp)
     tmp.replace(out)
+    record = {"source": source_sha256, "repairs": repairs, "identity": identity}
+    tmp = provenance.with_suffix(".tmp")
+    tmp.write_text(json.dumps(record, indent=2) + "\n")
+    tmp.replace(provenance)
     return out
