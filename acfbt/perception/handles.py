@@ -8,19 +8,19 @@ reaches a few centimetres further. A neighbour standing close is told apart by w
 handle does not do: stand on the table, rise above the rim, span a wide arc or go on
 further out. ``fit_handle`` finds that bearing and puts the handle's ACF on the bar (the
 paper's convention: the keypoint in the middle of the part, the axis from the handle's
-outer side toward the container); ``refine_handles`` uses it for every upright mug, in
-place of the network's handle or where it saw none. The thresholds were chosen on the rich
-val split (``--shapes rich``), never on a YCB view.
+outer side toward the container); ``refine.refine_handles`` uses it for every upright
+mug, in place of the network's handle or where it saw none. The thresholds were chosen on
+the rich val split (``--shapes rich``), never on a YCB view.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
-from acfbt.core.acf import ACF, WORLD, ObjectACFs
-from acfbt.core.vocabulary import Category, PartClass
+from acfbt.core.acf import ACF
+from acfbt.core.vocabulary import PartClass
 
 
 @dataclass(frozen=True)
@@ -141,32 +141,3 @@ def fit_handle(
         confidence=container.confidence,
         frame=container.frame,
     )
-
-
-def refine_handles(
-    objects: list[ObjectACFs],
-    points_world: np.ndarray,
-    to_world: np.ndarray | None = None,
-    fit: HandleFit | None = None,
-) -> list[ObjectACFs]:
-    """``objects`` (in the frame ``to_world`` maps to the world; None: the world) with
-    each upright mug's handle fitted to the depth ``points_world`` (N x 3) where a handle
-    stands out of its body, with the confidence of the network's handle where it saw one,
-    else of the body; other objects, and mugs where nothing stands out, as they were."""
-    to_world = np.eye(4) if to_world is None else np.asarray(to_world, dtype=np.float64)
-    from_world = np.linalg.inv(to_world)
-    out = []
-    for obj in objects:
-        if obj.category is not Category.MUG or not obj.has(PartClass.CONTAINER):
-            out.append(obj)
-            continue
-        container = obj.part(PartClass.CONTAINER).transformed(to_world, WORLD)
-        handle = fit_handle(points_world, container, fit=fit)
-        if handle is None:
-            out.append(obj)
-            continue
-        seen = obj.parts.get(PartClass.HANDLE)
-        confidence = container.confidence if seen is None else seen.confidence
-        handle = replace(handle, confidence=confidence).transformed(from_world, obj.frame)
-        out.append(replace(obj, parts={**obj.parts, PartClass.HANDLE: handle}))
-    return out

@@ -8,9 +8,9 @@ grows that blob from the network's stir and scoop keypoints, takes its long axis
 the head at its wider end and the neck where the width first grows, and puts the ACFs by
 the paper's conventions: the stir keypoint in the middle of the handle (tail to neck),
 its axis from the tail toward the head (with the handle's rise); the scoop keypoint at
-the centre of the head, its axis up. ``refine_utensils`` uses it for every lying spoon,
-spatula and hammer. The thresholds were chosen on the rich val split (``--shapes rich``),
-never on a YCB view.
+the centre of the head, its axis up. ``refine.refine_utensils`` uses it for every lying
+spoon, spatula and hammer. The thresholds were chosen on the rich val split (``--shapes
+rich``), never on a YCB view.
 """
 
 from __future__ import annotations
@@ -20,8 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial import cKDTree
 
-from acfbt.core.acf import ACF, WORLD, ObjectACFs
-from acfbt.core.vocabulary import PartClass
+from acfbt.core.acf import ACF
 
 
 @dataclass(frozen=True)
@@ -144,35 +143,3 @@ def fit_utensil(
     centre_of_head += across * np.median(w[head])
     centre_of_head[2] = np.median(blob[head, 2])
     return new_stir, replace(scoop, keypoint=centre_of_head, axis=np.array([0.0, 0.0, 1.0]))
-
-
-def refine_utensils(
-    objects: list[ObjectACFs],
-    points_world: np.ndarray,
-    to_world: np.ndarray | None = None,
-    fit: UtensilFit | None = None,
-) -> list[ObjectACFs]:
-    """``objects`` (in the frame ``to_world`` maps to the world; None: the world) with
-    each lying utensil's stir and scoop fitted to the depth ``points_world`` (N x 3) where
-    they make a utensil's blob, at the network's confidences; other objects, and
-    utensils whose points do not, as they were."""
-    to_world = np.eye(4) if to_world is None else np.asarray(to_world, dtype=np.float64)
-    from_world = np.linalg.inv(to_world)
-    out = []
-    for obj in objects:
-        if not obj.has(PartClass.STIR):
-            out.append(obj)
-            continue
-        stir = obj.part(PartClass.STIR).transformed(to_world, WORLD)
-        scoop = obj.parts.get(PartClass.SCOOP)
-        scoop = None if scoop is None else scoop.transformed(to_world, WORLD)
-        fitted = fit_utensil(points_world, stir, scoop, fit=fit)
-        if fitted is None:
-            out.append(obj)
-            continue
-        parts = dict(obj.parts)
-        for acf in fitted:
-            if acf is not None:
-                parts[acf.part] = acf.transformed(from_world, obj.frame)
-        out.append(replace(obj, parts=parts))
-    return out

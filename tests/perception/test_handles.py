@@ -7,8 +7,8 @@ import pytest
 
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.vocabulary import PartClass
-from acfbt.perception.handles import HandleFit, _runs, fit_handle, refine_handles
-from acfbt.perception.refine import refine_view
+from acfbt.perception.handles import HandleFit, _runs, fit_handle
+from acfbt.perception.refine import refine_handles, refine_view
 
 RADIUS, HEIGHT = 0.04, 0.08
 BAR = 0.066  # the bar's middle from the axis, as the YCB mug's (bar 0.062-0.070)

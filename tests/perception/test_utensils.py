@@ -7,8 +7,8 @@ import pytest
 
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.vocabulary import PartClass
-from acfbt.perception.refine import refine_view
-from acfbt.perception.utensils import UtensilFit, fit_utensil, refine_utensils
+from acfbt.perception.refine import refine_utensils, refine_view
+from acfbt.perception.utensils import UtensilFit, fit_utensil
 
 TAIL = np.array([0.0, 0.1, 0.0])  # where the handle ends (x, y; z the table)
 HANDLE, HEAD = 0.12, 0.06  # lengths (m): a table spoon's proportions
