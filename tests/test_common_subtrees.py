@@ -119,9 +119,9 @@ def test_robust_pours_defaults_are_the_pours_own():
     assert defaults == {k: PourParams.model_fields[k].default for k in defaults}
 
 
-def test_only_the_ycb_drink_serve_takes_its_pourers_narrowest_first():
+def test_only_the_ycb_trees_take_their_bottles_narrowest_first():
     """Every library tree's grasps keep the order by cost (``order: cost``) but the YCB
-    drink serve's pourer grasps (scenario "an oval bottle taken across its diagonal")."""
+    trees' bottle and pourer grasps (scenario "an oval bottle taken across its diagonal")."""
     narrowest = {}
     for path in sorted(LIBRARY_DIR.glob("*.yaml")):
         if path.name == "common.yaml":
@@ -131,4 +131,7 @@ def test_only_the_ycb_drink_serve_takes_its_pourers_narrowest_first():
         narrowest[path.name] = sorted(
             {str(g.params.order) for g in grasps if g.params.order != "cost"}
         )
-    assert {k: v for k, v in narrowest.items() if v} == {"ycb_drink_serve.yaml": ["narrowest"]}
+    assert {k: v for k, v in narrowest.items() if v} == {
+        name: ["narrowest"]
+        for name in ("ycb_drink_serve.yaml", "ycb_grasp_bottle.yaml", "ycb_pour.yaml")
+    }
