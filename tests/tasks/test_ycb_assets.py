@@ -11,8 +11,9 @@ import pytest
 
 from acfbt.core.located import TreeValidationError
 from acfbt.errors import UserError
-from acfbt.tasks.objects import ycb
+from acfbt.tasks.objects import repairs, ycb
 from acfbt.tasks.objects.asset_check import check_asset
+from acfbt.tasks.objects.decompose import file_sha256
 from acfbt.tasks.taskfile import load_task_file
 
 BOWL = "024_bowl"
@@ -77,20 +78,46 @@ def test_stale_committed_parts_are_refused_with_the_build_hint(assets, edit):
     assert "acfbt assets build" in result["checks"][0]["text"]
 
 
+def _flip_last_bit(path: Path) -> bytes:
+    """``path`` with its first face's normal changed in its last bit (its new bytes)."""
+    data = bytearray(path.read_bytes())
+    data[84] ^= 1
+    path.write_bytes(bytes(data))
+    return bytes(data)
+
+
 def test_a_repaired_scan_keeps_its_parts_where_its_bytes_differ_in_the_last_bit(
     tmp_path, monkeypatch
 ):
     # scenario "a repaired scan on another CPU": numpy's AVX-512 loops round the repaired
     # mesh's normals differently from its AVX2 ones, so its bytes are not the same on every
-    # machine; the committed parts name what it was made from (package file and repairs)
+    # machine; the committed parts name what it was made from (package file and repairs).
+    # Here the other machine's mesh: other bytes, and its record of them
     monkeypatch.setenv("ACFBT_CACHE", str(tmp_path / "cache"))
     path = ycb.mesh_path(ycb.read_asset(SPOON))
-    data = bytearray(path.read_bytes())
-    data[84] ^= 1  # the first face's normal, its last bit
-    path.write_bytes(bytes(data))
-    assert ycb.mesh_path(ycb.read_asset(SPOON)) == path and path.read_bytes() == bytes(data)
+    data = _flip_last_bit(path)
+    record_path = repairs.provenance_path(path)
+    record = json.loads(record_path.read_text())
+    record_path.write_text(json.dumps({**record, "mesh_sha256": file_sha256(path)}))
+    assert ycb.mesh_path(ycb.read_asset(SPOON)) == path and path.read_bytes() == data
     result = check_asset(SPOON, sim=False)
     assert result["checks"][0]["ok"], result["checks"][0]
+
+
+def test_a_repaired_mesh_that_is_not_its_record_s_is_made_again(tmp_path, monkeypatch):
+    # a mesh changed after it was recorded (here in its last bit), or one from a cache
+    # older than the records, is made again from the package file; until then it is named
+    # by its own bytes, not by the record
+    monkeypatch.setenv("ACFBT_CACHE", str(tmp_path / "cache"))
+    path = ycb.mesh_path(ycb.read_asset(SPOON))
+    made = path.read_bytes()
+    _flip_last_bit(path)
+    assert repairs.mesh_identity(path) == file_sha256(path)
+    assert ycb.mesh_path(ycb.read_asset(SPOON)) == path and path.read_bytes() == made
+    repairs.provenance_path(path).unlink()
+    assert ycb.mesh_path(ycb.read_asset(SPOON)) == path
+    assert repairs.provenance_path(path).is_file()
+    assert check_asset(SPOON, sim=False)["checks"][0]["ok"]
 
 
 def test_committed_parts_of_other_repairs_are_refused(assets, edit, tmp_path, monkeypatch):
@@ -101,7 +128,30 @@ def test_committed_parts_of_other_repairs_are_refused(assets, edit, tmp_path, mo
         "  - largest_component: {}\n" * 2,
     )
     result = check_asset(SPOON, sim=False)
-    assert not result["ok"] and "other repairs" in result["checks"][0]["text"]
+    assert not result["ok"] and "another mesh (or other repairs" in result["checks"][0]["text"]
+
+
+REPAIR_CODE_SHA256 = "417858845bfb5655a39156b27fd7d290586b636d7f5341d0c23dfb1cc8e74033"
+"""The repairs' code as ``REPAIRS_FORMAT`` 1 has it."""
+
+
+def test_the_repairs_code_is_the_one_its_format_names():
+    # a repair's code that changes what it makes needs a new REPAIRS_FORMAT (and the
+    # repaired assets' parts made again with `acfbt assets build`): the parts committed
+    # for the old mesh would pass the check with the new one
+    import hashlib
+    import inspect
+
+    code = "".join(
+        inspect.getsource(f)
+        for f in [*repairs.REPAIRS.values(), repairs._boundary, repairs._loop, repairs._around]
+        + [repairs._zip, repairs._smoothed_normals]
+    ) + str(repairs.SEGMENTS)
+    assert repairs.REPAIRS_FORMAT == 1
+    assert hashlib.sha256(code.encode()).hexdigest() == REPAIR_CODE_SHA256, (
+        "the repairs' code changed: if what they make changed, bump REPAIRS_FORMAT and run "
+        "`acfbt assets build` for the repaired assets; then update REPAIR_CODE_SHA256"
+    )
 
 
 def test_a_cavity_that_reaches_into_the_wall_fails_the_cavity_check(assets, edit):

@@ -8,11 +8,11 @@ an ``if __name__ == "__main__":`` guard. The child also isolates a coacd crash a
 log off our output.
 
 The result is cached under ``cache_root()/meshes/<key>/`` where ``key`` is the SHA-256 of
-the mesh file's bytes (a repaired scan's: of what it was made from, ``mesh_identity``) and
-the parameters: a copy of the mesh (``source.<ext>``), the hulls
+the mesh file's bytes (a repaired scan's: what it was made from, ``repairs.mesh_identity``)
+and the parameters: a copy of the mesh (``source.<ext>``), the hulls
 (``hull_000.obj`` ...) in the mesh's own units and frame, and ``decomposition.json`` with
 the parameters, the source hash, each hull's volume and the coacd wall time. A second call
-with the same bytes and parameters reads the cache and runs nothing.
+with the same mesh and parameters reads the cache and runs nothing.
 
 Parameters (the sidecar's ``collision:`` key, ``CollisionParams``): ``threshold`` is
 coacd's concavity limit, relative to the mesh size, and trades cavities against time. 0.05
@@ -188,8 +188,8 @@ def decompose(
     """The convex hulls of ``mesh`` (from the cache, else from a coacd run that fills it).
 
     ``committed``: a folder of hulls shipped with an asset (the layout of a cache entry,
-    without the source copy); they are used when made from these bytes and parameters, and
-    coacd never runs for such an object.
+    without the source copy); they are used when made from this mesh and these parameters,
+    and coacd never runs for such an object.
 
     ``UserError`` naming the file when it cannot be read, coacd fails or times out, no hull
     with a volume comes out (an object without collision falls through the table), or the
@@ -207,9 +207,8 @@ def decompose(
         entry = _read_entry(Path(committed), sha, params)
         if entry is None:
             raise UserError(
-                f"{committed}: the committed convex parts are missing or were made from another "
-                "mesh, other repairs or other collision settings; make them again with "
-                "`acfbt assets build`"
+                f"{committed}: the committed convex parts {_stale(Path(committed), sha, params)}; "
+                "make them again with `acfbt assets build`"
             )
         return entry
     folder = cache_root() / "meshes" / cache_key(sha, params)
@@ -265,8 +264,21 @@ def decompose(
     return Decomposition(**{**entry.__dict__, "cached": False})
 
 
+def _stale(folder: Path, sha: str, params: CollisionParams) -> str:
+    """Why the entry in ``folder`` is not the one of ``sha`` and ``params``."""
+    try:
+        record = json.loads((folder / "decomposition.json").read_text())
+    except (OSError, ValueError):
+        return "are missing"
+    if record.get("source_sha256") != sha:
+        return "were made from another mesh (or other repairs of it)"
+    if record.get("params") != params.as_dict():
+        return "were made with other collision settings"
+    return "are incomplete (a hull file is missing, or the format is an old one)"
+
+
 def _read_entry(folder: Path, sha: str, params: CollisionParams) -> Decomposition | None:
-    """The cached entry in ``folder`` when complete and made from these bytes and params."""
+    """The cached entry in ``folder`` when complete and made from this mesh and params."""
     try:
         record = json.loads((folder / "decomposition.json").read_text())
     except (OSError, ValueError):

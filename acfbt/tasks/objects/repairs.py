@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import tempfile
 from collections import defaultdict
 from collections.abc import Callable
 from pathlib import Path
@@ -245,13 +247,21 @@ def hollow(mesh, cut_z: float, wall: float, smooth: int = 2):
     return out
 
 
+REPAIRS_FORMAT = 1
+"""The repairs' code version, part of ``repaired_identity``: bump it when a repair's code
+changes what it makes (then ``acfbt assets build`` the repaired assets again);
+tests/tasks/test_ycb_assets.py keeps a hash of the code to remind you."""
 PROVENANCE_SUFFIX = ".repairs.json"
-"""Beside a repaired mesh: the source's hash, the repairs and ``repaired_identity``."""
+"""Beside a repaired mesh: its source's hash, the repairs, ``repaired_identity`` and the
+repaired file's own hash (a record that does not match its file is not trusted)."""
 
 
 def repaired_identity(source_sha256: str, repairs: list[dict]) -> str:
-    """What a repaired mesh is made from, as a SHA-256: its source's hash and its repairs."""
-    text = json.dumps({"source": source_sha256, "repairs": repairs}, sort_keys=True)
+    """What a repaired mesh is made from, as a SHA-256: its source's hash, its repairs and
+    ``REPAIRS_FORMAT``."""
+    text = json.dumps(
+        {"source": source_sha256, "repairs": repairs, "format": REPAIRS_FORMAT}, sort_keys=True
+    )
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -260,24 +270,49 @@ def provenance_path(mesh: Path) -> Path:
     return mesh.with_name(mesh.name + PROVENANCE_SUFFIX)
 
 
-def mesh_identity(mesh: str | Path) -> str:
-    """The SHA-256 that names ``mesh`` for its convex parts: ``repaired_identity`` for a
-    mesh ``repaired_mesh`` wrote, else the file's bytes' (see the module docstring)."""
+def _recorded_identity(mesh: Path) -> str | None:
+    """``repaired_identity`` of ``mesh`` as its record says, where the record is there and
+    names the file's present bytes; else None."""
     from acfbt.tasks.objects.decompose import file_sha256
 
     try:
-        record = json.loads(provenance_path(Path(mesh)).read_text())
-        return str(record["identity"])
+        record = json.loads(provenance_path(mesh).read_text())
+        if record["mesh_sha256"] == file_sha256(mesh):
+            return str(record["identity"])
     except (OSError, ValueError, KeyError, TypeError):
-        return file_sha256(mesh)
+        pass
+    return None
+
+
+def mesh_identity(mesh: str | Path) -> str:
+    """The SHA-256 that names ``mesh`` for its convex parts: ``repaired_identity`` for a
+    mesh ``repaired_mesh`` wrote (and nothing changed since), else the file's bytes' (see
+    the module docstring)."""
+    from acfbt.tasks.objects.decompose import file_sha256
+
+    return _recorded_identity(Path(mesh)) or file_sha256(mesh)
+
+
+def _write_atomically(path: Path, write: Callable[[Path], None]) -> None:
+    """``write(tmp)`` to a file of its own beside ``path``, then moved onto it: processes
+    making the same file at once each write their own and the last one's stays."""
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-", suffix=path.suffix)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        write(tmp)
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path:
     """The mesh ``source`` after ``repairs`` (each ``{name: {params}}``), written once to
-    ``cache_root()/ycb/<key>.stl`` with what it was made from beside it."""
+    ``cache_root()/ycb/<key>.stl`` with what it was made from beside it (made again where
+    that record is missing or does not match the file)."""
     import trimesh
 
-    from acfbt.tasks.objects.decompose import cache_root
+    from acfbt.tasks.objects.decompose import cache_root, file_sha256
 
     for step in repairs:
         if not isinstance(step, dict) or len(step) != 1 or next(iter(step)) not in REPAIRS:
@@ -286,19 +321,21 @@ def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path
             )
     identity = repaired_identity(source_sha256, repairs)
     out = cache_root() / "ycb" / f"{source.stem}-{identity[:24]}.stl"
-    provenance = provenance_path(out)
-    if out.is_file() and provenance.is_file():
+    if out.is_file() and _recorded_identity(out) == identity:
         return out
     mesh = trimesh.load(source, force="mesh")  # merges the STL's per-face vertices
     for step in repairs:
         ((name, params),) = step.items()
         mesh = REPAIRS[name](mesh, **(params or {}))
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".tmp.stl")
-    mesh.export(tmp)
-    tmp.replace(out)
-    record = {"source": source_sha256, "repairs": repairs, "identity": identity}
-    tmp = provenance.with_suffix(".tmp")
-    tmp.write_text(json.dumps(record, indent=2) + "\n")
-    tmp.replace(provenance)
+    _write_atomically(out, lambda tmp: mesh.export(tmp, file_type="stl"))
+    record = {
+        "source": source_sha256,
+        "repairs": repairs,
+        "format": REPAIRS_FORMAT,
+        "identity": identity,
+        "mesh_sha256": file_sha256(out),
+    }
+    text = json.dumps(record, indent=2) + "\n"
+    _write_atomically(provenance_path(out), lambda tmp: tmp.write_text(text))
     return out

@@ -14,7 +14,8 @@ folder holds::
 applied in order; the repaired mesh is written once to ``cache_root()/ycb/``. The convex
 parts are made from the (repaired) mesh by ``acfbt assets build ID`` (coacd with the
 sidecar's ``collision:`` settings) and committed, so no episode runs coacd; a part set made
-from other bytes or settings is refused with that command as the hint.
+from another mesh (for a repaired scan: another package file, other repairs), or with
+other settings, is refused with that command as the hint.
 """
 
 from __future__ import annotations
