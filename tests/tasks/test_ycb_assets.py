@@ -13,7 +13,7 @@ from acfbt.core.located import TreeValidationError
 from acfbt.errors import UserError
 from acfbt.tasks.objects import repairs, ycb
 from acfbt.tasks.objects.asset_check import check_asset
-from acfbt.tasks.objects.decompose import file_sha256
+from acfbt.tasks.objects.decompose import file_sha256, mesh_identity, provenance_path
 from acfbt.tasks.taskfile import load_task_file
 
 BOWL = "024_bowl"
@@ -96,7 +96,7 @@ def test_a_repaired_scan_keeps_its_parts_where_its_bytes_differ_in_the_last_bit(
     monkeypatch.setenv("ACFBT_CACHE", str(tmp_path / "cache"))
     path = ycb.mesh_path(ycb.read_asset(SPOON))
     data = _flip_last_bit(path)
-    record_path = repairs.provenance_path(path)
+    record_path = provenance_path(path)
     record = json.loads(record_path.read_text())
     record_path.write_text(json.dumps({**record, "mesh_sha256": file_sha256(path)}))
     assert ycb.mesh_path(ycb.read_asset(SPOON)) == path and path.read_bytes() == data
@@ -112,11 +112,11 @@ def test_a_repaired_mesh_that_is_not_its_record_s_is_made_again(tmp_path, monkey
     path = ycb.mesh_path(ycb.read_asset(SPOON))
     made = path.read_bytes()
     _flip_last_bit(path)
-    assert repairs.mesh_identity(path) == file_sha256(path)
+    assert mesh_identity(path) == file_sha256(path)
     assert ycb.mesh_path(ycb.read_asset(SPOON)) == path and path.read_bytes() == made
-    repairs.provenance_path(path).unlink()
+    provenance_path(path).unlink()
     assert ycb.mesh_path(ycb.read_asset(SPOON)) == path
-    assert repairs.provenance_path(path).is_file()
+    assert provenance_path(path).is_file()
     assert check_asset(SPOON, sim=False)["checks"][0]["ok"]
 
 

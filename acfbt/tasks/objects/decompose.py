@@ -8,7 +8,7 @@ an ``if __name__ == "__main__":`` guard. The child also isolates a coacd crash a
 log off our output.
 
 The result is cached under ``cache_root()/meshes/<key>/`` where ``key`` is the SHA-256 of
-the mesh file's bytes (a repaired scan's: what it was made from, ``repairs.mesh_identity``)
+the mesh file's bytes (a repaired scan's: what it was made from, ``mesh_identity``)
 and the parameters: a copy of the mesh (``source.<ext>``), the hulls
 (``hull_000.obj`` ...) in the mesh's own units and frame, and ``decomposition.json`` with
 the parameters, the source hash, each hull's volume and the coacd wall time. A second call
@@ -115,6 +115,36 @@ def file_sha256(path: str | Path) -> str:
     return digest.hexdigest()
 
 
+PROVENANCE_SUFFIX = ".repairs.json"
+"""Beside a repaired mesh (``repairs.repaired_mesh``): its source's hash, the repairs,
+their ``repaired_identity`` and the repaired file's own hash (a record that does not
+match its file is not trusted)."""
+
+
+def provenance_path(mesh: Path) -> Path:
+    """Where ``repairs.repaired_mesh`` records what ``mesh`` was made from."""
+    return mesh.with_name(mesh.name + PROVENANCE_SUFFIX)
+
+
+def recorded_identity(mesh: Path) -> str | None:
+    """``repairs.repaired_identity`` of ``mesh`` as its record says, where the record is
+    there and names the file's present bytes; else None."""
+    try:
+        record = json.loads(provenance_path(mesh).read_text())
+        if record["mesh_sha256"] == file_sha256(mesh):
+            return str(record["identity"])
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+    return None
+
+
+def mesh_identity(mesh: str | Path) -> str:
+    """The SHA-256 that names ``mesh`` for its convex parts: ``repairs.repaired_identity``
+    for a mesh ``repairs.repaired_mesh`` wrote (and nothing changed since: its bytes differ
+    between CPUs), else the file's bytes'."""
+    return recorded_identity(Path(mesh)) or file_sha256(mesh)
+
+
 def cache_key(source_sha256: str, params: CollisionParams) -> str:
     """The cache folder's name: SHA-256 of the file's hash, the parameters and the format."""
     text = json.dumps(
@@ -195,8 +225,6 @@ def decompose(
     with a volume comes out (an object without collision falls through the table), or the
     committed hulls are missing or stale.
     """
-    from acfbt.tasks.objects.repairs import mesh_identity
-
     params = params or CollisionParams()
     path = Path(mesh)
     try:

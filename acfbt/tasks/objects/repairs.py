@@ -3,8 +3,9 @@ needs (``repairs:`` in ``asset.yaml``, by name with parameters, applied in order
 repaired mesh is written once to ``cache_root()/ycb/``, keyed by the source's hash and the
 repairs. Its bytes are not the same on every machine (numpy's AVX-512 and AVX2 loops round
 the normals and offsets differently in the last bit), so what identifies it is what it was
-made from: ``repaired_identity``, recorded beside it (``<mesh>.repairs.json``), and the
-committed convex parts of an asset name that, not the repaired file's bytes.
+made from: ``repaired_identity``, recorded beside it (``<mesh>.repairs.json``,
+``decompose.provenance_path``), and the committed convex parts of an asset name that
+(``decompose.mesh_identity``), not the repaired file's bytes.
 
 - ``largest_component``: keep the largest connected piece (scans carry specks of a few
   faces that are no part of the object);
@@ -251,9 +252,6 @@ REPAIRS_FORMAT = 1
 """The repairs' code version, part of ``repaired_identity``: bump it when a repair's code
 changes what it makes (then ``acfbt assets build`` the repaired assets again);
 tests/tasks/test_ycb_assets.py keeps a hash of the code to remind you."""
-PROVENANCE_SUFFIX = ".repairs.json"
-"""Beside a repaired mesh: its source's hash, the repairs, ``repaired_identity`` and the
-repaired file's own hash (a record that does not match its file is not trusted)."""
 
 
 def repaired_identity(source_sha256: str, repairs: list[dict]) -> str:
@@ -263,34 +261,6 @@ def repaired_identity(source_sha256: str, repairs: list[dict]) -> str:
         {"source": source_sha256, "repairs": repairs, "format": REPAIRS_FORMAT}, sort_keys=True
     )
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-def provenance_path(mesh: Path) -> Path:
-    """Where ``repaired_mesh`` records what ``mesh`` was made from."""
-    return mesh.with_name(mesh.name + PROVENANCE_SUFFIX)
-
-
-def _recorded_identity(mesh: Path) -> str | None:
-    """``repaired_identity`` of ``mesh`` as its record says, where the record is there and
-    names the file's present bytes; else None."""
-    from acfbt.tasks.objects.decompose import file_sha256
-
-    try:
-        record = json.loads(provenance_path(mesh).read_text())
-        if record["mesh_sha256"] == file_sha256(mesh):
-            return str(record["identity"])
-    except (OSError, ValueError, KeyError, TypeError):
-        pass
-    return None
-
-
-def mesh_identity(mesh: str | Path) -> str:
-    """The SHA-256 that names ``mesh`` for its convex parts: ``repaired_identity`` for a
-    mesh ``repaired_mesh`` wrote (and nothing changed since), else the file's bytes' (see
-    the module docstring)."""
-    from acfbt.tasks.objects.decompose import file_sha256
-
-    return _recorded_identity(Path(mesh)) or file_sha256(mesh)
 
 
 def _write_atomically(path: Path, write: Callable[[Path], None]) -> None:
@@ -312,7 +282,12 @@ def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path
     that record is missing or does not match the file)."""
     import trimesh
 
-    from acfbt.tasks.objects.decompose import cache_root, file_sha256
+    from acfbt.tasks.objects.decompose import (
+        cache_root,
+        file_sha256,
+        provenance_path,
+        recorded_identity,
+    )
 
     for step in repairs:
         if not isinstance(step, dict) or len(step) != 1 or next(iter(step)) not in REPAIRS:
@@ -321,7 +296,7 @@ def repaired_mesh(source: Path, source_sha256: str, repairs: list[dict]) -> Path
             )
     identity = repaired_identity(source_sha256, repairs)
     out = cache_root() / "ycb" / f"{source.stem}-{identity[:24]}.stl"
-    if out.is_file() and _recorded_identity(out) == identity:
+    if out.is_file() and recorded_identity(out) == identity:
         return out
     mesh = trimesh.load(source, force="mesh")  # merges the STL's per-face vertices
     for step in repairs:
