@@ -232,15 +232,15 @@ def decompose(
     except OSError as exc:
         raise UserError(f"{path}: cannot read mesh file: {exc.strerror or exc}") from None
     if committed is not None:
-        entry = _read_entry(Path(committed), sha, params)
+        entry, why = _entry(Path(committed), sha, params)
         if entry is None:
             raise UserError(
-                f"{committed}: the committed convex parts {_stale(Path(committed), sha, params)}; "
-                "make them again with `acfbt assets build`"
+                f"{committed}: the committed convex parts {why}; make them again with "
+                "`acfbt assets build`"
             )
         return entry
     folder = cache_root() / "meshes" / cache_key(sha, params)
-    found = _read_entry(folder, sha, params)
+    found, _ = _entry(folder, sha, params)
     if found is not None:
         return found
     folder.parent.mkdir(parents=True, exist_ok=True)
@@ -286,40 +286,27 @@ def decompose(
     finally:
         if work.exists():
             shutil.rmtree(work, ignore_errors=True)
-    entry = _read_entry(folder, sha, params)
+    entry, _ = _entry(folder, sha, params)
     if entry is None:
         raise UserError(f"{path}: the decomposition cache entry {folder} is unreadable")
     return Decomposition(**{**entry.__dict__, "cached": False})
 
 
-def _stale(folder: Path, sha: str, params: CollisionParams) -> str:
-    """Why the entry in ``folder`` is not the one of ``sha`` and ``params``."""
+def _entry(folder: Path, sha: str, params: CollisionParams) -> tuple[Decomposition | None, str]:
+    """The entry in ``folder`` when complete and made from this mesh and params (and ""),
+    else None and why not (the tail of a sentence about the convex parts)."""
     try:
         record = json.loads((folder / "decomposition.json").read_text())
     except (OSError, ValueError):
-        return "are missing"
+        return None, "are missing"
     if record.get("source_sha256") != sha:
-        return "were made from another mesh (or other repairs of it)"
+        return None, "were made from another mesh (or other repairs of it)"
     if record.get("params") != params.as_dict():
-        return "were made with other collision settings"
-    return "are incomplete (a hull file is missing, or the format is an old one)"
-
-
-def _read_entry(folder: Path, sha: str, params: CollisionParams) -> Decomposition | None:
-    """The cached entry in ``folder`` when complete and made from this mesh and params."""
-    try:
-        record = json.loads((folder / "decomposition.json").read_text())
-    except (OSError, ValueError):
-        return None
+        return None, "were made with other collision settings"
     hulls = tuple(folder / name for name in record.get("hulls", ()))
-    if (
-        record.get("format") != CACHE_FORMAT
-        or record.get("source_sha256") != sha
-        or record.get("params") != params.as_dict()
-        or not hulls
-        or not all(h.is_file() for h in hulls)
-    ):
-        return None
-    return Decomposition(
+    if record.get("format") != CACHE_FORMAT or not hulls or not all(h.is_file() for h in hulls):
+        return None, "are incomplete (a hull file is missing, or the format is an old one)"
+    entry = Decomposition(
         folder, hulls, tuple(record["volumes"]), sha, params, float(record["seconds"]), True
     )
+    return entry, ""
