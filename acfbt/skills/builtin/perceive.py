@@ -13,6 +13,7 @@ from acfbt.core.vocabulary import PART_ACTIONS, Action, Category, PartClass
 from acfbt.skills import background
 from acfbt.skills.api import Skill, SkillParams
 from acfbt.skills.cameras import take_pictures
+from acfbt.skills.grasping import narrowest_seen_width
 from acfbt.skills.registry import register_skill
 from acfbt.skills.robot import camera_points
 from acfbt.skills.world_model import anchor
@@ -85,6 +86,15 @@ class SelectParams(SkillParams):
         default="nearest",
         description="which of the matches: nearest to / farthest from the robot base, or by world y",
     )
+    max_width: float | None = Field(
+        default=None,
+        gt=0.0,
+        le=0.3,
+        description="only objects the depth points show at most this wide (m) across the "
+        "fingers of one of their container grasps at least (a pitcher taken for a bottle "
+        "is wider than the open hand every way round); objects without a container part, "
+        "or with nothing seen around them, are kept",
+    )
     as_: str = Field(
         alias="as",
         pattern=r"^[A-Za-z_][A-Za-z0-9_]*$",
@@ -132,6 +142,15 @@ class Select(Skill):
         want = p.category.value if p.category is not None else f"object affording {p.affordance}"
         if not matches:
             return self.fail(f"no {want} in the world model (run detect first?)")
+        if p.max_width is not None:
+            widths = {o.object_id: self._seen_width(o) for o in matches}
+            wide = {i: w for i, w in widths.items() if w is not None and w > p.max_width}
+            matches = [o for o in matches if o.object_id not in wide]
+            if not matches:
+                seen = ", ".join(f"{i} {w * 100:.1f} cm" for i, w in wide.items())
+                return self.fail(
+                    f"no {want} seen at most {p.max_width * 100:.1f} cm across ({seen})"
+                )
         base = robot.base_position if robot is not None else np.zeros(3)
         key = {
             "nearest": lambda o: np.linalg.norm(anchor(o)[:2] - base[:2]),
@@ -142,3 +161,12 @@ class Select(Skill):
         chosen = min(matches, key=key)
         self.ports.write(p.as_, world.ref(chosen.object_id))
         return self.succeed(f"selected {chosen.object_id} as {p.as_}")
+
+    def _seen_width(self, obj) -> float | None:
+        """The narrowest the last pictures' depth points show ``obj`` across the fingers of
+        its container grasps (None: no container part, no pictures, nothing seen)."""
+        robot = self.context.robot
+        if PartClass.CONTAINER not in obj.parts or robot is None or not robot.camera_points:
+            return None
+        points = np.concatenate(robot.camera_points)
+        return narrowest_seen_width(obj.part(PartClass.CONTAINER), points, robot.table_top_z)

@@ -385,6 +385,20 @@ def fitting_hand(
     return fits, wide
 
 
+def narrowest_seen_width(
+    container: ACF, points: np.ndarray, table_z: float | None = None
+) -> float | None:
+    """The narrowest (m) the depth ``points`` (world) show a body across the fingers of
+    its ``container`` part's grasps (``bottle_candidates``, raised ``above_table`` where
+    ``table_z`` is given, as ``grasp`` tries them); None where nothing is seen around any.
+    Wider than the open hand: no grasp of it can close around it."""
+    candidates = bottle_candidates(container)
+    if table_z is not None:
+        candidates = above_table(candidates, table_z)
+    widths = [w for w, _ in (seen_extents(c, points) for c in candidates) if w is not None]
+    return min(widths) if widths else None
+
+
 def above_table(
     candidates: Sequence[GraspCandidate], table_z: float, clearance: float = FINGERTIP_CLEARANCE
 ) -> list[GraspCandidate]:
