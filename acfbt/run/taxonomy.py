@@ -15,6 +15,8 @@ RULES: tuple[tuple[str, str], ...] = (
     (r"^error:", "error (exception in the code)"),
     (r"^timeout", "timeout"),
     (r"select(\[\d+\])?: no (\w+) in the world model", r"perception: no \2 detected"),
+    (r"select(\[\d+\])?: no (\w+) affording (\w+) in", r"perception: no \2 with its \3 seen"),
+    (r"select(\[\d+\])?: no (\w+) seen at most", r"perception: every \2 seen wider than allowed"),
     (r"has no (\w+) part", r"perception: \1 part not seen"),
     (r"not detected|no object detected|nothing detected", "perception: not detected"),
     (r"closed on nothing", "grasp: closed on nothing"),

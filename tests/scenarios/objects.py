@@ -15,3 +15,31 @@ def bowl(keypoint, confidence: float, frame: str = WORLD, object_id: str = "det_
         confidence=confidence, frame=frame,
     )  # fmt: skip
     return ObjectACFs(object_id, Category.BOWL, {PartClass.CONTAINER: part}, confidence=confidence)
+
+
+def container(
+    category: Category, keypoint, confidence: float, handle=None, object_id: str = "det_0"
+) -> ObjectACFs:
+    """A standing container of ``category`` (world frame), axis up; with a handle part at
+    ``handle`` where given."""
+    parts = {
+        PartClass.CONTAINER: ACF.from_unnormalised(
+            PartClass.CONTAINER, np.asarray(keypoint, float), [0, 0, 1.0], confidence=confidence
+        )
+    }
+    if handle is not None:
+        parts[PartClass.HANDLE] = ACF.from_unnormalised(
+            PartClass.HANDLE, np.asarray(handle, float), [0, 0, 1.0], confidence=confidence
+        )
+    return ObjectACFs(object_id, category, parts, confidence=confidence)
+
+
+def body_points(centre, a: float, b: float, top: float, n: int = 360) -> np.ndarray:
+    """Points on the side of an upright elliptic cylinder standing on the table (half axes
+    ``a`` on x, ``b`` on y, ``top`` high): what the cameras see of a body, all round."""
+    t = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    rings = [
+        np.stack([centre[0] + a * np.cos(t), centre[1] + b * np.sin(t), np.full(n, z)], axis=1)
+        for z in np.arange(0.005, top, 0.004)
+    ]
+    return np.concatenate(rings)

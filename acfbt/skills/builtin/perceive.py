@@ -139,7 +139,10 @@ class Select(Skill):
         robot = self.context.robot
         if robot is not None and robot.held is not None:
             matches = [o for o in matches if o.object_id != robot.held.object_id] or matches
-        want = p.category.value if p.category is not None else f"object affording {p.affordance}"
+        want = " ".join(
+            [p.category.value if p.category is not None else "object"]
+            + ([f"affording {p.affordance}"] if p.affordance is not None else [])
+        )
         if not matches:
             return self.fail(f"no {want} in the world model (run detect first?)")
         if p.max_width is not None:

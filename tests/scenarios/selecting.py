@@ -1,0 +1,43 @@
+"""Running ``select`` on detections built by hand, with a library tree's own parameters."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import yaml
+from py_trees.common import Status
+
+from acfbt.core.acf import ObjectACFs
+from acfbt.core.robot import ROBOT_BASE
+from acfbt.skills.builtin.perceive import Select
+from acfbt.skills.testing import DictPorts
+from acfbt.skills.world_model import WorldModel
+
+LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+
+
+def library_select(tree: str) -> dict:
+    """The parameters of the first ``select`` in the library tree ``tree``'s main tree."""
+    steps = yaml.safe_load((LIBRARY / tree).read_text())["tree"]["sequence"]
+    return next(step["select"] for step in steps if "select" in step)
+
+
+def run_select(
+    seen: list[ObjectACFs], points: list[np.ndarray], params: dict
+) -> tuple[Status, str, ObjectACFs | None]:
+    """``select`` with ``params`` on the world model of ``seen`` and the cameras'
+    ``points`` (world): (status, feedback, the object chosen, else None)."""
+    world = WorldModel()
+    world.update(seen)
+    robot = SimpleNamespace(
+        held=None, base_position=np.asarray(ROBOT_BASE), camera_points=points, table_top_z=0.0
+    )
+    ports = DictPorts()
+    skill = Select(
+        name="select", params=params, context=SimpleNamespace(world=world, robot=robot), ports=ports
+    )
+    skill.tick_once()
+    chosen = world.get(ports.read(params["as"])) if skill.status == Status.SUCCESS else None
+    return skill.status, skill.feedback_message, chosen
