@@ -90,10 +90,10 @@ class SelectParams(SkillParams):
         default=None,
         gt=0.0,
         le=0.3,
-        description="only objects the depth points show at most this wide (m) across the "
-        "fingers of one of their container grasps at least (a pitcher taken for a bottle "
-        "is wider than the open hand every way round); objects without a container part, "
-        "or with nothing seen around them, are kept",
+        description="only objects that the depth points show at most this wide (m) across "
+        "the fingers for at least one of their container grasps (a pitcher taken for a "
+        "bottle is wider than the open hand every way round); objects without a container "
+        "part, or with nothing seen around them, are kept",
     )
     as_: str = Field(
         alias="as",
