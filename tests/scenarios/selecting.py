@@ -18,10 +18,15 @@ from acfbt.skills.world_model import WorldModel
 LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
 
 
-def library_select(tree: str) -> dict:
-    """The parameters of the first ``select`` in the library tree ``tree``'s main tree."""
+def library_selects(tree: str) -> list[dict]:
+    """The parameters of each ``select`` in the library tree ``tree``'s main sequence."""
     steps = yaml.safe_load((LIBRARY / tree).read_text())["tree"]["sequence"]
-    return next(step["select"] for step in steps if "select" in step)
+    return [step["select"] for step in steps if "select" in step]
+
+
+def library_select(tree: str) -> dict:
+    """The parameters of the first ``select`` in the library tree ``tree``'s main sequence."""
+    return library_selects(tree)[0]
 
 
 def run_select(

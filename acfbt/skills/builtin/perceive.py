@@ -82,9 +82,11 @@ class SelectParams(SkillParams):
     affordance: str | None = Field(
         default=None, description=f"part or action the object must afford: {', '.join(AFFORDANCES)}"
     )
-    rule: Literal["nearest", "farthest", "leftmost", "rightmost"] = Field(
+    rule: Literal["nearest", "farthest", "leftmost", "rightmost", "most_confident"] = Field(
         default="nearest",
-        description="which of the matches: nearest to / farthest from the robot base, or by world y",
+        description="which of the matches: nearest to / farthest from the robot base, by "
+        "world y, or the one perception is surest of (most_confident: where the task has "
+        "one such object, a false detection of its category is seldom the surest)",
     )
     max_width: float | None = Field(
         default=None,
@@ -160,6 +162,7 @@ class Select(Skill):
             "farthest": lambda o: -np.linalg.norm(anchor(o)[:2] - base[:2]),
             "leftmost": lambda o: -anchor(o)[1],
             "rightmost": lambda o: anchor(o)[1],
+            "most_confident": lambda o: -o.confidence,
         }[p.rule]
         chosen = min(matches, key=key)
         self.ports.write(p.as_, world.ref(chosen.object_id))

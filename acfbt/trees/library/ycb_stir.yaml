@@ -4,7 +4,10 @@
 # keeps its end 1 cm over the table (`tip_clearance`: the scan's scoop keypoint sits 3 cm
 # from its end) and turns it head-down with a 2.5 cm berth around the seen points first
 # (scenarios "scanned spoon outside its prior box", "scanned spoon's end on the bowl's
-# floor").
+# floor"). Its bowl and its spoon are the ones perception is surest of (`rule:
+# most_confident`; the task has one of each): a spatula is at times taken for a spoon and
+# its flat head for a bowl, both nearer the robot (scenario "a spatula taken for a spoon
+# and its head for a bowl").
 name: ycb_stir
 task: ACF-YCB-Stir-v1
 perception: oracle
@@ -12,8 +15,8 @@ include: [common.yaml]
 tree:
   sequence:
     - detect: {}
-    - select: {category: bowl, as: receiver}
-    - select: {category: spoon, as: spoon}
+    - select: {category: bowl, as: receiver, rule: most_confident}
+    - select: {category: spoon, as: spoon, rule: most_confident}
     - call: robust_grasp
       with: {object: "{spoon}", part: stir, hold: end, held_box: seen}
     - call: robust_lift

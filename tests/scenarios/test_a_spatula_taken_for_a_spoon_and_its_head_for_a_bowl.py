@@ -1,0 +1,57 @@
+"""Scenario "a spatula taken for a spoon and its head for a bowl".
+
+Beside the spoon and the bowl lies a spatula, nearer the robot. The network names it a
+spoon, less surely than the spoon, and its flat head a bowl, less surely than the bowl.
+``select`` by the nearest takes both: the tree stirs the spatula's own head with the
+spatula, and the spoon never comes near the bowl. With the rule (``rule: most_confident``
+on both selects of the YCB stir tree, whose task has one bowl and one spoon) the bowl and
+the spoon are chosen.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from py_trees.common import Status
+
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
+
+from .objects import container
+from .selecting import library_selects, run_select
+
+BOWL, SPOON = (0.05, -0.09), (0.1, 0.17)
+SPATULA_HEAD, SPATULA = (-0.07, -0.29), (-0.14, -0.17)  # both nearer the robot
+
+
+def _utensil(stir, scoop, confidence: float, object_id: str) -> ObjectACFs:
+    parts = {
+        part: ACF.from_unnormalised(
+            part, np.array([*at, 0.02]), np.subtract(scoop, stir).tolist() + [0.0],
+            confidence=confidence,
+        )
+        for part, at in ((PartClass.STIR, stir), (PartClass.SCOOP, scoop))
+    }  # fmt: skip
+    return ObjectACFs(object_id, Category.SPOON, parts, confidence=confidence)
+
+
+SEEN = [
+    container(Category.BOWL, [*BOWL, 0.023], 0.92, object_id="a"),
+    container(Category.BOWL, [*SPATULA_HEAD, 0.007], 0.79, object_id="b"),
+    _utensil(SPOON, (0.1, 0.27), 0.84, "c"),
+    _utensil(SPATULA, SPATULA_HEAD, 0.74, "d"),
+]
+
+
+def _chosen(params: dict) -> tuple[float, float]:
+    status, feedback, obj = run_select(SEEN, [], params)
+    assert status == Status.SUCCESS, feedback
+    part = PartClass.CONTAINER if obj.category == Category.BOWL else PartClass.STIR
+    return tuple(np.round(obj.part(part).keypoint[:2], 3))
+
+
+def test_the_stir_takes_the_spoon_and_the_bowl_not_the_spatula_and_its_head():
+    receiver, spoon = library_selects("ycb_stir.yaml")
+    assert receiver["rule"] == spoon["rule"] == "most_confident"
+    assert _chosen(receiver) == BOWL and _chosen(spoon) == SPOON
+    nearest = [{k: v for k, v in p.items() if k != "rule"} for p in (receiver, spoon)]
+    assert [_chosen(p) for p in nearest] == [SPATULA_HEAD, SPATULA]  # the rule off
