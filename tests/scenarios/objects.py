@@ -10,27 +10,27 @@ from acfbt.core.vocabulary import Category, PartClass
 
 def bowl(keypoint, confidence: float, frame: str = WORLD, object_id: str = "det_0") -> ObjectACFs:
     """A bowl seen by its container part alone, axis up, in ``frame``."""
-    part = ACF.from_unnormalised(
-        PartClass.CONTAINER, np.asarray(keypoint, float), [0, 0, 1.0],
-        confidence=confidence, frame=frame,
-    )  # fmt: skip
-    return ObjectACFs(object_id, Category.BOWL, {PartClass.CONTAINER: part}, confidence=confidence)
+    return container(Category.BOWL, keypoint, confidence, frame=frame, object_id=object_id)
 
 
 def container(
-    category: Category, keypoint, confidence: float, handle=None, object_id: str = "det_0"
+    category: Category,
+    keypoint,
+    confidence: float,
+    handle=None,
+    frame: str = WORLD,
+    object_id: str = "det_0",
 ) -> ObjectACFs:
-    """A standing container of ``category`` (world frame), axis up; with a handle part at
+    """A standing container of ``category`` in ``frame``, axis up; with a handle part at
     ``handle`` where given."""
+    at = {PartClass.CONTAINER: keypoint, PartClass.HANDLE: handle}
     parts = {
-        PartClass.CONTAINER: ACF.from_unnormalised(
-            PartClass.CONTAINER, np.asarray(keypoint, float), [0, 0, 1.0], confidence=confidence
+        part: ACF.from_unnormalised(
+            part, np.asarray(point, float), [0, 0, 1.0], confidence=confidence, frame=frame
         )
+        for part, point in at.items()
+        if point is not None
     }
-    if handle is not None:
-        parts[PartClass.HANDLE] = ACF.from_unnormalised(
-            PartClass.HANDLE, np.asarray(handle, float), [0, 0, 1.0], confidence=confidence
-        )
     return ObjectACFs(object_id, category, parts, confidence=confidence)
 
 

@@ -11,6 +11,7 @@ from py_trees.common import Status
 
 from acfbt.core.acf import ObjectACFs
 from acfbt.core.robot import ROBOT_BASE
+from acfbt.core.vocabulary import PartClass
 from acfbt.skills.builtin.perceive import Select
 from acfbt.skills.testing import DictPorts
 from acfbt.skills.world_model import WorldModel
@@ -46,3 +47,17 @@ def run_select(
     skill.tick_once()
     chosen = world.get(ports.read(params["as"])) if skill.status == Status.SUCCESS else None
     return skill.status, skill.feedback_message, chosen
+
+
+def chosen_at(seen: list[ObjectACFs], points: list[np.ndarray], params: dict) -> tuple:
+    """Where (x, y, to the millimetre) the object ``select`` with ``params`` chooses lies:
+    its container's keypoint, else its stir part's; the test fails where it chooses none."""
+    status, feedback, obj = run_select(seen, points, params)
+    assert status == Status.SUCCESS, feedback
+    part = PartClass.CONTAINER if PartClass.CONTAINER in obj.parts else PartClass.STIR
+    return tuple(float(v) for v in np.round(obj.part(part).keypoint[:2], 3))
+
+
+def without(params: dict, key: str) -> dict:
+    """``params`` with the rule under ``key`` off (left to ``select``'s default)."""
+    return {k: v for k, v in params.items() if k != key}

@@ -9,13 +9,10 @@ mug) the mug is chosen.
 
 from __future__ import annotations
 
-import numpy as np
-from py_trees.common import Status
-
-from acfbt.core.vocabulary import Category, PartClass
+from acfbt.core.vocabulary import Category
 
 from .objects import container
-from .selecting import library_select, run_select
+from .selecting import chosen_at, library_select, without
 
 MUG = (0.05, -0.21)
 BOTTLE = (-0.18, -0.19)  # nearer the robot
@@ -25,15 +22,8 @@ SEEN = [
 ]
 
 
-def _chosen(params: dict) -> str:
-    status, feedback, obj = run_select(SEEN, [], params)
-    assert status == Status.SUCCESS, feedback
-    at = obj.part(PartClass.CONTAINER).keypoint[:2]
-    return "mug" if np.allclose(at, MUG) else "bottle"
-
-
 def test_the_mug_is_the_one_seen_surest_not_the_nearest_with_a_false_handle():
     params = library_select("ycb_grasp_mug.yaml")
     assert params["rule"] == "most_confident"
-    assert _chosen(params) == "mug"
-    assert _chosen({k: v for k, v in params.items() if k != "rule"}) == "bottle"  # rule off
+    assert chosen_at(SEEN, [], params) == MUG
+    assert chosen_at(SEEN, [], without(params, "rule")) == BOTTLE  # the rule off

@@ -9,13 +9,10 @@ grasp-mug tree) only a mug seen with a handle is chosen.
 
 from __future__ import annotations
 
-import numpy as np
-from py_trees.common import Status
-
-from acfbt.core.vocabulary import Category, PartClass
+from acfbt.core.vocabulary import Category
 
 from .objects import body_points, container
-from .selecting import library_select, run_select
+from .selecting import chosen_at, library_select, without
 
 MUG = (0.05, 0.10)
 CUP = (-0.2, 0.2)  # nearer the robot
@@ -26,14 +23,8 @@ SEEN = [
 POINTS = [body_points(MUG, 0.04, 0.04, 0.08), body_points(CUP, 0.04, 0.04, 0.08)]
 
 
-def _chosen(params: dict) -> str:
-    status, feedback, obj = run_select(SEEN, POINTS, params)
-    assert status == Status.SUCCESS, feedback
-    return "mug" if np.allclose(obj.part(PartClass.CONTAINER).keypoint[:2], MUG) else "cup"
-
-
 def test_the_mug_taken_by_its_handle_is_one_seen_with_a_handle():
     params = library_select("ycb_grasp_mug.yaml")
     assert params["affordance"] == "handle"
-    assert _chosen(params) == "mug"
-    assert _chosen({k: v for k, v in params.items() if k != "affordance"}) == "cup"  # rule off
+    assert chosen_at(SEEN, POINTS, params) == MUG
+    assert chosen_at(SEEN, POINTS, without(params, "affordance")) == CUP  # the rule off

@@ -11,13 +11,12 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
 from py_trees.common import Status
 
-from acfbt.core.vocabulary import Category, PartClass
+from acfbt.core.vocabulary import Category
 
 from .objects import body_points, container
-from .selecting import library_select, run_select
+from .selecting import chosen_at, library_select, run_select, without
 
 BOTTLE = (0.05, -0.15)  # the oval bottle, 9.6 x 5.8 cm, farther from the robot
 PITCHER = (-0.17, 0.05)  # the pitcher, about 14 cm across, nearer
@@ -28,19 +27,11 @@ SEEN = [
 POINTS = [body_points(BOTTLE, 0.048, 0.029, 0.19), body_points(PITCHER, 0.07, 0.07, 0.24)]
 
 
-def _chosen(params: dict) -> str:
-    status, feedback, obj = run_select(SEEN, POINTS, params)
-    assert status == Status.SUCCESS, feedback
-    at = obj.part(PartClass.CONTAINER).keypoint[:2]
-    return "bottle" if np.allclose(at, BOTTLE) else "pitcher"
-
-
 def test_the_pitcher_is_not_chosen_for_the_bottle_where_the_hand_cannot_close_around_it():
     params = library_select("ycb_grasp_bottle.yaml")
     assert params["max_width"] == 0.08
-    assert _chosen(params) == "bottle"
-    without = {k: v for k, v in params.items() if k != "max_width"}  # the rule off
-    assert _chosen(without) == "pitcher"
+    assert chosen_at(SEEN, POINTS, params) == BOTTLE
+    assert chosen_at(SEEN, POINTS, without(params, "max_width")) == PITCHER  # the rule off
 
 
 def test_where_every_bottle_is_wider_than_the_hand_select_says_how_wide_each_was_seen():

@@ -11,13 +11,12 @@ the spoon are chosen.
 from __future__ import annotations
 
 import numpy as np
-from py_trees.common import Status
 
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.vocabulary import Category, PartClass
 
 from .objects import container
-from .selecting import library_selects, run_select
+from .selecting import chosen_at, library_selects, without
 
 BOWL, SPOON = (0.05, -0.09), (0.1, 0.17)
 SPATULA_HEAD, SPATULA = (-0.07, -0.29), (-0.14, -0.17)  # both nearer the robot
@@ -42,16 +41,9 @@ SEEN = [
 ]
 
 
-def _chosen(params: dict) -> tuple[float, float]:
-    status, feedback, obj = run_select(SEEN, [], params)
-    assert status == Status.SUCCESS, feedback
-    part = PartClass.CONTAINER if obj.category == Category.BOWL else PartClass.STIR
-    return tuple(np.round(obj.part(part).keypoint[:2], 3))
-
-
 def test_the_stir_takes_the_spoon_and_the_bowl_not_the_spatula_and_its_head():
     receiver, spoon = library_selects("ycb_stir.yaml")
     assert receiver["rule"] == spoon["rule"] == "most_confident"
-    assert _chosen(receiver) == BOWL and _chosen(spoon) == SPOON
-    nearest = [{k: v for k, v in p.items() if k != "rule"} for p in (receiver, spoon)]
-    assert [_chosen(p) for p in nearest] == [SPATULA_HEAD, SPATULA]  # the rule off
+    assert chosen_at(SEEN, [], receiver) == BOWL and chosen_at(SEEN, [], spoon) == SPOON
+    nearest = [without(p, "rule") for p in (receiver, spoon)]
+    assert [chosen_at(SEEN, [], p) for p in nearest] == [SPATULA_HEAD, SPATULA]  # rule off

@@ -148,7 +148,7 @@ class Select(Skill):
         if not matches:
             return self.fail(f"no {want} in the world model (run detect first?)")
         if p.max_width is not None:
-            widths = {o.object_id: self._seen_width(o) for o in matches}
+            widths = self._seen_widths(matches)
             wide = {i: w for i, w in widths.items() if w is not None and w > p.max_width}
             matches = [o for o in matches if o.object_id not in wide]
             if not matches:
@@ -168,11 +168,18 @@ class Select(Skill):
         self.ports.write(p.as_, world.ref(chosen.object_id))
         return self.succeed(f"selected {chosen.object_id} as {p.as_}")
 
-    def _seen_width(self, obj) -> float | None:
-        """The narrowest the last pictures' depth points show ``obj`` across the fingers of
-        its container grasps (None: no container part, no pictures, nothing seen)."""
+    def _seen_widths(self, objects) -> dict[str, float | None]:
+        """By id, each of ``objects`` with a container part and the narrowest the last
+        pictures' depth points show it across the fingers of its container grasps (None:
+        nothing seen around it); empty without pictures. The points are joined once."""
         robot = self.context.robot
-        if PartClass.CONTAINER not in obj.parts or robot is None or not robot.camera_points:
-            return None
+        if robot is None or not robot.camera_points:
+            return {}
         points = np.concatenate(robot.camera_points)
-        return narrowest_seen_width(obj.part(PartClass.CONTAINER), points, robot.table_top_z)
+        return {
+            o.object_id: narrowest_seen_width(
+                o.part(PartClass.CONTAINER), points, robot.table_top_z
+            )
+            for o in objects
+            if PartClass.CONTAINER in o.parts
+        }
