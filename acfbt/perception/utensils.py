@@ -79,17 +79,30 @@ def _widths(s: np.ndarray, w: np.ndarray, step: float) -> tuple[np.ndarray, np.n
     return index, widths
 
 
-def fit_utensil(
+@dataclass(frozen=True)
+class LyingBlob:
+    """The depth points of a utensil lying on the table, in its own axes: ``s`` along its
+    long axis ``along`` and ``w`` across it (``across``), both from ``centre``."""
+
+    points: np.ndarray
+    centre: np.ndarray
+    along: np.ndarray
+    across: np.ndarray
+    s: np.ndarray
+    w: np.ndarray
+
+
+def lying_blob(
     points: np.ndarray,
     stir: ACF,
     scoop: ACF | None = None,
     table_z: float = 0.0,
     fit: UtensilFit | None = None,
-) -> tuple[ACF, ACF | None] | None:
-    """The stir ACF (and the scoop's, where ``scoop`` was seen) of the utensil lying
-    where the network saw ``stir``, from the seen ``points`` (N x 3, the same frame as the
-    ACFs, world: z up, the table at ``table_z``); None where its points do not make a
-    utensil's blob (too few, too short or wide, no wider head) or it does not lie flat."""
+) -> LyingBlob | None:
+    """The blob of the seen ``points`` (N x 3, world: z up, the table at ``table_z``) a
+    little above the table joined to those around ``stir``'s (and ``scoop``'s) keypoint,
+    in its long axes; None where ``stir`` is tipped more than ``fit.max_tilt_deg`` or too
+    few points are there."""
     fit = fit or UtensilFit()
     if abs(stir.axis[2]) / np.linalg.norm(stir.axis) > np.sin(np.radians(fit.max_tilt_deg)):
         return None
@@ -110,7 +123,47 @@ def fit_utensil(
     long_axis = np.linalg.eigh(flat.T @ flat)[1][:, -1]
     along = np.array([long_axis[0], long_axis[1], 0.0])
     across = np.array([-long_axis[1], long_axis[0], 0.0])
-    s, w = (blob - centre) @ along, (blob - centre) @ across
+    return LyingBlob(blob, centre, along, across, (blob - centre) @ along, (blob - centre) @ across)
+
+
+def seen_width(
+    points: np.ndarray,
+    stir: ACF,
+    scoop: ACF | None = None,
+    table_z: float = 0.0,
+    fit: UtensilFit | None = None,
+) -> float | None:
+    """The widest (m) the seen ``points`` show the utensil lying where ``stir`` is across
+    its long axis, slice by slice (a spoon's bowl, a spatula's blade, a hammer's head);
+    None where they make no utensil's blob (``lying_blob``; or one shorter or longer than
+    a utensil, or wider than ``fit.max_width``: grown into a neighbour)."""
+    fit = fit or UtensilFit()
+    blob = lying_blob(points, stir, scoop, table_z, fit)
+    if blob is None or not fit.min_length <= np.ptp(blob.s) <= fit.max_length:
+        return None
+    if np.ptp(blob.w) > fit.max_width:
+        return None
+    widths = _widths(blob.s, blob.w, fit.step)[1]
+    return None if np.isnan(widths).all() else float(np.nanmax(widths))
+
+
+def fit_utensil(
+    points: np.ndarray,
+    stir: ACF,
+    scoop: ACF | None = None,
+    table_z: float = 0.0,
+    fit: UtensilFit | None = None,
+) -> tuple[ACF, ACF | None] | None:
+    """The stir ACF (and the scoop's, where ``scoop`` was seen) of the utensil lying
+    where the network saw ``stir``, from the seen ``points`` (N x 3, the same frame as the
+    ACFs, world: z up, the table at ``table_z``); None where its points do not make a
+    utensil's blob (too few, too short or wide, no wider head) or it does not lie flat."""
+    fit = fit or UtensilFit()
+    found = lying_blob(points, stir, scoop, table_z, fit)
+    if found is None:
+        return None
+    blob, centre, s, w = found.points, found.centre, found.s, found.w
+    along, across = found.along, found.across
     if not fit.min_length <= np.ptp(s) <= fit.max_length or np.ptp(w) > fit.max_width:
         return None
     index, widths = _widths(s, w, fit.step)

@@ -8,7 +8,7 @@ import pytest
 from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.vocabulary import PartClass
 from acfbt.perception.refine import refine_utensils, refine_view
-from acfbt.perception.utensils import UtensilFit, fit_utensil
+from acfbt.perception.utensils import UtensilFit, fit_utensil, seen_width
 
 TAIL = np.array([0.0, 0.1, 0.0])  # where the handle ends (x, y; z the table)
 HANDLE, HEAD = 0.12, 0.06  # lengths (m): a table spoon's proportions
@@ -132,6 +132,22 @@ def test_a_blob_grown_into_a_neighbour_keeps_the_networks_frames():
     stir = _network_stir(along)
     assert fit_utensil(np.concatenate([points, box]), stir) is None
     assert fit_utensil(np.concatenate([points, box]), stir, fit=UtensilFit(max_width=0.3))
+
+
+def test_a_lying_utensil_is_seen_as_wide_as_its_head():
+    """``seen_width`` (``select``'s ``max_width``): the widest slice across the long axis,
+    the 4 cm head's, not the 1.2 cm handle's; none where the blob grew into a neighbour."""
+    rng = np.random.default_rng(7)
+    points, along = _spoon(rng)
+    width = seen_width(points, _network_stir(along), _network_scoop(along))
+    assert width is not None and 0.036 < width <= 0.04
+    across = np.array([-along[1], along[0], 0.0])
+    box = TAIL + rng.uniform(0.02, 0.1, (3000, 1)) * along
+    box = box + rng.uniform(0.008, 0.15, (3000, 1)) * across
+    box[:, 2] = 0.01  # lying against the handle, as high
+    assert seen_width(np.concatenate([points, box]), _network_stir(along)) is None
+    standing = ACF(PartClass.STIR, TAIL + [0, 0, 0.05], [0.1, 0.0, 0.99498744])
+    assert seen_width(points, standing) is None
 
 
 def test_a_utensil_standing_up_keeps_the_networks_frames():

@@ -43,3 +43,21 @@ def body_points(centre, a: float, b: float, top: float, n: int = 360) -> np.ndar
         for z in np.arange(0.005, top, 0.004)
     ]
     return np.concatenate(rings)
+
+
+def lying_utensil_points(
+    tail, tip, neck: float, handle_width: float, head_width: float, top: float = 0.015
+) -> np.ndarray:
+    """Points on top of a utensil lying on the table from ``tail`` to ``tip`` (x, y): a
+    handle ``handle_width`` wide up to ``neck`` (its fraction of the length), then a head
+    ``head_width`` wide, ``top`` above the table, 2 mm apart: what the cameras see of it."""
+    tail, tip = np.asarray(tail, float), np.asarray(tip, float)
+    along = (tip - tail) / np.linalg.norm(tip - tail)
+    across = np.array([-along[1], along[0]])
+    length = float(np.linalg.norm(tip - tail))
+    points = []
+    for s in np.arange(0.0, length, 0.002):
+        width = handle_width if s < neck * length else head_width
+        for w in np.arange(-width / 2, width / 2 + 1e-9, 0.002):
+            points.append([*(tail + s * along + w * across), top])
+    return np.asarray(points)

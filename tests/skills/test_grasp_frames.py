@@ -235,3 +235,21 @@ def test_candidates_below_fingertip_clearance_are_raised_straight_up():
         ObjectACFs("s", "spoon", {"stir": ACF("stir", [0, 0, 0.05], [1, 0, 0])})
     )
     assert all(a is b for a, b in zip(high, above_table(high, 0.0), strict=True))
+
+
+@pytest.mark.parametrize("name", ["primary", "turned_30", "turned_45"])
+def test_a_deeper_grasp_moves_every_pinch_along_its_approach(name):
+    """``grasp``'s ``depth``: each candidate the same pinch ``depth`` further along its
+    approach axis (a lying handle's middle below its seen top), its back-off with it."""
+    from acfbt.skills.grasping import candidate_set
+
+    spoon = ObjectACFs(
+        "s", "spoon", {"stir": ACF.from_unnormalised("stir", [0.1, 0.1, 0.02], [1, 0.2, 0.05])}
+    )
+    at_keypoint = candidate_set(spoon, None, name)
+    deeper = candidate_set(spoon, None, name, depth=0.005)
+    assert len(deeper) == len(at_keypoint) > 0
+    for a, d in zip(at_keypoint, deeper, strict=True):
+        np.testing.assert_allclose(d.pose[:3, :3], a.pose[:3, :3], atol=1e-12)
+        np.testing.assert_allclose(d.pose[:3, 3], a.pose[:3, 3] + 0.005 * a.pose[:3, 2], atol=1e-12)
+        np.testing.assert_allclose(d.pre_grasp - d.pose, a.pre_grasp - a.pose, atol=1e-12)

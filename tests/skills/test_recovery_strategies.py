@@ -103,6 +103,7 @@ def test_place_strategies_are_checked_at_validation(tmp_path, params, error):
         ("grasp", '{object: "{x}", order: widest}', "'cost' or 'narrowest'"),
         ("grasp", '{object: "{x}", pre_distance: [0.08, 0.5]}', "less than or equal to 0.2"),
         ("grasp", '{object: "{x}", pre_distance: []}', "at least 1 item"),
+        ("grasp", '{object: "{x}", depth: 0.05}', "less than or equal to 0.02"),
         ("retreat", "{planners: [screw]}", "'line' or 'rrt'"),
     ],
 )

@@ -93,6 +93,15 @@ class GraspParams(SkillParams):
         "category's size prior (prior), or that grown over the depth points seen of it "
         "where it stood (seen), for objects not shaped like the procedural families",
     )
+    depth: float = Field(
+        default=0.0,
+        ge=-0.02,
+        le=0.02,
+        description="how far (m) past the part's keypoint along the approach the grasp "
+        "frame sits: a top-down pinch of a lying utensil whose keypoint the depth points "
+        "put on its seen top closes around its middle half a handle's thickness lower "
+        "(the TCP stays the fingertips' clearance above the table)",
+    )
     hold: Literal["any", "end"] = Field(
         default="any",
         description="end: take a utensil toward its handle's end first (candidates offset "
@@ -127,7 +136,9 @@ class Grasp(ScriptedSkill):
         obj = world.get(ref)
         self._object = obj
         sets = [
-            candidate_set(obj, self.params.part, name, pre_distance=distance)
+            candidate_set(
+                obj, self.params.part, name, pre_distance=distance, depth=self.params.depth
+            )
             for distance in dict.fromkeys(self.params.pre_distances())
             for name in dict.fromkeys(self.params.candidates)
         ]

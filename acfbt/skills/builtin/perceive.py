@@ -92,10 +92,12 @@ class SelectParams(SkillParams):
         default=None,
         gt=0.0,
         le=0.3,
-        description="only objects that the depth points show at most this wide (m) across "
-        "the fingers for at least one of their container grasps (a pitcher taken for a "
-        "bottle is wider than the open hand every way round); objects without a container "
-        "part, or with nothing seen around them, are kept",
+        description="only objects that the depth points show at most this wide (m): a "
+        "container across the fingers for at least one of its grasps (a pitcher taken for "
+        "a bottle is wider than the open hand every way round), a utensil lying on the "
+        "table across its long axis where it is widest (a spatula's blade taken for a "
+        "spoon's bowl is twice as wide); objects with neither part, or with nothing seen "
+        "of them, are kept",
     )
     as_: str = Field(
         alias="as",
@@ -170,16 +172,22 @@ class Select(Skill):
 
     def _seen_widths(self, objects) -> dict[str, float | None]:
         """By id, each of ``objects`` with a container part and the narrowest the last
-        pictures' depth points show it across the fingers of its container grasps (None:
-        nothing seen around it); empty without pictures. The points are joined once."""
+        pictures' depth points show it across the fingers of its container grasps, and
+        each utensil (a stir part, no container) and the widest they show it lying on the
+        table across its long axis (None: nothing seen of it); empty without pictures. The
+        points are joined once."""
+        from acfbt.perception.utensils import seen_width  # scipy: not for `acfbt validate`
+
         robot = self.context.robot
         if robot is None or not robot.camera_points:
             return {}
-        points = np.concatenate(robot.camera_points)
-        return {
-            o.object_id: narrowest_seen_width(
-                o.part(PartClass.CONTAINER), points, robot.table_top_z
-            )
-            for o in objects
-            if PartClass.CONTAINER in o.parts
-        }
+        points, table_z = np.concatenate(robot.camera_points), robot.table_top_z
+        widths = {}
+        for o in objects:
+            if PartClass.CONTAINER in o.parts:
+                container = o.part(PartClass.CONTAINER)
+                widths[o.object_id] = narrowest_seen_width(container, points, table_z)
+            elif PartClass.STIR in o.parts and table_z is not None:
+                scoop = o.parts.get(PartClass.SCOOP)
+                widths[o.object_id] = seen_width(points, o.part(PartClass.STIR), scoop, table_z)
+        return widths

@@ -15,6 +15,7 @@ subtrees:
       held_box: {type: str, default: prior}
       order: {type: str, default: cost}
       pre_distance: {type: any, default: 0.08}
+      depth: {type: float, default: 0.0}
     tree:
       retry:
         times: 3
@@ -28,6 +29,7 @@ subtrees:
                 held_box: "{held_box}"
                 order: "{order}"
                 pre_distance: "{pre_distance}"
+                depth: "{depth}"
                 candidates: [primary, turned_30, turned_45]
                 berths: [0.025, 0.0]
 

@@ -1,0 +1,65 @@
+"""Scenario "a spatula's blade taken for a spoon's bowl".
+
+Beside the spoon lies a spatula, its handle and blade seen from above. The network names
+both spoons and is surer of the spatula: ``select`` by the most confident takes it, and
+the tree stirs with the spatula while the spoon stays on the table. With the rule
+(``max_width`` on the YCB stir tree's select: a spoon's bowl is at most 6 cm across, the
+spatula's blade 8 cm) the spoon is chosen.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from acfbt.core.acf import ACF, ObjectACFs
+from acfbt.core.vocabulary import Category, PartClass
+
+from .objects import lying_utensil_points
+from .selecting import chosen_at, library_selects, run_select, without
+
+SPOON_TAIL, SPOON_TIP = (0.0, 0.05), (0.0, 0.25)
+SPATULA_TAIL, SPATULA_TIP = (-0.15, -0.05), (-0.15, -0.36)
+
+
+def _seen(tail, tip, neck: float, confidence: float, object_id: str) -> ObjectACFs:
+    """A utensil as the network names it (a spoon): the stir keypoint mid-handle, the
+    scoop mid-head, 2 cm above the table."""
+    tail, tip = np.asarray(tail), np.asarray(tip)
+    stir_at = tail + 0.5 * neck * (tip - tail)
+    scoop_at = tail + (neck + 0.5 * (1 - neck)) * (tip - tail)
+    parts = {
+        PartClass.STIR: ACF.from_unnormalised(
+            PartClass.STIR, [*stir_at, 0.02], [*(tip - tail), 0.0], confidence=confidence
+        ),
+        PartClass.SCOOP: ACF.from_unnormalised(
+            PartClass.SCOOP, [*scoop_at, 0.02], [0.0, 0.0, 1.0], confidence=confidence
+        ),
+    }
+    return ObjectACFs(object_id, Category.SPOON, parts, confidence=confidence)
+
+
+SEEN = [
+    _seen(SPOON_TAIL, SPOON_TIP, 0.6, 0.87, "spoon"),
+    _seen(SPATULA_TAIL, SPATULA_TIP, 0.6, 0.9, "spatula"),
+]
+POINTS = [
+    lying_utensil_points(SPOON_TAIL, SPOON_TIP, 0.6, 0.016, 0.042),
+    lying_utensil_points(SPATULA_TAIL, SPATULA_TIP, 0.6, 0.025, 0.084),
+]
+
+
+def test_the_stir_takes_the_spoon_not_the_wider_spatula():
+    spoon = library_selects("ycb_stir.yaml")[1]
+    assert spoon["as"] == "spoon" and spoon["max_width"] <= 0.06
+    spoon_stir = tuple(np.round(SEEN[0].part(PartClass.STIR).keypoint[:2], 3))
+    spatula_stir = tuple(np.round(SEEN[1].part(PartClass.STIR).keypoint[:2], 3))
+    assert chosen_at(SEEN, POINTS, spoon) == spoon_stir
+    assert chosen_at(SEEN, POINTS, without(spoon, "max_width")) == spatula_stir  # rule off
+
+
+def test_the_spatula_alone_is_no_spoon_and_the_failure_says_how_wide_it_was_seen():
+    status, feedback, _ = run_select(SEEN[1:], POINTS[1:], library_selects("ycb_stir.yaml")[1])
+    assert status.name == "FAILURE"
+    assert re.search(r"seen at most 6\.0 cm across \(\w+ 8\.\d cm\)", feedback), feedback
