@@ -17,6 +17,10 @@ RULES: tuple[tuple[str, str], ...] = (
     (r"select(\[\d+\])?: no (\w+) in the world model", r"perception: no \2 detected"),
     (r"select(\[\d+\])?: no (\w+) affording (\w+) in", r"perception: no \2 with its \3 seen"),
     (r"select(\[\d+\])?: no (\w+) seen at most", r"perception: every \2 seen wider than allowed"),
+    (
+        r"select(\[\d+\])?: no (\w+) affording (\w+) seen at most",
+        r"perception: every \2 with its \3 seen wider than allowed",
+    ),
     (r"has no (\w+) part", r"perception: \1 part not seen"),
     (r"not detected|no object detected|nothing detected", "perception: not detected"),
     (r"closed on nothing", "grasp: closed on nothing"),

@@ -14,6 +14,7 @@ from acfbt.seeds import REPORT_SEED, describe, seed_range
         ("stir/select[0]: no bowl in the world model (run detect first?)", "perception: no bowl detected"),
         ("ycb_grasp_mug/select: no mug affording handle in the world model (run detect first?)", "perception: no mug with its handle seen"),
         ("ycb_grasp_bottle/select: no bottle seen at most 8.0 cm across (bottle_2 8.2 cm)", "perception: every bottle seen wider than allowed"),
+        ("ycb_stir/select[1]: no object affording scoop seen at most 6.0 cm across (spoon_2 8.1 cm)", "perception: every object with its scoop seen wider than allowed"),
         ("drink_serve/pour_into[0]/sequence/retry/sequence/grasp: object mug_3 (mug) has no handle part; it has: container", "perception: handle part not seen"),
         ("grasp_mug/retry/sequence/grasp: no reachable grasp among 30 candidates (17x pre-grasp in collision)", "grasp: no reachable candidate"),
         ("grasp_mug/lift: object slipped during lift", "lift: object slipped"),
