@@ -30,6 +30,12 @@ def library_select(tree: str) -> dict:
     return library_selects(tree)[0]
 
 
+def library_select_as(tree: str, key: str) -> dict:
+    """The parameters of the ``select`` in the library tree ``tree``'s main sequence that
+    writes ``key`` (its ``as``)."""
+    return next(p for p in library_selects(tree) if p["as"] == key)
+
+
 def run_select(
     seen: list[ObjectACFs], points: list[np.ndarray], params: dict
 ) -> tuple[Status, str, ObjectACFs | None]:
