@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+from .runs import LIBRARY
 
 
 def ycb_pours(folder: Path, edit: Callable[[str], str] = lambda tree: tree) -> Path:

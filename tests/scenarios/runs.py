@@ -8,6 +8,8 @@ from pathlib import Path
 from acfbt.trees.executor import RunResult, run_tree
 from acfbt.trees.loader import load_tree
 
+LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+
 
 def run_traced(pool, path: Path, text: str, seed: int, sim_time: float) -> tuple[RunResult, list]:
     """Write ``text`` to ``path``, run that tree on ``seed`` for up to ``sim_time`` simulated
@@ -19,6 +21,30 @@ def run_traced(pool, path: Path, text: str, seed: int, sim_time: float) -> tuple
     episode = pool.get(spec.task, spec.perception, seed)
     result = run_tree(spec, episode, sim_time, seed=seed, trace=trace)
     return result, trace_nodes(trace.read_text())
+
+
+def run_library_rule(
+    pool,
+    tmp_path: Path,
+    tree: str,
+    rule: str,
+    cut: str,
+    rule_on: bool,
+    seed: int,
+    sim_time: float,
+    edits: tuple[tuple[str, str], ...] = (),
+) -> tuple[RunResult, list]:
+    """The library tree ``tree`` (its ``include`` of common.yaml read from the package),
+    with its rule (the text ``rule``, which it must hold) or with ``cut`` in its place, and
+    the further ``edits`` (old, new): run on ``seed`` as :func:`run_traced` does."""
+    text = (LIBRARY / tree).read_text()
+    assert rule in text, f"{tree} no longer holds {rule!r}"
+    if not rule_on:
+        text = text.replace(rule, cut)
+    for old, new in (*edits, ("include: [common.yaml]", "include: [acfbt:common.yaml]")):
+        text = text.replace(old, new)
+    path = tmp_path / ("with" if rule_on else "without") / tree
+    return run_traced(pool, path, text, seed, sim_time)
 
 
 def trace_nodes(text: str) -> list[dict]:

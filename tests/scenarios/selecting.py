@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -16,7 +15,7 @@ from acfbt.skills.builtin.perceive import Select
 from acfbt.skills.testing import DictPorts
 from acfbt.skills.world_model import WorldModel
 
-LIBRARY = Path(__file__).resolve().parents[2] / "acfbt" / "trees" / "library"
+from .runs import LIBRARY
 
 
 def library_selects(tree: str) -> list[dict]:

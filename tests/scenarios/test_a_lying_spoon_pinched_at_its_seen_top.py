@@ -16,8 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from .drink_serve import LIBRARY
-from .runs import ended, run_traced
+from .runs import ended, run_library_rule
 
 SEED = 1  # a development seed where it happens
 RULE = "held_box: seen, depth: 0.005}"
@@ -27,15 +26,9 @@ CUT = "held_box: seen}"
 def _stir(pool, tmp_path: Path, rule_on: bool):
     """The library tree with acfnet-general, with the rule or without it: the result and
     what the stir said."""
-    tree = (LIBRARY / "ycb_stir.yaml").read_text()
-    assert RULE in tree
-    if not rule_on:
-        tree = tree.replace(RULE, CUT)
-    tree = tree.replace("perception: oracle", "perception: acfnet-general")
-    tree = tree.replace("include: [common.yaml]", "include: [acfbt:common.yaml]")
-    path = tmp_path / ("with" if rule_on else "without") / "stir.yaml"
-    result, nodes = run_traced(pool, path, tree, SEED, 60.0)
-    return result, ended(nodes, "stir")
+    acfnet = (("perception: oracle", "perception: acfnet-general"),)
+    run = run_library_rule(pool, tmp_path, "ycb_stir.yaml", RULE, CUT, rule_on, SEED, 60.0, acfnet)
+    return run[0], ended(run[1], "stir")
 
 
 @pytest.mark.slow

@@ -16,8 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from .drink_serve import LIBRARY
-from .runs import ended, run_traced
+from .runs import ended, run_library_rule
 
 SEED = 73  # a development seed where it happens
 RULE = 'with: {object: "{spoon}", part: stir, held_box: seen}'
@@ -26,14 +25,8 @@ CUT = 'with: {object: "{spoon}", part: stir, hold: end, held_box: seen}'
 
 def _serve(pool, tmp_path: Path, rule_on: bool):
     """The library tree, with the rule or without it: the result and what the stir said."""
-    tree = (LIBRARY / "ycb_drink_serve.yaml").read_text()
-    assert RULE in tree
-    if not rule_on:
-        tree = tree.replace(RULE, CUT)
-    tree = tree.replace("include: [common.yaml]", "include: [acfbt:common.yaml]")
-    path = tmp_path / ("with" if rule_on else "without") / "serve.yaml"
-    result, nodes = run_traced(pool, path, tree, SEED, 120.0)
-    return result, ended(nodes, "stir")
+    run = run_library_rule(pool, tmp_path, "ycb_drink_serve.yaml", RULE, CUT, rule_on, SEED, 120.0)
+    return run[0], ended(run[1], "stir")
 
 
 @pytest.mark.slow
