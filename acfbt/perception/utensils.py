@@ -101,8 +101,9 @@ def lying_blob(
 ) -> LyingBlob | None:
     """The blob of the seen ``points`` (N x 3, world: z up, the table at ``table_z``) a
     little above the table joined to those around ``stir``'s (and ``scoop``'s) keypoint,
-    in its long axes; None where ``stir`` is tipped more than ``fit.max_tilt_deg`` or too
-    few points are there."""
+    in its long axes; None where ``stir`` is tipped more than ``fit.max_tilt_deg``, too
+    few points are there, or the blob is shorter or longer than a utensil or wider than
+    ``fit.max_width`` (grown into a neighbour)."""
     fit = fit or UtensilFit()
     if abs(stir.axis[2]) / np.linalg.norm(stir.axis) > np.sin(np.radians(fit.max_tilt_deg)):
         return None
@@ -123,7 +124,10 @@ def lying_blob(
     long_axis = np.linalg.eigh(flat.T @ flat)[1][:, -1]
     along = np.array([long_axis[0], long_axis[1], 0.0])
     across = np.array([-long_axis[1], long_axis[0], 0.0])
-    return LyingBlob(blob, centre, along, across, (blob - centre) @ along, (blob - centre) @ across)
+    s, w = (blob - centre) @ along, (blob - centre) @ across
+    if not fit.min_length <= np.ptp(s) <= fit.max_length or np.ptp(w) > fit.max_width:
+        return None
+    return LyingBlob(blob, centre, along, across, s, w)
 
 
 def seen_width(
@@ -135,13 +139,10 @@ def seen_width(
 ) -> float | None:
     """The widest (m) the seen ``points`` show the utensil lying where ``stir`` is across
     its long axis, slice by slice (a spoon's bowl, a spatula's blade, a hammer's head);
-    None where they make no utensil's blob (``lying_blob``; or one shorter or longer than
-    a utensil, or wider than ``fit.max_width``: grown into a neighbour)."""
+    None where they make no utensil's blob (``lying_blob``)."""
     fit = fit or UtensilFit()
     blob = lying_blob(points, stir, scoop, table_z, fit)
-    if blob is None or not fit.min_length <= np.ptp(blob.s) <= fit.max_length:
-        return None
-    if np.ptp(blob.w) > fit.max_width:
+    if blob is None:
         return None
     widths = _widths(blob.s, blob.w, fit.step)[1]
     return None if np.isnan(widths).all() else float(np.nanmax(widths))
@@ -164,8 +165,6 @@ def fit_utensil(
         return None
     blob, centre, s, w = found.points, found.centre, found.s, found.w
     along, across = found.along, found.across
-    if not fit.min_length <= np.ptp(s) <= fit.max_length or np.ptp(w) > fit.max_width:
-        return None
     index, widths = _widths(s, w, fit.step)
     n = len(widths)
     quarter = max(1, n // 4)

@@ -34,6 +34,40 @@ def container(
     return ObjectACFs(object_id, category, parts, confidence=confidence)
 
 
+def utensil(
+    stir_at,
+    scoop_at,
+    confidence: float,
+    category: Category = Category.SPOON,
+    object_id: str = "det_0",
+) -> ObjectACFs:
+    """A utensil lying on the table as the network names it (``category``): its stir at
+    ``stir_at`` (x, y), its axis toward the scoop at ``scoop_at``, that axis up; both 2 cm
+    above the table."""
+    parts = {
+        PartClass.STIR: ACF.from_unnormalised(
+            PartClass.STIR,
+            [*stir_at, 0.02],
+            [*np.subtract(scoop_at, stir_at), 0.0],
+            confidence=confidence,
+        ),
+        PartClass.SCOOP: ACF(PartClass.SCOOP, [*scoop_at, 0.02], [0, 0, 1.0], confidence),
+    }
+    return ObjectACFs(object_id, category, parts, confidence=confidence)
+
+
+def utensil_between(
+    tail, tip, confidence: float, category: Category = Category.SPOON, object_id: str = "det_0"
+) -> ObjectACFs:
+    """:func:`utensil` lying from ``tail`` to ``tip`` (x, y): its stir 30 % of the way,
+    mid-handle, its scoop 80 %, mid-head (a head past 60 % of the length, as
+    :func:`lying_utensil_points` draws it with ``neck=0.6``)."""
+    tail, tip = np.asarray(tail, float), np.asarray(tip, float)
+    return utensil(
+        tail + 0.3 * (tip - tail), tail + 0.8 * (tip - tail), confidence, category, object_id
+    )
+
+
 def body_points(centre, a: float, b: float, top: float, n: int = 360) -> np.ndarray:
     """Points on the side of an upright elliptic cylinder standing on the table (half axes
     ``a`` on x, ``b`` on y, ``top`` high): what the cameras see of a body, all round."""

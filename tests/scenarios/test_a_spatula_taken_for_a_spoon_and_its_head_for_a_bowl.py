@@ -10,34 +10,20 @@ the spoon are chosen.
 
 from __future__ import annotations
 
-import numpy as np
+from acfbt.core.vocabulary import Category
 
-from acfbt.core.acf import ACF, ObjectACFs
-from acfbt.core.vocabulary import Category, PartClass
-
-from .objects import container
+from .objects import container, utensil
 from .selecting import chosen_at, library_selects, without
 
 BOWL, SPOON = (0.05, -0.09), (0.1, 0.17)
 SPATULA_HEAD, SPATULA = (-0.07, -0.29), (-0.14, -0.17)  # both nearer the robot
 
 
-def _utensil(stir, scoop, confidence: float, object_id: str) -> ObjectACFs:
-    parts = {
-        part: ACF.from_unnormalised(
-            part, np.array([*at, 0.02]), np.subtract(scoop, stir).tolist() + [0.0],
-            confidence=confidence,
-        )
-        for part, at in ((PartClass.STIR, stir), (PartClass.SCOOP, scoop))
-    }  # fmt: skip
-    return ObjectACFs(object_id, Category.SPOON, parts, confidence=confidence)
-
-
 SEEN = [
     container(Category.BOWL, [*BOWL, 0.023], 0.92, object_id="a"),
     container(Category.BOWL, [*SPATULA_HEAD, 0.007], 0.79, object_id="b"),
-    _utensil(SPOON, (0.1, 0.27), 0.84, "c"),
-    _utensil(SPATULA, SPATULA_HEAD, 0.74, "d"),
+    utensil(SPOON, (0.1, 0.27), 0.84, object_id="c"),
+    utensil(SPATULA, SPATULA_HEAD, 0.74, object_id="d"),
 ]
 
 

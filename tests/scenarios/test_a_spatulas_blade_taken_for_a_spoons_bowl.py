@@ -14,36 +14,18 @@ import re
 import numpy as np
 import pytest
 
-from acfbt.core.acf import ACF, ObjectACFs
-from acfbt.core.vocabulary import Category, PartClass
+from acfbt.core.vocabulary import PartClass
 
-from .objects import lying_utensil_points
+from .objects import lying_utensil_points, utensil_between
 from .selecting import chosen_at, library_select_as, run_select, without
 
 SPOON_TAIL, SPOON_TIP = (0.0, 0.05), (0.0, 0.25)
 SPATULA_TAIL, SPATULA_TIP = (-0.15, -0.05), (-0.15, -0.36)
 
 
-def _seen(tail, tip, neck: float, confidence: float, object_id: str) -> ObjectACFs:
-    """A utensil as the network names it (a spoon): the stir keypoint mid-handle, the
-    scoop mid-head, 2 cm above the table."""
-    tail, tip = np.asarray(tail), np.asarray(tip)
-    stir_at = tail + 0.5 * neck * (tip - tail)
-    scoop_at = tail + (neck + 0.5 * (1 - neck)) * (tip - tail)
-    parts = {
-        PartClass.STIR: ACF.from_unnormalised(
-            PartClass.STIR, [*stir_at, 0.02], [*(tip - tail), 0.0], confidence=confidence
-        ),
-        PartClass.SCOOP: ACF.from_unnormalised(
-            PartClass.SCOOP, [*scoop_at, 0.02], [0.0, 0.0, 1.0], confidence=confidence
-        ),
-    }
-    return ObjectACFs(object_id, Category.SPOON, parts, confidence=confidence)
-
-
 SEEN = [
-    _seen(SPOON_TAIL, SPOON_TIP, 0.6, 0.87, "spoon"),
-    _seen(SPATULA_TAIL, SPATULA_TIP, 0.6, 0.9, "spatula"),
+    utensil_between(SPOON_TAIL, SPOON_TIP, 0.87, object_id="spoon"),
+    utensil_between(SPATULA_TAIL, SPATULA_TIP, 0.9, object_id="spatula"),
 ]
 POINTS = [
     lying_utensil_points(SPOON_TAIL, SPOON_TIP, 0.6, 0.016, 0.042),

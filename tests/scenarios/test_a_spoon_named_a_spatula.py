@@ -13,35 +13,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from acfbt.core.acf import ACF, ObjectACFs
 from acfbt.core.vocabulary import Category, PartClass
 
-from .objects import lying_utensil_points
+from .objects import lying_utensil_points, utensil_between
 from .selecting import chosen_at, library_select_as, run_select, without
 
 SPOON_TAIL, SPOON_TIP = (0.0, 0.05), (0.0, 0.25)
 SPATULA_TAIL, SPATULA_TIP = (-0.15, -0.05), (-0.15, -0.36)
 
 
-def _seen(tail, tip, category: Category, confidence: float, object_id: str) -> ObjectACFs:
-    """A utensil as the network names it: the stir keypoint mid-handle, the scoop mid-head
-    (its head past 60 % of its length), 2 cm above the table."""
-    tail, tip = np.asarray(tail), np.asarray(tip)
-    parts = {
-        PartClass.STIR: ACF.from_unnormalised(
-            PartClass.STIR,
-            [*(tail + 0.3 * (tip - tail)), 0.02],
-            [*(tip - tail), 0.0],
-            confidence=confidence,
-        ),
-        PartClass.SCOOP: ACF(PartClass.SCOOP, [*(tail + 0.8 * (tip - tail)), 0.02], [0, 0, 1.0]),
-    }
-    return ObjectACFs(object_id, category, parts, confidence=confidence)
-
-
 SEEN = [
-    _seen(SPOON_TAIL, SPOON_TIP, Category.SPATULA, 0.57, "spoon"),
-    _seen(SPATULA_TAIL, SPATULA_TIP, Category.SPOON, 0.79, "spatula"),
+    utensil_between(SPOON_TAIL, SPOON_TIP, 0.57, Category.SPATULA, "spoon"),
+    utensil_between(SPATULA_TAIL, SPATULA_TIP, 0.79, Category.SPOON, "spatula"),
 ]
 POINTS = [
     lying_utensil_points(SPOON_TAIL, SPOON_TIP, 0.6, 0.016, 0.042),
