@@ -2,7 +2,8 @@
 
 For every stored view the predictor gives part detections and objects in the camera
 frame; these are scored against the view's visible GT parts (``metrics.PartAP``) and GT
-mugs (``metrics.ObjectAP``, grouped by the sample's clutter level).
+mugs (``metrics.ObjectAP``, grouped by the sample's clutter level); ``metrics.Naming``
+counts what each GT object is named (its category, another, or missed).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from acfbt.core.observation import CameraFrame
 from acfbt.core.vocabulary import Category, PartClass
 from acfbt.perception.dataset import ACFDataset
 from acfbt.perception.inference import PartDetection
-from acfbt.perception.metrics import THRESHOLDS, ObjectAP, PartAP
+from acfbt.perception.metrics import THRESHOLDS, Naming, ObjectAP, PartAP
 from acfbt.perception.sample import Sample
 
 Predict = Callable[[CameraFrame], tuple[list[PartDetection], list[ObjectACFs]]]
@@ -29,7 +30,7 @@ def evaluate_samples(
     samples, predict: Predict, min_gt_pixels: int = MIN_GT_PIXELS
 ) -> tuple[dict, PartAP]:
     """Score ``predict`` on an iterable of ``Sample``; returns (report, the PartAP accumulator)."""
-    parts_ap, mugs = PartAP(), ObjectAP()
+    parts_ap, mugs, naming = PartAP(), ObjectAP(), Naming()
     times, n = [], 0
     for i, s in enumerate(samples):
         s: Sample
@@ -50,6 +51,7 @@ def evaluate_samples(
             if o.category == Category.MUG and PartClass.CONTAINER in o.parts
         ]
         mugs.add(group, i, det_mugs, gt_mugs)
+        naming.add(group, visible, objects)
         n += 1
     report = {
         "map": parts_ap.table(),
@@ -57,6 +59,7 @@ def evaluate_samples(
             "mug_uncluttered": mugs.ap("uncluttered"),
             "mug_cluttered": mugs.ap("cluttered"),
         },
+        "named": naming.table(),
         "latency_ms": float(np.mean(times)) if times else None,
         "images": n,
     }

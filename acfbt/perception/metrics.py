@@ -158,3 +158,49 @@ class ObjectAP:
         truths = self.truths.get(group, {})
         flags = match(self.detections.get(group, []), truths, 180.0, self.radius_m, use_angle=False)
         return voc_ap(flags, sum(len(v) for v in truths.values()))
+
+
+NAMING_MATCH_M = 0.05
+MISSED = "missed"
+
+
+@dataclass
+class Naming:
+    """What each ground-truth object is named: a confusion of object categories per group.
+
+    A GT object is anchored at its container part (else its stir part); the estimator's
+    object nearest to it with the same part class, within ``radius_m`` of its keypoint,
+    names it; with none there it counts as ``missed``. It says *why* a mug's detection AP
+    is low (the mug taken for a bowl, or not seen) and whether a spoon is found at all.
+    """
+
+    radius_m: float = NAMING_MATCH_M
+    counts: dict[str, dict[str, dict[str, int]]] = field(default_factory=dict)
+
+    def add(self, group: str, truths: Sequence, objects: Sequence) -> None:
+        """``truths``: GT parts (object_id, category, part, keypoint) of one view;
+        ``objects``: the estimator's objects (category, parts: {PartClass: ACF}) in it."""
+        anchors: dict[str, tuple[str, PartClass, np.ndarray]] = {}
+        for t in truths:
+            held = anchors.get(t.object_id)
+            if t.part == PartClass.CONTAINER or (held is None and t.part == PartClass.STIR):
+                anchors[t.object_id] = (t.category, t.part, np.asarray(t.keypoint))
+        table = self.counts.setdefault(group, {})
+        for category, part, keypoint in anchors.values():
+            best, best_dist = MISSED, self.radius_m
+            for o in objects:
+                acf = o.parts.get(part)
+                if acf is None:
+                    continue
+                dist = float(np.linalg.norm(np.asarray(acf.keypoint) - keypoint))
+                if dist <= best_dist:
+                    best, best_dist = getattr(o.category, "value", str(o.category)), dist
+            row = table.setdefault(category, {})
+            row[best] = row.get(best, 0) + 1
+
+    def table(self) -> dict[str, dict[str, dict[str, int]]]:
+        """{group: {GT category: {named category or "missed": count}}}, sorted."""
+        return {
+            g: {c: dict(sorted(r.items())) for c, r in sorted(rows.items())}
+            for g, rows in sorted(self.counts.items())
+        }

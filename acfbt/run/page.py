@@ -175,6 +175,16 @@ def _check_accuracy(data: Any) -> None:
     for key in ("latency_ms", "images"):
         if data.get(key) is not None and not isinstance(data[key], (int, float)):
             raise ValueError(f"{what}: '{key}' is not a number")
+    named = data.get("named", {})
+    if not isinstance(named, dict) or not all(
+        isinstance(rows, dict)
+        and all(
+            isinstance(row, dict) and all(isinstance(n, int) for n in row.values())
+            for row in rows.values()
+        )
+        for rows in named.values()
+    ):
+        raise ValueError(f"{what}: 'named' is not a table of counts")
 
 
 def eval_commands(path: str, records: list[TrialRecord]) -> list[str]:
@@ -285,7 +295,9 @@ def _accuracy(acc: list[tuple[str, dict[str, Any]]]) -> list[str]:
     out = ["## Perception accuracy", ""]
     out.append(
         "AP of each part class at the paper's thresholds (angle | keypoint distance), from "
-        "`acfbt perception evaluate --json`; mug detection AP; latency per camera view."
+        "`acfbt perception evaluate --json`; mug detection AP; latency per camera view; "
+        "what each object was named (the estimator's object nearest its container, or for "
+        "a utensil its stir part, within 5 cm; missed: none there)."
     )
     for label, data in acc:
         out += ["", f"### {label}", ""]
@@ -305,7 +317,26 @@ def _accuracy(acc: list[tuple[str, dict[str, Any]]]) -> list[str]:
         if data.get("latency_ms") is not None:
             facts.append(f"latency {data['latency_ms']:.1f} ms per view")
         out += ["", "; ".join(facts) + "."]
+        out += _named(data.get("named") or {})
     return out + [""]
+
+
+def _named(named: dict[str, dict[str, dict[str, int]]]) -> list[str]:
+    """What each ground-truth object was named in the views of each clutter level."""
+    if not named:
+        return []
+    groups = sorted(named)
+    categories = sorted({c for rows in named.values() for c in rows})
+    out = ["", "| object | " + " | ".join(f"named in {g} views" for g in groups) + " |"]
+    out.append("|---|" + "---|" * len(groups))
+    for category in categories:
+        cells = []
+        for g in groups:
+            row = named[g].get(category, {})
+            order = sorted(row, key=lambda k: (k != category, k == "missed", -row[k], k))
+            cells.append(", ".join(f"{k} {row[k]}" for k in order) or "-")
+        out.append(f"| {category} | " + " | ".join(cells) + " |")
+    return out
 
 
 def _figure(value: Any) -> str:

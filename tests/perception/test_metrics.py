@@ -74,3 +74,40 @@ def test_object_ap_groups():
     acc.add("uncluttered", 0, [(0.9, [0, 0, 1.0]), (0.5, [1, 0, 1.0])], [[0.04, 0, 1.0]])
     acc.add("cluttered", 1, [(0.9, [0.2, 0, 1.0])], [[0, 0, 1.0]])
     assert acc.ap("uncluttered") == 1.0 and acc.ap("cluttered") == 0.0 and acc.ap("other") is None
+
+
+def test_naming_takes_the_nearest_estimate_of_each_objects_anchor_part():
+    """A mug taken for a bowl, a spoon for a hammer, a bowl seen by nothing: the
+    confusion says so; an estimate of another part class there names nothing."""
+    from types import SimpleNamespace as NS
+
+    from acfbt.core.acf import ACF, ObjectACFs
+    from acfbt.perception.metrics import Naming
+
+    def gt(obj, category, part, kp):
+        return NS(object_id=obj, category=category, part=part, keypoint=np.asarray(kp, float))
+
+    def est(category, part, kp):
+        acf = ACF(part, np.asarray(kp, float), np.array([0, 0, 1.0]), frame="camera")
+        return ObjectACFs(f"est_{category}", category, {part: acf})
+
+    truths = [
+        gt("mug", "mug", PartClass.HANDLE, [0.1, 0, 1]),  # a handle does not anchor a mug
+        gt("mug", "mug", PartClass.CONTAINER, [0, 0, 1]),
+        gt("spoon", "spoon", PartClass.SCOOP, [0.5, 0, 1]),
+        gt("spoon", "spoon", PartClass.STIR, [0.3, 0, 1]),
+        gt("bowl", "bowl", PartClass.CONTAINER, [-0.3, 0, 1]),
+    ]
+    estimates = [
+        est("mug", PartClass.CONTAINER, [0.04, 0, 1]),  # 4 cm off the mug
+        est("bowl", PartClass.CONTAINER, [0.01, 0, 1]),  # 1 cm: the nearest names it
+        est("hammer", PartClass.STIR, [0.31, 0, 1]),
+        est("spoon", PartClass.STIR, [-0.3, 0, 1]),  # at the bowl, but no container
+    ]
+    naming = Naming()
+    naming.add("cluttered", truths, estimates)
+    naming.add("uncluttered", truths[1:2], [])
+    assert naming.table() == {
+        "cluttered": {"bowl": {"missed": 1}, "mug": {"bowl": 1}, "spoon": {"hammer": 1}},
+        "uncluttered": {"mug": {"missed": 1}},
+    }

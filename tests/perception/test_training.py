@@ -111,7 +111,8 @@ def test_cli_train_and_evaluate_json(tiny_dataset, tmp_path):
     )
     assert r.exit_code == 0, r.output
     report = json.loads(r.output)
-    assert set(report) == {"map", "detection_ap", "latency_ms", "images"} and report["images"] == 2
+    assert set(report) == {"map", "detection_ap", "named", "latency_ms", "images"}
+    assert report["images"] == 2
     assert set(report["map"]) == {"container", "handle", "stir", "scoop", "mean"}
     assert png.stat().st_size > 1000
 

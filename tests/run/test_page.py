@@ -80,6 +80,13 @@ def test_missing_and_malformed_inputs_are_located_and_the_page_still_written(app
     assert (records / "out" / "page" / "success_rates.png").is_file()
     res = _report(app, "oracle.jsonl", "--accuracy", "nope.json", "-o", "p.md")
     assert res.exit_code == 2 and "nope.json: no such accuracy file" in res.stderr
+    named = '{"map": {}, "named": {"cluttered": {"mug": {"bowl": "two"}}}}'
+    (records / "named.json").write_text(named)
+    res = _report(app, "oracle.jsonl", "--accuracy", "named.json", "-o", "p.md")
+    assert res.exit_code == 2
+    assert (
+        "named.json:1: not the output of `acfbt perception evaluate --json`: 'named'" in res.stderr
+    )
 
 
 def test_docs_results_is_what_acfbt_report_builds_from_its_records(monkeypatch):
