@@ -1,5 +1,6 @@
 # Serve a drink (paper: Drink serve): pour from a mug and from a bottle into a bowl, then
-# stir. The pour_into subtree is called twice with different parameters; each pour ends
+# stir. The pour_into subtree is called twice with different parameters (the bottle's first
+# where the mug cannot be taken); each pour ends
 # with the arm back home, so the next grasp starts as in the single-action trees. The
 # pourer is carried and poured only while the hand holds it: where it slips, the tree lets
 # go, finds it again and picks it up before pouring.
@@ -15,10 +16,27 @@ tree:
   sequence:
     - detect: {}
     - select: {category: bowl, as: receiver}
-    - call: pour_into
-      with: {category: mug, receiver: "{receiver}"}
-    - call: pour_into
-      with: {category: bottle, receiver: "{receiver}"}
+    # the mug, then the bottle; where the hand cannot take the mug (the bottle beside its
+    # handle), the bottle first and then the mug, which the bottle no longer crowds
+    # (scenario "a mug the hand cannot take first")
+    - fallback:
+        - sequence:
+            - call: pour_into
+              with: {category: mug, receiver: "{receiver}"}
+            - set: {key: mug_poured, value: true}
+            - call: pour_into
+              with: {category: bottle, receiver: "{receiver}"}
+        - sequence:
+            - inverter: {holding: {}}
+            # a pourer that slipped from the hand in the first branch is still the world
+            # model's held object: let it go first (scenario "a pourer the hand lost twice")
+            - release: {back_off: 0}
+            - call: pour_into
+              with: {category: bottle, receiver: "{receiver}"}
+            - fallback:
+                - check: {key: mug_poured, exists: true}
+                - call: pour_into
+                  with: {category: mug, receiver: "{receiver}"}
     - select: {category: spoon, as: spoon}
     - call: robust_grasp
       with: {object: "{spoon}", part: stir, hold: end}
