@@ -24,8 +24,3 @@ def pours(
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(head + body + library[library.index("subtrees:") :])
     return path
-
-
-def ycb_pours(folder: Path, edit: Callable[[str], str] = lambda tree: tree) -> Path:
-    """``ycb_drink_serve.yaml``'s pours (:func:`pours`)."""
-    return pours(folder, edit)

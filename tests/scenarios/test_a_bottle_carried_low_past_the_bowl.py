@@ -22,7 +22,7 @@ import pytest
 from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
-from .drink_serve import ycb_pours
+from .drink_serve import pours
 
 SEED = 25  # a development seed where it happens
 SEEN = "pre_distance: [0.08, 0.04], held_box: seen}"
@@ -33,9 +33,9 @@ def _pours(pool, tmp_path: Path, rule_on: bool):
     outcomes (mug, bottle) and how far the bowl moved (m)."""
     folder = tmp_path / ("with" if rule_on else "without")
     path = (
-        ycb_pours(folder)
+        pours(folder)
         if rule_on
-        else ycb_pours(folder, lambda tree: tree.replace(SEEN, "pre_distance: [0.08, 0.04]}"))
+        else pours(folder, lambda tree: tree.replace(SEEN, "pre_distance: [0.08, 0.04]}"))
     )
     assert rule_on or SEEN not in path.read_text()
     spec = load_tree(path)
@@ -43,8 +43,8 @@ def _pours(pool, tmp_path: Path, rule_on: bool):
     start = episode.u.object_pose("receiver")[:2, 3].copy()
     result = run_tree(spec, episode, 120.0, seed=SEED)
     moved = float(np.linalg.norm(episode.u.object_pose("receiver")[:2, 3] - start))
-    pours = [g["ok"] for g in result.goal if g["predicate"] == "poured"]
-    return dict(zip(("mug", "bottle"), pours, strict=True)), moved, result
+    flags = [g["ok"] for g in result.goal if g["predicate"] == "poured"]
+    return dict(zip(("mug", "bottle"), flags, strict=True)), moved, result
 
 
 @pytest.mark.slow

@@ -26,7 +26,7 @@ from acfbt.trees.executor import run_tree
 from acfbt.trees.loader import load_tree
 
 from ..skills.drive import slip
-from .drink_serve import ycb_pours
+from .drink_serve import pours
 
 SEED = 0  # a development seed where both pours go through without a slip
 RULE = "            - release: {back_off: 0}\n"
@@ -40,7 +40,7 @@ def _pours(tmp_path: Path, rule_on: bool) -> Path:
         assert library.count(RULE) == 1, "the rule's line is not in the library tree"
         return library if rule_on else library.replace(RULE, "")
 
-    return ycb_pours(tmp_path / ("with" if rule_on else "without"), cut)
+    return pours(tmp_path / ("with" if rule_on else "without"), cut)
 
 
 def _slip_twice(pool, path: Path):
@@ -69,9 +69,9 @@ def _slip_twice(pool, path: Path):
 
     trace = io.StringIO()
     result = run_tree(spec, episode, 200.0, seed=SEED, on_tick=on_tick, built=built, trace=trace)
-    pours = [g["ok"] for g in result.goal if g["predicate"] == "poured"]
+    flags = [g["ok"] for g in result.goal if g["predicate"] == "poured"]
     why = failure_reason(result, trace.getvalue())
-    return result, slips, dict(zip(("mug", "bottle"), pours, strict=True)), why
+    return result, slips, dict(zip(("mug", "bottle"), flags, strict=True)), why
 
 
 @pytest.mark.slow
