@@ -179,11 +179,11 @@ class Naming:
 
     def add(self, group: str, truths: Sequence, objects: Sequence) -> None:
         """``truths``: GT parts (object_id, category, part, keypoint) of one view;
-        ``objects``: the estimator's objects (category, parts: {PartClass: ACF}) in it."""
+        ``objects``: the estimator's ``ObjectACFs`` in it."""
         anchors: dict[str, tuple[str, PartClass, np.ndarray]] = {}
         for t in truths:
-            held = anchors.get(t.object_id)
-            if t.part == PartClass.CONTAINER or (held is None and t.part == PartClass.STIR):
+            stir_first = t.part == PartClass.STIR and t.object_id not in anchors
+            if t.part == PartClass.CONTAINER or stir_first:
                 anchors[t.object_id] = (t.category, t.part, np.asarray(t.keypoint))
         table = self.counts.setdefault(group, {})
         for category, part, keypoint in anchors.values():
@@ -194,7 +194,7 @@ class Naming:
                     continue
                 dist = float(np.linalg.norm(np.asarray(acf.keypoint) - keypoint))
                 if dist <= best_dist:
-                    best, best_dist = getattr(o.category, "value", str(o.category)), dist
+                    best, best_dist = o.category.value, dist
             row = table.setdefault(category, {})
             row[best] = row.get(best, 0) + 1
 
