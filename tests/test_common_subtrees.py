@@ -135,3 +135,18 @@ def test_only_the_ycb_trees_take_their_bottles_narrowest_first():
         name: ["narrowest"]
         for name in ("ycb_drink_serve.yaml", "ycb_grasp_bottle.yaml", "ycb_pour.yaml")
     }
+
+
+def test_robust_place_lifts_the_places_own_height_unless_told():
+    """Left out, robust_place's ``lift`` is the place skill's default; the drink serve's
+    pours, which end above the receiver, carry the pourer away with no lift first."""
+    from acfbt.skills.builtin.arm import PlaceParams
+
+    lifts = [
+        leaf.params.lift for leaf in _leaves(load_tree(LIBRARY_DIR / "pour.yaml").root, "place")
+    ]
+    assert lifts and set(lifts) == {PlaceParams.model_fields["lift"].default}
+    serve = load_tree(LIBRARY_DIR / "drink_serve.yaml").root
+    by_scope = {leaf.scope.prefix: leaf.params.lift for leaf in _leaves(serve, "place")}
+    assert {lift for prefix, lift in by_scope.items() if "/pour_into" in prefix} == {0.0}
+    assert {lift for prefix, lift in by_scope.items() if "/pour_into" not in prefix} == {0.08}

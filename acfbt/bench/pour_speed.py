@@ -27,15 +27,15 @@ SLOW = {"tilt_speed": 0.12, "return_speed": 0.3, "flow_stop_s": 0.0, "transport_
 """The pour's former defaults: a slow tilt, a fixed 3 s hold."""
 
 SETTINGS: tuple[dict[str, float], ...] = (
-    *({**SLOW, "tilt_speed": v} for v in (0.12, 0.2, 0.3, 0.45, 0.6)),
+    *({**SLOW, "tilt_speed": v} for v in (0.12, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0)),
     {**SLOW, "tilt_speed": 0.45, "return_speed": 0.6},
     {**SLOW, "tilt_speed": 0.45, "flow_stop_s": 0.5},
-    {"tilt_speed": 0.6, "return_speed": 1.0, "flow_stop_s": 0.5, "transport_speed": 1.0},
+    {"tilt_speed": 1.0, "return_speed": 1.0, "flow_stop_s": 0.5, "transport_speed": 1.0},
     {"tilt_speed": 0.45, "return_speed": 0.6, "flow_stop_s": 0.5, "transport_speed": 1.0},
 )
 """The points of the curve: tilt speeds with the former return, hold and transport; then,
 at tilt 0.45, a faster return, the flow-stop hold; the drink serve's pours (the fastest
-tilt, the return at the joint limits); and the shipped defaults, the last."""
+tilt and return, at the joint limits); and the shipped defaults, the last."""
 
 POUR_PHASES = ("tilt", "hold", "return")
 """The pour's phases timed (the transport before them does not depend on these speeds)."""

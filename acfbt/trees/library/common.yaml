@@ -99,12 +99,15 @@ subtrees:
   robust_place:
     # put it down on fresh pictures where it was grasped, else 4 or 8 cm beside it (or, with
     # spots: [clear], where it stands in no other object's way); where the fresh cloud
-    # leaves no way, plan with the one from before
+    # leaves no way, plan with the one from before. It lifts `lift` m straight up first (a
+    # spoon still over the bowl it stirred); 0 carries from where the hand is
     params:
       spots: {type: any, default: [grasp_spot, beside]}
+      lift: {type: float, default: 0.08}
     tree:
       place:
         spots: "{spots}"
+        lift: "{lift}"
         clouds: [fresh, before]
 
   robust_release:

@@ -66,8 +66,10 @@ subtrees:
                   with: {object: "{pourer}"}
                 - call: carry_and_pour
                   with: {pourer: "{pourer}", receiver: "{receiver}"}
+        # the pour ends 15 cm above the receiver, with nothing above the hand: the carry
+        # starts from there, with no lift first
         - call: robust_place
-          with: {spots: [clear]}
+          with: {spots: [clear], lift: 0.0}
         - call: robust_release
         - home: {}
   carry_and_pour:
@@ -78,7 +80,7 @@ subtrees:
         child:
           sequence:
             - call: robust_lift
-            # the fastest tilt of `acfbt bench pour`'s curve (0.6: as little spill as 0.45)
-            # and the return at the joint limits (the pourer is empty by then)
+            # tilt and return at the joint limits: on `acfbt bench pour`'s curve the
+            # fastest tilt (1.0) spills no more than the slow ones
             - call: robust_pour
-              with: {receiver: "{receiver}", tilt_speed: 0.6, return_speed: 1.0}
+              with: {receiver: "{receiver}", tilt_speed: 1.0, return_speed: 1.0}
