@@ -6,6 +6,8 @@ from __future__ import annotations
 import pytest
 
 from acfbt.core.located import TreeValidationError
+from acfbt.skills.builtin.arm import PlaceParams
+from acfbt.skills.builtin.pour import PourParams
 from acfbt.trees.loader import LIBRARY_DIR, load_tree, validate_file
 
 ROBUST = ("robust_grasp", "robust_lift", "robust_pour", "robust_place", "robust_release")
@@ -107,16 +109,18 @@ def test_a_library_include_may_not_leave_the_library(tmp_path):
     assert "included file 'acfbt:nothing.yaml' not found" in message
 
 
-def test_robust_pours_defaults_are_the_pours_own():
-    """robust_pour passes its speeds and hold to every pour it tries; left out, they are
-    the skill's defaults (one place to change them: both, kept equal here)."""
+@pytest.mark.parametrize(
+    "subtree, params_class", [("robust_pour", PourParams), ("robust_place", PlaceParams)]
+)
+def test_robust_subtrees_defaults_are_their_skills_own(subtree, params_class):
+    """robust_pour and robust_place pass their parameters to every pour or place they try;
+    left out, they are the skill's defaults (one place to change them: both, kept equal
+    here)."""
     import yaml
 
-    from acfbt.skills.builtin.pour import PourParams
-
-    params = yaml.safe_load((LIBRARY_DIR / "common.yaml").read_text())["subtrees"]["robust_pour"]
+    params = yaml.safe_load((LIBRARY_DIR / "common.yaml").read_text())["subtrees"][subtree]
     defaults = {k: v["default"] for k, v in params["params"].items() if isinstance(v, dict)}
-    assert defaults == {k: PourParams.model_fields[k].default for k in defaults}
+    assert defaults == {k: params_class.model_fields[k].default for k in defaults}
 
 
 def test_only_the_ycb_trees_take_their_bottles_narrowest_first():
@@ -137,16 +141,12 @@ def test_only_the_ycb_trees_take_their_bottles_narrowest_first():
     }
 
 
-def test_robust_place_lifts_the_places_own_height_unless_told():
-    """Left out, robust_place's ``lift`` is the place skill's default; the drink serve's
-    pours, which end above the receiver, carry the pourer away with no lift first."""
-    from acfbt.skills.builtin.arm import PlaceParams
-
-    lifts = [
-        leaf.params.lift for leaf in _leaves(load_tree(LIBRARY_DIR / "pour.yaml").root, "place")
-    ]
-    assert lifts and set(lifts) == {PlaceParams.model_fields["lift"].default}
+def test_the_drink_serves_pours_carry_the_pourer_off_with_no_lift():
+    """The drink serve's pours end above the receiver: their places lift nothing first;
+    its spoon's place lifts the place's own height (left out of ``robust_place``)."""
     serve = load_tree(LIBRARY_DIR / "drink_serve.yaml").root
     by_scope = {leaf.scope.prefix: leaf.params.lift for leaf in _leaves(serve, "place")}
     assert {lift for prefix, lift in by_scope.items() if "/pour_into" in prefix} == {0.0}
-    assert {lift for prefix, lift in by_scope.items() if "/pour_into" not in prefix} == {0.08}
+    assert {lift for prefix, lift in by_scope.items() if "/pour_into" not in prefix} == {
+        PlaceParams.model_fields["lift"].default
+    }
